@@ -1,0 +1,5 @@
+"""``python -m springnet`` runs the command-line tool."""
+
+from .cli import main
+
+main()

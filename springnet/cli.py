@@ -1,0 +1,169 @@
+"""The ``springnet`` command. The only module that touches argv, files and exit codes.
+
+Exit codes: 0 when every system was solved (or checked), 1 when any system or file
+failed, 2 for a usage error, 130 when interrupted.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Iterable, Iterator
+from enum import Enum
+from typing import Annotated
+
+import typer
+
+from . import __version__
+from .errors import SourceError, SpringnetError
+from .loader import iter_systems
+from .model import Failure, Outcome
+from .pipeline import solve_text
+from .render import render
+
+app = typer.Typer(
+    name="springnet",
+    help="Spring networks reduced to one equivalent stiffness, and the natural frequency they give.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_show_locals=False,
+)
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+STDIN = "-"
+
+
+class Format(str, Enum):
+    table = "table"
+    json = "json"
+    ndjson = "ndjson"
+    csv = "csv"
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"springnet {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool,
+        typer.Option("--version", callback=_version, is_eager=True, help="Print the version and exit."),
+    ] = False,
+) -> None:
+    """Spring networks reduced to one equivalent stiffness, and the natural frequency they give.
+
+    Example: springnet solve examples/fig-2-8.yaml
+    """
+
+
+Files = Annotated[
+    list[str] | None,
+    typer.Argument(help="YAML files, one or more systems each; '-' or none reads standard input.", show_default=False),
+]
+
+
+def _read(path: str) -> tuple[str, str]:
+    """(source name, text) of a file, or of standard input for ``-``."""
+    if path == STDIN:
+        data = sys.stdin.buffer.read()
+        name = "<stdin>"
+    else:
+        name = path
+        try:
+            with open(path, "rb") as fh:
+                data = fh.read()
+        except IsADirectoryError:
+            raise SourceError("cannot read: it is a directory", file=name) from None
+        except FileNotFoundError:
+            raise SourceError("cannot read: no such file", file=name) from None
+        except PermissionError:
+            raise SourceError("cannot read: permission denied", file=name) from None
+        except OSError as exc:
+            raise SourceError(f"cannot read: {exc.strerror or exc}", file=name) from None
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise SourceError(f"not UTF-8 text (byte {exc.start})", file=name, line=line) from None
+    return name, text
+
+
+def _sources(files: list[str] | None) -> list[str]:
+    if not files:
+        if sys.stdin is None or sys.stdin.isatty():
+            typer.echo("springnet: no input: give a YAML file, or '-' to read standard input", err=True)
+            raise typer.Exit(EXIT_USAGE)
+        return [STDIN]
+    return files
+
+
+def _each_file(files: list[str], job: object) -> Iterator[Outcome]:
+    for path in files:
+        try:
+            name, text = _read(path)
+        except SpringnetError as exc:
+            yield Failure(name=None, source=path, error=exc)
+            continue
+        yield from job(text, name)  # type: ignore[operator]
+
+
+def _report(outcomes: Iterable[Outcome]) -> int:
+    """Pass over ``outcomes``, telling stderr of each failure; the exit code."""
+    code = EXIT_OK
+    for outcome in outcomes:
+        if isinstance(outcome, Failure):
+            typer.echo(str(outcome.error), err=True)
+            code = EXIT_FAILED
+    return code
+
+
+@app.command()
+def solve(
+    files: Files = None,
+    fmt: Annotated[
+        Format, typer.Option("--format", "-f", help="Output: table for people; json, ndjson or csv for programs.")
+    ] = Format.table,
+    all_steps: Annotated[bool, typer.Option("--all-steps", help="Show every reduction step in the table.")] = False,
+) -> None:
+    """Reduce each system's springs to keq and report ω, f and T.
+
+    Results go to standard output; messages to standard error. Exit code 0 when every
+    system was solved, 1 when any failed, 2 for a usage error.
+
+    Example: springnet solve examples/fig-2-8.yaml --format json
+    """
+    sources = _sources(files)
+    outcomes = _each_file(sources, solve_text)
+    written = render(
+        outcomes,
+        sys.stdout,
+        fmt.value,
+        terminal=sys.stdout.isatty(),
+        max_steps=None if all_steps else 40,
+    )
+    raise typer.Exit(_report(written))
+
+
+@app.command()
+def check(files: Files = None) -> None:
+    """Check each system's input without solving it; one line per system on stdout.
+
+    Exit code 0 when every system is valid, 1 when any is not.
+
+    Example: springnet check examples/*.yaml
+    """
+    code = EXIT_OK
+    for outcome in _each_file(_sources(files), iter_systems):
+        if isinstance(outcome, Failure):
+            typer.echo(str(outcome.error), err=True)
+            code = EXIT_FAILED
+        else:
+            typer.echo(f"ok {outcome.source} {outcome.name}: {len(outcome.springs)} springs")
+    raise typer.Exit(code)
+
+
+def main() -> None:
+    """Entry point of the ``springnet`` script."""
+    app(prog_name="springnet")

@@ -1,0 +1,272 @@
+"""From YAML text to :class:`~springnet.model.System` values, with exact error locations.
+
+The YAML layer (:mod:`springnet.yamlio`) turns text into plain Python data quickly; this
+module checks that data field by field. Line numbers are looked up only when an error
+needs one, so a valid file never pays for them.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import Any
+
+from . import yamlio
+from .errors import FieldError, InputError, SpringnetError
+from .model import Failure, Spring, System
+
+Path = tuple[str | int, ...]
+
+SYSTEM_KEYS = ("name", "kind", "mass", "ground", "springs")
+SPRING_KEYS = ("name", "between", "k")
+MASS_KEYS = ("value", "at")
+KINDS = ("translational",)
+
+
+def field_name(path: Path) -> str:
+    """``("springs", 3, "k")`` → ``springs[3].k``."""
+    out = ""
+    for part in path:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else part)
+    return out
+
+
+def _shown(value: Any) -> str:
+    """A value as the message quotes it: text in quotes, numbers as written."""
+    if isinstance(value, str):
+        return repr(value)
+    if value is None:
+        return "nothing (null)"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float) and not math.isfinite(value):
+        return ".nan" if math.isnan(value) else ("-.inf" if value < 0 else ".inf")
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    return str(value)
+
+
+@dataclass
+class _Document:
+    """One YAML document being checked: where it is, and how to find a line in it."""
+
+    file: str
+    index: int  # 0-based document number within the file
+    located: yamlio.Located
+    prefix: Path = ()  # where the system is in the document, e.g. ("systems", 2)
+
+    def error(self, path: Path, message: str, *, key: bool = False) -> FieldError:
+        full = (*self.prefix, *path)
+        line = self.located.line(self.index, full, key=key)
+        return FieldError(message, file=self.file, line=line, field=field_name(full) or None)
+
+    def line(self) -> int | None:
+        return self.located.line(self.index, self.prefix)
+
+    def text(self, path: Path, value: Any) -> str:
+        """A scalar used as a name: as written in the file (``1.50`` stays ``1.50``)."""
+        if isinstance(value, str):
+            return value
+        raw = self.located.scalar_text(self.index, (*self.prefix, *path))
+        return raw if raw is not None else str(value)
+
+
+def _check_keys(doc: _Document, path: Path, mapping: dict[str, Any], allowed: tuple[str, ...]) -> None:
+    for key in mapping:
+        if key not in allowed:
+            hint = difflib.get_close_matches(str(key), allowed, n=1)
+            suggestion = f"; did you mean {hint[0]!r}?" if hint else f"; expected one of {', '.join(allowed)}"
+            raise doc.error((*path, str(key)), f"unknown key{suggestion}", key=True)
+
+
+def _positive(doc: _Document, path: Path, value: Any, what: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise doc.error(path, f"{what} must be a positive finite number, got {_shown(value)}")
+    x = float(value)
+    if not (x > 0.0 and math.isfinite(x)):
+        raise doc.error(path, f"{what} must be a positive finite number, got {_shown(value)}")
+    return x
+
+
+def _node(doc: _Document, path: Path, value: Any) -> str:
+    if isinstance(value, str):
+        if not value:
+            raise doc.error(path, "a node name must not be empty")
+        return value
+    if value is None or isinstance(value, (dict, list)):
+        raise doc.error(path, f"a node name must be text, got {_shown(value)}")
+    return doc.text(path, value)
+
+
+def _mass(doc: _Document, data: dict[str, Any]) -> tuple[float, str]:
+    if "mass" not in data:
+        raise doc.error((), "mass: missing: give the mass in kg, e.g. 'mass: 2.0'")
+    value = data["mass"]
+    if isinstance(value, dict):
+        _check_keys(doc, ("mass",), value, MASS_KEYS)
+        if "value" not in value:
+            raise doc.error(("mass",), "missing 'value': the mass in kg, e.g. {value: 2.0, at: cart}")
+        m = _positive(doc, ("mass", "value"), value["value"], "mass")
+        at = _node(doc, ("mass", "at"), value["at"]) if "at" in value else "mass"
+        return m, at
+    return _positive(doc, ("mass",), value, "mass"), "mass"
+
+
+def _ground(doc: _Document, data: dict[str, Any]) -> tuple[str, ...]:
+    value = data.get("ground", ["ground"])
+    if isinstance(value, list):
+        if not value:
+            raise doc.error(("ground",), "give at least one support node")
+        return tuple(dict.fromkeys(_node(doc, ("ground", i), v) for i, v in enumerate(value)))
+    return (_node(doc, ("ground",), value),)
+
+
+def _springs(doc: _Document, data: dict[str, Any]) -> tuple[Spring, ...]:
+    if "springs" not in data:
+        raise doc.error((), "springs: missing: list the springs, e.g. 'springs: [[mass, ground, 1000]]'")
+    items = data["springs"]
+    if not isinstance(items, list):
+        raise doc.error(("springs",), f"must be a list of springs, got {_shown(items)}")
+    if not items:
+        raise doc.error(("springs",), "the list is empty: the mass needs at least one spring")
+    springs: list[Spring] = []
+    explicit: dict[str, int] = {}
+    for i, item in enumerate(items):
+        path: Path = ("springs", i)
+        if isinstance(item, list):
+            if len(item) != 3:
+                raise doc.error(path, f"a spring in short form is [end, end, k], got {len(item)} items")
+            a, b, k, name = item[0], item[1], item[2], None
+            ends_path: tuple[Path, Path] = ((*path, 0), (*path, 1))
+            k_path: Path = (*path, 2)
+        elif isinstance(item, dict):
+            _check_keys(doc, path, item, SPRING_KEYS)
+            for required in ("between", "k"):
+                if required not in item:
+                    raise doc.error(path, f"missing {required!r}")
+            between = item["between"]
+            if not isinstance(between, list):
+                raise doc.error((*path, "between"), f"must be a list of the spring's two end nodes, got {_shown(between)}")
+            if len(between) != 2:
+                raise doc.error((*path, "between"), f"a spring has two ends, got {len(between)}")
+            a, b, k = between[0], between[1], item["k"]
+            ends_path = ((*path, "between", 0), (*path, "between", 1))
+            k_path = (*path, "k")
+            name = doc.text((*path, "name"), item["name"]) if "name" in item else None
+            if name is not None:
+                if name in explicit:
+                    raise doc.error((*path, "name"), f"spring name {name!r} is already used by springs[{explicit[name]}]")
+                explicit[name] = i
+        else:
+            raise doc.error(path, f"a spring is {{between: [a, b], k: ...}} or [a, b, k], got {_shown(item)}")
+        springs.append(
+            Spring(
+                name=name if name is not None else "",
+                a=_node(doc, ends_path[0], a),
+                b=_node(doc, ends_path[1], b),
+                k=_positive(doc, k_path, k, "stiffness"),
+            )
+        )
+    # Unnamed springs are named by position; a clash with a name given elsewhere is an error.
+    for i, s in enumerate(springs):
+        if not s.name:
+            default = f"k{i + 1}"
+            if default in explicit:
+                raise doc.error(
+                    ("springs", i),
+                    f"its default name {default!r} is taken by springs[{explicit[default]}]; give this spring a name",
+                )
+            springs[i] = Spring(default, s.a, s.b, s.k)
+    return tuple(springs)
+
+
+def _system(sub: _Document, data: Any, number: int) -> System:
+    if not isinstance(data, dict):
+        raise sub.error((), f"a system is a mapping with mass and springs, got {_shown(data)}")
+    _check_keys(sub, (), data, SYSTEM_KEYS)
+    kind = data.get("kind", "translational")
+    if kind not in KINDS:
+        raise sub.error(("kind",), f"unknown kind {_shown(kind)}; springnet solves: {', '.join(KINDS)}")
+    mass, at = _mass(sub, data)
+    ground = _ground(sub, data)
+    if at in ground:
+        where: Path = ("mass", "at") if isinstance(data["mass"], dict) else ("ground",)
+        raise sub.error(where, f"node {at!r} holds the mass and is also a support: a mass fixed to the ground cannot move")
+    springs = _springs(sub, data)
+    name = sub.text(("name",), data["name"]) if data.get("name") is not None else f"{_stem(sub.file)}#{number}"
+    return System(
+        name=name,
+        mass=mass,
+        springs=springs,
+        mass_node=at,
+        ground=ground,
+        source=f"{sub.file}#{number}",
+        file=sub.file,
+        line=sub.line(),
+    )
+
+
+def _stem(file: str) -> str:
+    base = file.replace("\\", "/").rsplit("/", 1)[-1]
+    return base.rsplit(".", 1)[0] if "." in base.lstrip(".") else base
+
+
+def iter_systems(text: str, file: str = "<input>") -> Iterator[System | Failure]:
+    """Each system in ``text``, or a :class:`Failure` for each one that cannot be read.
+
+    A file holds one system per YAML document (documents separated by ``---``), or a
+    document ``systems: [...]`` with a list of them. A syntax error ends the file there: it is
+    yielded as a failure after the systems before it.
+    """
+    number = 0
+    try:
+        located = yamlio.parse(text, file)
+    except SpringnetError as exc:
+        yield Failure(name=None, source=file, error=exc)
+        return
+    if not located.documents:
+        yield Failure(None, file, InputError("no system found: the file holds no YAML document", file=file))
+        return
+    for index, data in enumerate(located.documents):
+        doc = _Document(file, index, located)
+        if isinstance(data, dict) and "systems" in data:
+            group = data["systems"]
+            try:
+                _check_keys(doc, (), data, ("systems",))
+                if not isinstance(group, list):
+                    raise doc.error(("systems",), f"must be a list of systems, got {_shown(group)}")
+            except SpringnetError as exc:
+                yield Failure(None, f"{file}#{number + 1}", exc)
+                continue
+            for j, item in enumerate(group):
+                number += 1
+                yield _one(_Document(file, index, located, ("systems", j)), item, number)
+        elif data is None:
+            continue  # an empty document, e.g. after a trailing '---'
+        else:
+            number += 1
+            yield _one(doc, data, number)
+    if number == 0:
+        yield Failure(None, file, InputError("no system found: the file holds only empty documents", file=file))
+
+
+def _one(doc: _Document, data: Any, number: int) -> System | Failure:
+    try:
+        return _system(doc, data, number)
+    except SpringnetError as exc:
+        name = data.get("name") if isinstance(data, dict) else None
+        return Failure(name=name if isinstance(name, str) else None, source=f"{doc.file}#{number}", error=exc)
+
+
+def load(text: str, file: str = "<input>") -> list[System]:
+    """Every system in ``text``; raises the first input error instead of reporting it."""
+    systems = []
+    for item in iter_systems(text, file):
+        if isinstance(item, Failure):
+            raise item.error
+        systems.append(item)
+    return systems

@@ -1,0 +1,125 @@
+"""The values that pass between springnet's stages: frozen, plain, and free of I/O."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from .errors import SpringnetError
+
+
+@dataclass(frozen=True, slots=True)
+class Spring:
+    """A linear spring of stiffness ``k`` (N/m) between nodes ``a`` and ``b``."""
+
+    name: str
+    a: str
+    b: str
+    k: float
+    line: int | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class System:
+    """One mass on a network of springs, as the input describes it.
+
+    ``ground`` lists the fixed supports; all of them are one fixed node. ``source`` is
+    ``file#document`` (1-based), ``line`` the line where the system starts.
+    """
+
+    name: str
+    mass: float
+    springs: tuple[Spring, ...]
+    mass_node: str = "mass"
+    ground: tuple[str, ...] = ("ground",)
+    source: str = "<input>#1"
+    file: str | None = None
+    line: int | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Step:
+    """One application of a reduction rule.
+
+    ``rule`` is ``parallel``, ``series`` or ``dead-end``; ``springs`` are the inputs,
+    ``result`` the name of the spring they become (``None`` for a dead end, which is
+    dropped), ``k`` the stiffness of the result (of the dropped spring for a dead end).
+    """
+
+    rule: str
+    springs: tuple[str, ...]
+    result: str | None
+    k: float
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"rule": self.rule, "springs": list(self.springs), "result": self.result, "k": self.k}
+
+
+@dataclass(frozen=True, slots=True)
+class Reduction:
+    """The network reduced to one spring ``keq`` between the mass and the fixed node."""
+
+    keq: float
+    steps: tuple[Step, ...]
+    unused: tuple[str, ...] = ()
+    method: str = "series-parallel"
+
+
+@dataclass(frozen=True, slots=True)
+class Oscillation:
+    """Free undamped oscillation: ω (rad/s), f (Hz) and T (s)."""
+
+    omega: float
+    frequency: float
+    period: float
+
+
+@dataclass(frozen=True, slots=True)
+class Result:
+    """A solved system."""
+
+    system: System
+    reduction: Reduction
+    oscillation: Oscillation
+    ok: bool = field(default=True, init=False)
+
+    @property
+    def name(self) -> str:
+        return self.system.name
+
+    @property
+    def source(self) -> str:
+        return self.system.source
+
+    def to_dict(self, *, steps: bool = True) -> dict[str, Any]:
+        """The result object of the JSON formats (SI units, plain numbers)."""
+        out: dict[str, Any] = {
+            "name": self.system.name,
+            "source": self.system.source,
+            "keq": self.reduction.keq,
+            "mass": self.system.mass,
+            "omega": self.oscillation.omega,
+            "frequency": self.oscillation.frequency,
+            "period": self.oscillation.period,
+            "method": self.reduction.method,
+        }
+        if steps:
+            out["steps"] = [s.to_dict() for s in self.reduction.steps]
+        out["unused"] = list(self.reduction.unused)
+        return out
+
+
+@dataclass(frozen=True, slots=True)
+class Failure:
+    """A system (or a whole file) that could not be solved, and why."""
+
+    name: str | None
+    source: str
+    error: SpringnetError
+    ok: bool = field(default=False, init=False)
+
+    def to_dict(self, *, steps: bool = True) -> dict[str, Any]:
+        return {"name": self.name, "source": self.source, "error": str(self.error)}
+
+
+Outcome = Result | Failure
