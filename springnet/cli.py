@@ -22,8 +22,8 @@ from .render import render
 
 app = typer.Typer(
     name="springnet",
-    help="Spring networks reduced to one equivalent stiffness, and the natural frequency they give.",
     no_args_is_help=True,
+    rich_markup_mode="markdown",
     add_completion=False,
     pretty_exceptions_show_locals=False,
 )
@@ -60,7 +60,11 @@ def _root(
 
 Files = Annotated[
     list[str] | None,
-    typer.Argument(help="YAML files, one or more systems each; '-' or none reads standard input.", show_default=False),
+    typer.Argument(
+        metavar="FILE...",
+        help="YAML files, one or more systems each; '-' or none reads standard input.",
+        show_default=False,
+    ),
 ]
 
 

@@ -33,10 +33,14 @@ def field_name(path: Path) -> str:
     return out
 
 
+def _clip(text: str, limit: int = 40) -> str:
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
 def _shown(value: Any) -> str:
     """A value as the message quotes it: text in quotes, numbers as written."""
     if isinstance(value, str):
-        return repr(value)
+        return repr(_clip(value))
     if value is None:
         return "nothing (null)"
     if isinstance(value, bool):
@@ -59,10 +63,13 @@ class _Document:
     located: yamlio.Located
     prefix: Path = ()  # where the system is in the document, e.g. ("systems", 2)
 
-    def error(self, path: Path, message: str, *, key: bool = False) -> FieldError:
+    def error(self, path: Path, message: str, *, key: bool = False, shown: Path | None = None) -> FieldError:
+        """An error at ``path``; ``shown`` names the field otherwise (``springs[3].k`` for
+        the k of a spring written ``[a, b, k]``)."""
         full = (*self.prefix, *path)
         line = self.located.line(self.index, full, key=key)
-        return FieldError(message, file=self.file, line=line, field=field_name(full) or None)
+        name = field_name((*self.prefix, *(path if shown is None else shown)))
+        return FieldError(message, file=self.file, line=line, field=name or None)
 
     def line(self) -> int | None:
         return self.located.line(self.index, self.prefix)
@@ -83,13 +90,17 @@ def _check_keys(doc: _Document, path: Path, mapping: dict[str, Any], allowed: tu
             raise doc.error((*path, str(key)), f"unknown key{suggestion}", key=True)
 
 
-def _positive(doc: _Document, path: Path, value: Any, what: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise doc.error(path, f"{what} must be a positive finite number, got {_shown(value)}")
-    x = float(value)
-    if not (x > 0.0 and math.isfinite(x)):
-        raise doc.error(path, f"{what} must be a positive finite number, got {_shown(value)}")
-    return x
+def _positive(doc: _Document, path: Path, value: Any, what: str, shown: Path | None = None) -> float:
+    number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if number:
+        try:
+            x = float(value)
+        except OverflowError:  # an integer beyond the float range
+            x = math.inf
+        if x > 0.0 and math.isfinite(x):
+            return x
+    got = _clip(doc.text(path, value)) if number else _shown(value)  # a number as written: 1e400, not .inf
+    raise doc.error(path, f"{what} must be a positive finite number, got {got}", shown=shown)
 
 
 def _node(doc: _Document, path: Path, value: Any) -> str:
@@ -150,7 +161,9 @@ def _springs(doc: _Document, data: dict[str, Any]) -> tuple[Spring, ...]:
                     raise doc.error(path, f"missing {required!r}")
             between = item["between"]
             if not isinstance(between, list):
-                raise doc.error((*path, "between"), f"must be a list of the spring's two end nodes, got {_shown(between)}")
+                raise doc.error(
+                    (*path, "between"), f"must be a list of the spring's two end nodes, got {_shown(between)}"
+                )
             if len(between) != 2:
                 raise doc.error((*path, "between"), f"a spring has two ends, got {len(between)}")
             a, b, k = between[0], between[1], item["k"]
@@ -159,7 +172,9 @@ def _springs(doc: _Document, data: dict[str, Any]) -> tuple[Spring, ...]:
             name = doc.text((*path, "name"), item["name"]) if "name" in item else None
             if name is not None:
                 if name in explicit:
-                    raise doc.error((*path, "name"), f"spring name {name!r} is already used by springs[{explicit[name]}]")
+                    raise doc.error(
+                        (*path, "name"), f"spring name {name!r} is already used by springs[{explicit[name]}]"
+                    )
                 explicit[name] = i
         else:
             raise doc.error(path, f"a spring is {{between: [a, b], k: ...}} or [a, b, k], got {_shown(item)}")
@@ -168,7 +183,7 @@ def _springs(doc: _Document, data: dict[str, Any]) -> tuple[Spring, ...]:
                 name=name if name is not None else "",
                 a=_node(doc, ends_path[0], a),
                 b=_node(doc, ends_path[1], b),
-                k=_positive(doc, k_path, k, "stiffness"),
+                k=_positive(doc, k_path, k, "stiffness", shown=(*path, "k")),
             )
         )
     # Unnamed springs are named by position; a clash with a name given elsewhere is an error.
@@ -195,7 +210,9 @@ def _system(sub: _Document, data: Any, number: int) -> System:
     ground = _ground(sub, data)
     if at in ground:
         where: Path = ("mass", "at") if isinstance(data["mass"], dict) else ("ground",)
-        raise sub.error(where, f"node {at!r} holds the mass and is also a support: a mass fixed to the ground cannot move")
+        raise sub.error(
+            where, f"node {at!r} holds the mass and is also a support: a mass fixed to the ground cannot move"
+        )
     springs = _springs(sub, data)
     name = sub.text(("name",), data["name"]) if data.get("name") is not None else f"{_stem(sub.file)}#{number}"
     return System(
@@ -240,7 +257,8 @@ def iter_systems(text: str, file: str = "<input>") -> Iterator[System | Failure]
                 if not isinstance(group, list):
                     raise doc.error(("systems",), f"must be a list of systems, got {_shown(group)}")
             except SpringnetError as exc:
-                yield Failure(None, f"{file}#{number + 1}", exc)
+                number += 1
+                yield Failure(None, f"{file}#{number}", exc)
                 continue
             for j, item in enumerate(group):
                 number += 1

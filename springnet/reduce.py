@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from collections.abc import Iterable
+from typing import Any
 
 import networkx as nx
 
@@ -125,23 +126,27 @@ def reduce_system(system: System) -> Reduction:
     if GROUND not in part:
         raise _free_body(system, graph)
     outside = [n for n in graph if n not in part]
-    for u, v, name in graph.edges(outside, data="name"):
+    for _, _, name in graph.edges(outside, data="name"):
         unused.append(name)
     graph.remove_nodes_from(outside)
 
     adj = graph.adj
-    work = deque(n for n in graph if n is not GROUND and n != mass and len(adj[n]) <= 2)
-    while work:
-        node = work.popleft()
+    # Dead ends go first, so that a dangling branch is dropped whole, not reduced first.
+    ends: deque[object] = deque()
+    work: deque[object] = deque()
+    for node in graph:
+        _enqueue(node, adj, mass, ends, work)
+    while ends or work:
+        node = ends.popleft() if ends else work.popleft()
         if node not in adj:
             continue
         degree = len(adj[node])
         if degree == 1:
-            (other, edge), = adj[node].items()
+            ((other, edge),) = adj[node].items()
             steps.append(Step("dead-end", (edge["name"],), None, edge["k"]))
             unused.append(edge["name"])
             graph.remove_node(node)
-            _enqueue(work, other, adj, mass)
+            _enqueue(other, adj, mass, ends, work)
         elif degree == 2:
             (a, ea), (b, eb) = adj[node].items()
             k = series(ea["k"], eb["k"])
@@ -156,9 +161,11 @@ def reduce_system(system: System) -> Reduction:
                 steps.append(Step("parallel", (old["name"], name), merged, k))
                 inputs[merged] = (old["name"], name)
                 name = merged
-                _enqueue(work, a, adj, mass)
-                _enqueue(work, b, adj, mass)
-            graph.add_edge(a, b, name=name, k=k)
+                graph.add_edge(a, b, name=name, k=k)
+                _enqueue(a, adj, mass, ends, work)
+                _enqueue(b, adj, mass, ends, work)
+            else:
+                graph.add_edge(a, b, name=name, k=k)
         elif degree == 0:
             graph.remove_node(node)
 
@@ -168,14 +175,18 @@ def reduce_system(system: System) -> Reduction:
     return Reduction(keq=keq, steps=tuple(steps), unused=_leaves_in_order(system, unused, inputs))
 
 
-def _enqueue(work: deque[object], node: object, adj: object, mass: str) -> None:
-    if node is not GROUND and node != mass and len(adj[node]) <= 2:  # type: ignore[index]
+def _enqueue(node: object, adj: Any, mass: str, ends: deque[object], work: deque[object]) -> None:
+    """Queue an internal node that a rule may now apply to."""
+    if node is GROUND or node == mass:
+        return
+    degree = len(adj[node])
+    if degree <= 1:
+        ends.append(node)
+    elif degree == 2:
         work.append(node)
 
 
-def _leaves_in_order(
-    system: System, dropped: list[str], inputs: dict[str | None, tuple[str, ...]]
-) -> tuple[str, ...]:
+def _leaves_in_order(system: System, dropped: list[str], inputs: dict[str | None, tuple[str, ...]]) -> tuple[str, ...]:
     """The input springs inside the dropped springs, in input order."""
     leaves: set[str] = set()
     stack = list(dropped)

@@ -49,12 +49,13 @@ def plain_scalar(text: str) -> Any:
     if text in _FALSE:
         return False
     if _INT.match(text):
-        return int(text)
+        # Python refuses to convert very long digit strings to int; as a float it is inf.
+        return int(text) if len(text) < 300 else float(text)
     if _FLOAT.match(text):
         return float(text)
-    if _OCT.match(text):
+    if _OCT.match(text) and len(text) < 300:
         return int(text[2:], 8)
-    if _HEX.match(text):
+    if _HEX.match(text) and len(text) < 300:
         return int(text[2:], 16)
     if _INF.match(text):
         return float("-inf") if text[0] == "-" else float("inf")
@@ -113,7 +114,9 @@ class _Builder:
 
         self.budget -= 1
         if self.budget < 0:
-            raise self.error(node, "alias expansion is too large: this file expands to too many values (an alias bomb?)")
+            raise self.error(
+                node, "alias expansion is too large: this file expands to too many values (an alias bomb?)"
+            )
         if depth > MAX_DEPTH:
             raise self.error(node, f"lists and mappings are nested more than {MAX_DEPTH} deep")
         tag = node.tag
@@ -123,7 +126,7 @@ class _Builder:
             if not node.style:  # plain (PyYAML says None, its C parser "")
                 return plain_scalar(node.value)
             return node.value
-        if not tag.startswith(_STANDARD) or tag[len(_STANDARD):] not in ("seq", "map", "omap"):
+        if not tag.startswith(_STANDARD) or tag[len(_STANDARD) :] not in ("seq", "map", "omap"):
             raise self.error(node, f"unknown tag {tag.replace(_STANDARD, '!!')!r}: springnet reads plain YAML only")
         if isinstance(node, yaml.SequenceNode):
             return [self.build(item, depth + 1) for item in node.value]

@@ -1,0 +1,207 @@
+"""The command line: typer's CliRunner for the logic, real subprocesses for the plumbing."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+import springnet
+from springnet.cli import app
+
+ROOT = Path(__file__).resolve().parent.parent
+FIG = str(ROOT / "examples" / "fig-2-8.yaml")
+BATCH = str(ROOT / "examples" / "batch.yaml")
+runner = CliRunner()
+
+BAD_BATCH = """\
+name: good-1
+mass: 1
+springs: [[mass, ground, 100]]
+---
+name: bad
+mass: 1
+springs: [[mass, ground, -5]]
+---
+name: good-2
+mass: 4
+springs: [[mass, ground, 100]]
+"""
+
+
+def run(*args: str, stdin: str | None = None):  # noqa: ANN201
+    return runner.invoke(app, list(args), input=stdin)
+
+
+def test_solve_json_is_full_precision_and_complete() -> None:
+    result = run("solve", FIG, "--format", "json")
+    assert result.exit_code == 0, result.stderr
+    (obj,) = json.loads(result.stdout)
+    assert obj["keq"] == 1600.0 and obj["mass"] == 2.0
+    assert obj["omega"] == (1600.0 / 2.0) ** 0.5
+    assert obj["frequency"] == obj["omega"] / (2 * 3.141592653589793)
+    assert obj["period"] == 2 * 3.141592653589793 / obj["omega"]
+    assert obj["source"].endswith("fig-2-8.yaml#1")
+    assert obj["method"] == "series-parallel"
+    assert obj["steps"][0] == {"rule": "parallel", "springs": ["k3", "k4", "k5"], "result": "P1", "k": 1100.0}
+    assert obj["unused"] == []
+    assert result.stderr == ""
+
+
+def test_ndjson_one_object_a_line() -> None:
+    result = run("solve", BATCH, "-f", "ndjson")
+    lines = result.stdout.splitlines()
+    assert [json.loads(line)["name"] for line in lines] == ["single-spring", "two-in-series", "two-in-parallel"]
+
+
+def test_csv_columns_and_full_precision() -> None:
+    result = run("solve", BATCH, "-f", "csv")
+    rows = list(csv.DictReader(io.StringIO(result.stdout)))
+    assert list(rows[0]) == ["name", "source", "keq", "mass", "omega", "frequency", "period", "error"]
+    assert float(rows[1]["keq"]) == 100.0
+    assert float(rows[1]["omega"]) == (100.0 / 0.5) ** 0.5
+    assert rows[1]["error"] == ""
+
+
+def test_a_bad_system_fails_alone_with_exit_code_1() -> None:
+    result = run("solve", "-", "-f", "json", stdin=BAD_BATCH)
+    assert result.exit_code == 1
+    good1, bad, good2 = json.loads(result.stdout)
+    assert good1["keq"] == 100.0 and good2["omega"] == 5.0
+    assert bad == {
+        "name": "bad",
+        "source": "<stdin>#2",
+        "error": "<stdin>:7: springs[0].k: stiffness must be a positive finite number, got -5",
+    }
+    assert result.stderr == "<stdin>:7: springs[0].k: stiffness must be a positive finite number, got -5\n"
+
+
+def test_csv_failure_row_has_only_name_source_and_error() -> None:
+    result = run("solve", "-", "-f", "csv", stdin=BAD_BATCH)
+    rows = list(csv.DictReader(io.StringIO(result.stdout)))
+    assert rows[1] == {
+        "name": "bad",
+        "source": "<stdin>#2",
+        "keq": "",
+        "mass": "",
+        "omega": "",
+        "frequency": "",
+        "period": "",
+        "error": "<stdin>:7: springs[0].k: stiffness must be a positive finite number, got -5",
+    }
+
+
+def test_missing_file_fails_but_others_are_solved(tmp_path: Path) -> None:
+    missing = str(tmp_path / "nope.yaml")
+    result = run("solve", missing, FIG, "-f", "ndjson")
+    assert result.exit_code == 1
+    first, second = (json.loads(line) for line in result.stdout.splitlines())
+    assert first == {"name": None, "source": missing, "error": f"{missing}: cannot read: no such file"}
+    assert second["keq"] == 1600.0
+    assert result.stderr == f"{missing}: cannot read: no such file\n"
+
+
+def test_directory_and_non_utf8_files(tmp_path: Path) -> None:
+    binary = tmp_path / "bin.yaml"
+    binary.write_bytes(b"mass: 1\n\xff\xfe\n")
+    result = run("solve", str(tmp_path), str(binary))
+    assert result.exit_code == 1
+    assert result.stderr.splitlines() == [
+        f"{tmp_path}: cannot read: it is a directory",
+        f"{binary}:2: not UTF-8 text (byte 8)",
+    ]
+
+
+def test_table_shows_systems_and_steps_plainly_when_not_a_terminal() -> None:
+    result = run("solve", FIG)
+    assert result.exit_code == 0
+    out = result.stdout
+    assert "\x1b[" not in out  # no colour
+    assert "─" not in out and "┃" not in out  # no box drawing
+    for text in ("fig-2-8", "1600", "28.2843", "4.50158", "0.222144", "parallel", "k3, k4, k5", "S1", "P2"):
+        assert text in out
+
+
+def test_table_summarises_long_traces_unless_all_steps(tmp_path: Path) -> None:
+    nodes = ["mass", *(f"n{i}" for i in range(1, 60)), "ground"]
+    chain = "mass: 1\nsprings:\n" + "".join(f"  - [{a}, {b}, 10]\n" for a, b in zip(nodes, nodes[1:]))
+    path = tmp_path / "chain.yaml"
+    path.write_text(chain)
+    short = run("solve", str(path)).stdout
+    assert "… 19 more steps" in short
+    full = run("solve", str(path), "--all-steps").stdout
+    assert "more steps" not in full and " 59 " in full
+
+
+def test_check_validates_without_solving() -> None:
+    result = run("check", FIG, BATCH)
+    assert result.exit_code == 0
+    assert result.stdout.splitlines()[0].endswith("fig-2-8.yaml#1 fig-2-8: 5 springs")
+    bad = run("check", "-", stdin=BAD_BATCH)
+    assert bad.exit_code == 1
+    assert bad.stderr == "<stdin>:7: springs[0].k: stiffness must be a positive finite number, got -5\n"
+    # check reads; it does not solve: a free mass is valid input.
+    free = run("check", "-", stdin="mass: 1\nsprings: [[a, ground, 1]]\n")
+    assert free.exit_code == 0
+
+
+def test_usage_errors_exit_2() -> None:
+    assert run("solve", FIG, "--format", "xml").exit_code == 2
+    assert run("solve", FIG, "--no-such-option").exit_code == 2
+    assert run("frobnicate").exit_code == 2
+
+
+def test_version_and_help() -> None:
+    assert run("--version").stdout == f"springnet {springnet.__version__}\n"
+    for command in ([], ["solve"], ["check"]):
+        result = run(*command, "--help")
+        assert result.exit_code == 0
+        assert "Example: springnet" in result.stdout
+
+
+# Real processes: the installed script, pipes and exit codes as a shell sees them.
+
+SCRIPT = Path(sys.executable).parent / "springnet"
+
+
+def shell(*args: str, stdin: str = "") -> subprocess.CompletedProcess[str]:
+    return subprocess.run(args, input=stdin, capture_output=True, text=True, timeout=60, cwd=ROOT)
+
+
+@pytest.mark.slow
+def test_installed_script_reads_stdin_and_writes_json() -> None:
+    done = shell(str(SCRIPT), "solve", "--format", "json", stdin=Path(FIG).read_text())
+    assert done.returncode == 0 and done.stderr == ""
+    assert json.loads(done.stdout)[0]["keq"] == 1600.0
+
+
+@pytest.mark.slow
+def test_installed_script_exit_codes_and_stderr() -> None:
+    done = shell(str(SCRIPT), "solve", "-", "-f", "ndjson", stdin=BAD_BATCH)
+    assert done.returncode == 1
+    assert [json.loads(line)["name"] for line in done.stdout.splitlines()] == ["good-1", "bad", "good-2"]
+    assert done.stderr == "<stdin>:7: springs[0].k: stiffness must be a positive finite number, got -5\n"
+    assert shell(str(SCRIPT), "solve", "--format", "nope", FIG).returncode == 2
+    assert "Traceback" not in done.stderr
+
+
+@pytest.mark.slow
+def test_python_dash_m_works_like_the_script() -> None:
+    a = shell(sys.executable, "-m", "springnet", "solve", FIG, "-f", "csv")
+    b = shell(str(SCRIPT), "solve", FIG, "-f", "csv")
+    assert a.returncode == b.returncode == 0
+    assert a.stdout == b.stdout
+
+
+@pytest.mark.slow
+def test_no_input_on_a_terminal_is_a_usage_error() -> None:
+    # With stdin closed (not a pipe with data, not a terminal) springnet reads it as empty.
+    done = subprocess.run([str(SCRIPT), "solve"], stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 1
+    assert done.stderr == "<stdin>: no system found: the file holds no YAML document\n"

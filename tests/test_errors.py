@@ -1,0 +1,244 @@
+"""Every user mistake gets one exact message naming the file, the line and the field."""
+
+from __future__ import annotations
+
+import textwrap
+
+import pytest
+
+from springnet import Failure, FieldError, SpringnetError, YAMLSyntaxError, solve_text
+
+GOOD = "  - [mass, ground, 100]\n"
+
+
+def messages(text: str, file: str = "fig.yaml") -> list[str]:
+    return [str(o.error) for o in solve_text(textwrap.dedent(text), file) if isinstance(o, Failure)]
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (
+            """\
+            mass: 2.0
+            springs:
+              - {name: k1, between: [ceiling, n1], k: 1000}
+              - {name: k2, between: [n1, mass], k: 1000}
+              - [mass, ground, 1]
+              - {name: k4, between: [mass, ground], k: -5}
+            """,
+            "fig.yaml:6: springs[3].k: stiffness must be a positive finite number, got -5",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [mass, ground, 0]\n",
+            "fig.yaml:3: springs[0].k: stiffness must be a positive finite number, got 0",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [mass, ground, .nan]\n",
+            "fig.yaml:3: springs[0].k: stiffness must be a positive finite number, got .nan",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [mass, ground, -.inf]\n",
+            "fig.yaml:3: springs[0].k: stiffness must be a positive finite number, got -.inf",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [mass, ground, 1e999]\n",
+            "fig.yaml:3: springs[0].k: stiffness must be a positive finite number, got 1e999",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [mass, ground, stiff]\n",
+            "fig.yaml:3: springs[0].k: stiffness must be a positive finite number, got 'stiff'",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [mass, ground, true]\n",
+            "fig.yaml:3: springs[0].k: stiffness must be a positive finite number, got true",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [mass, ground, '100']\n",
+            "fig.yaml:3: springs[0].k: stiffness must be a positive finite number, got '100'",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [mass, ground, ]\n",
+            "fig.yaml:3: springs[0]: a spring in short form is [end, end, k], got 2 items",
+        ),
+        (
+            "mass: 1\nsprings:\n  - {between: [mass, ground, x], k: 1}\n",
+            "fig.yaml:3: springs[0].between: a spring has two ends, got 3",
+        ),
+        (
+            "mass: 1\nsprings:\n  - {between: [mass], k: 1}\n",
+            "fig.yaml:3: springs[0].between: a spring has two ends, got 1",
+        ),
+        (
+            "mass: 1\nsprings:\n  - {between: mass, k: 1}\n",
+            "fig.yaml:3: springs[0].between: must be a list of the spring's two end nodes, got 'mass'",
+        ),
+        (
+            "mass: 1\nsprings:\n  - {betwen: [mass, ground], k: 1}\n",
+            "fig.yaml:3: springs[0].betwen: unknown key; did you mean 'between'?",
+        ),
+        ("mass: 1\nsprings:\n  - {between: [mass, ground]}\n", "fig.yaml:3: springs[0]: missing 'k'"),
+        ("mass: 1\nsprings:\n  - {k: 3}\n", "fig.yaml:3: springs[0]: missing 'between'"),
+        (
+            "mass: 1\nsprings:\n  - {between: [mass, ground], k: 1, colour: red}\n",
+            "fig.yaml:3: springs[0].colour: unknown key; expected one of name, between, k",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [mass, ~, 1]\n",
+            "fig.yaml:3: springs[0][1]: a node name must be text, got nothing (null)",
+        ),
+        ("mass: 1\nsprings:\n  - [mass, '', 1]\n", "fig.yaml:3: springs[0][1]: a node name must not be empty"),
+        (
+            "mass: 1\nsprings:\n  - 42\n",
+            "fig.yaml:3: springs[0]: a spring is {between: [a, b], k: ...} or [a, b, k], got 42",
+        ),
+        ("mass: 1\nsprings: []\n", "fig.yaml:2: springs: the list is empty: the mass needs at least one spring"),
+        ("mass: 1\nsprings: {a: 1}\n", "fig.yaml:2: springs: must be a list of springs, got a mapping"),
+        ("mass: 1\n", "fig.yaml:1: springs: missing: list the springs, e.g. 'springs: [[mass, ground, 1000]]'"),
+        ("springs:\n" + GOOD, "fig.yaml:1: mass: missing: give the mass in kg, e.g. 'mass: 2.0'"),
+        ("mass: -2\nsprings:\n" + GOOD, "fig.yaml:1: mass: mass must be a positive finite number, got -2"),
+        ("mass: 0.0\nsprings:\n" + GOOD, "fig.yaml:1: mass: mass must be a positive finite number, got 0.0"),
+        (
+            "mass: {at: cart}\nsprings:\n" + GOOD,
+            "fig.yaml:1: mass: missing 'value': the mass in kg, e.g. {value: 2.0, at: cart}",
+        ),
+        (
+            "mass: {value: 1, on: cart}\nsprings:\n" + GOOD,
+            "fig.yaml:1: mass.on: unknown key; expected one of value, at",
+        ),
+        ("mass: 1\nmas: 2\nsprings:\n" + GOOD, "fig.yaml:2: mas: unknown key; did you mean 'mass'?"),
+        ("mass: 1\nspring:\n" + GOOD, "fig.yaml:2: spring: unknown key; did you mean 'springs'?"),
+        (
+            "mass: 1\nground: mass\nsprings:\n" + GOOD,
+            "fig.yaml:2: ground: node 'mass' holds the mass and is also a support: a mass fixed to the ground cannot move",
+        ),
+        (
+            "mass: {value: 1, at: floor}\nground: [ceiling, floor]\nsprings:\n" + GOOD,
+            "fig.yaml:1: mass.at: node 'floor' holds the mass and is also a support: a mass fixed to the ground cannot move",
+        ),
+        ("mass: 1\nground: []\nsprings:\n" + GOOD, "fig.yaml:2: ground: give at least one support node"),
+        (
+            "mass: 1\nkind: torsional\nsprings:\n" + GOOD,
+            "fig.yaml:2: kind: unknown kind 'torsional'; springnet solves: translational",
+        ),
+        (
+            "mass: 1\nsprings:\n  - {name: a, between: [mass, ground], k: 1}\n  - {name: a, between: [mass, ground], k: 1}\n",
+            "fig.yaml:4: springs[1].name: spring name 'a' is already used by springs[0]",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [mass, ground, 1]\n  - {name: k1, between: [mass, ground], k: 1}\n",
+            "fig.yaml:3: springs[0]: its default name 'k1' is taken by springs[1]; give this spring a name",
+        ),
+        ("- 1\n- 2\n", "fig.yaml:1: a system is a mapping with mass and springs, got a list"),
+        ("systems: 3\n", "fig.yaml:1: systems: must be a list of systems, got 3"),
+        (
+            "systems: [{mass: 1, springs: [[mass, ground, -1]]}]\n",
+            "fig.yaml:1: systems[0].springs[0].k: stiffness must be a positive finite number, got -1",
+        ),
+        # Solving, not reading: the location is the system's first line.
+        (
+            "name: lone\nmass: 1\nsprings:\n  - [a, ground, 1]\n",
+            "fig.yaml:1: springs: the mass is free: no spring ends at node 'mass' (supports: 'ground'); "
+            "there is no natural frequency",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [mass, a, 1]\n  - [b, ground, 1]\n",
+            "fig.yaml:1: springs: the mass is free: no path of springs joins node 'mass' to a support "
+            "(supports: 'ground'); there is no natural frequency",
+        ),
+        (
+            "mass: {value: 1, at: a}\nground: d\nsprings:\n  - [a, b, 1]\n  - [a, c, 1]\n  - [b, c, 1]\n  - [b, d, 1]\n  - [c, d, 1]\n",
+            "fig.yaml:1: springs: the network is not series-parallel: series and parallel rules leave 5 springs "
+            "(k1, k2, k3, k4, k5) between nodes ground, a, b, c",
+        ),
+    ],
+)
+def test_exact_message(text: str, message: str) -> None:
+    assert messages(text) == [message]
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("mass: 1\nmass: 2\nsprings:\n" + GOOD, "fig.yaml:2: mass: duplicate key (first given at line 1)"),
+        (
+            "mass: 1\nsprings:\n  - {between: [mass, ground], k: 1, k: 2}\n",
+            "fig.yaml:3: k: duplicate key (first given at line 3)",
+        ),
+        (
+            "mass: 1\nsprings: [[mass, ground, 1]\n",
+            "fig.yaml:3: not valid YAML: did not find expected ',' or ']' (while parsing a flow sequence)",
+        ),
+        ("mass: 1\n  springs: x\n", "fig.yaml:2: not valid YAML: mapping values are not allowed in this context"),
+        (
+            '!!python/object/apply:os.system ["echo hi"]\n',
+            "fig.yaml:1: unknown tag '!!python/object/apply:os.system': springnet reads plain YAML only",
+        ),
+        ("mass: !mine 1\nsprings:\n" + GOOD, "fig.yaml:1: unknown tag '!mine': springnet reads plain YAML only"),
+        (
+            "mass: 1\nsprings:\n  - [mass, ground, !!binary aGVsbG8=]\n",
+            "fig.yaml:3: unknown tag '!!binary': springnet reads plain YAML only",
+        ),
+        ("# nothing but a comment\n", "fig.yaml: no system found: the file holds no YAML document"),
+        ("", "fig.yaml: no system found: the file holds no YAML document"),
+        ("---\n---\n", "fig.yaml: no system found: the file holds only empty documents"),
+    ],
+)
+def test_exact_message_for_unreadable_yaml(text: str, message: str) -> None:
+    assert messages(text) == [message]
+
+
+def test_a_bad_system_fails_alone() -> None:
+    text = "mass: 1\nsprings: [[mass, ground, 1]]\n---\nmass: -1\nsprings: [[mass, ground, 1]]\n---\nname: c\nmass: 4\nsprings: [[mass, ground, 16]]\n"
+    outcomes = list(solve_text(text, "b.yaml"))
+    assert [o.ok for o in outcomes] == [True, False, True]
+    assert [o.source for o in outcomes] == ["b.yaml#1", "b.yaml#2", "b.yaml#3"]
+    assert str(outcomes[1].error) == "b.yaml:4: mass: mass must be a positive finite number, got -1"
+    assert outcomes[2].oscillation.omega == 2.0
+
+
+def test_systems_before_a_syntax_error_are_kept() -> None:
+    text = "mass: 1\nsprings: [[mass, ground, 1]]\n---\nmass: [\n"
+    outcomes = list(solve_text(text, "s.yaml"))
+    assert [o.ok for o in outcomes] == [True, False]
+    assert isinstance(outcomes[1].error, YAMLSyntaxError)
+
+
+def test_errors_carry_structured_fields_and_builtin_bases() -> None:
+    (failure,) = [o for o in solve_text("mass: 1\nsprings:\n  - [mass, ground, -3]\n", "x.yaml") if not o.ok]
+    error = failure.error
+    assert isinstance(error, FieldError) and isinstance(error, ValueError) and isinstance(error, SpringnetError)
+    assert (error.file, error.line, error.field) == ("x.yaml", 3, "springs[0].k")
+    assert error.message == "stiffness must be a positive finite number, got -3"
+
+
+def test_errors_pickle_with_their_fields() -> None:
+    import pickle
+
+    error = FieldError("bad", file="f.yaml", line=3, field="mass")
+    again = pickle.loads(pickle.dumps(error))
+    assert type(again) is FieldError and str(again) == "f.yaml:3: mass: bad"
+
+
+def test_alias_bomb_is_refused_quickly() -> None:
+    import time
+
+    lines = ["a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1]"]
+    for prev, name in zip("abcdefgh", "bcdefghi"):
+        lines.append(f"{name}: &{name} [" + ", ".join([f"*{prev}"] * 9) + "]")
+    start = time.perf_counter()
+    assert messages("\n".join(lines) + "\n") == [
+        "fig.yaml:1: alias expansion is too large: this file expands to too many values (an alias bomb?)"
+    ]
+    assert time.perf_counter() - start < 5
+
+
+def test_modest_aliases_are_fine() -> None:
+    text = "mass: 1\nsprings:\n  - [mass, ground, &k 250]\n  - [mass, ground, *k]\n"
+    (result,) = list(solve_text(text))
+    assert result.reduction.keq == 500.0
+
+
+def test_deep_nesting_is_refused() -> None:
+    text = "mass: 1\nsprings: " + "[" * 100 + "]" * 100 + "\n"
+    assert messages(text) == ["fig.yaml:2: lists and mappings are nested more than 64 deep"]

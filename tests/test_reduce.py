@@ -1,0 +1,167 @@
+"""The reduction against independent oracles: closed forms, textbook cases, a nodal solve."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from conftest import nodal_keq
+from hypothesis import given, settings
+from strategies import networks
+
+from springnet import FreeBodyError, NotSeriesParallelError, Spring, System, parallel, reduce_system, series
+
+
+def make(springs: list[tuple[str, str, float]], ground: tuple[str, ...] = ("ground",), mass: str = "mass") -> System:
+    return System(
+        name="t",
+        mass=1.0,
+        springs=tuple(Spring(f"k{i + 1}", a, b, k) for i, (a, b, k) in enumerate(springs)),
+        mass_node=mass,
+        ground=ground,
+    )
+
+
+def chain(n: int, k: float) -> list[tuple[str, str, float]]:
+    nodes = ["mass", *[f"n{i}" for i in range(1, n)], "ground"]
+    return [(nodes[i], nodes[i + 1], k) for i in range(n)]
+
+
+@pytest.mark.parametrize(
+    ("k1", "k2", "expected"),
+    [
+        (1000.0, 1000.0, 500.0),
+        (2.0, 6.0, 1.5),
+        (6.0, 2.0, 1.5),
+        (1e300, 1e300, 5e299),  # k1·k2 would overflow
+        (1e-300, 1e-300, 5e-301),  # 1/k would overflow
+        (1e300, 1e-300, 1e-300),
+    ],
+)
+def test_series_rule(k1: float, k2: float, expected: float) -> None:
+    assert series(k1, k2) == pytest.approx(expected, rel=1e-15)
+
+
+@pytest.mark.parametrize(("ks", "expected"), [([1.0], 1.0), ([1.0, 2.0, 3.0], 6.0), ([0.1] * 10, 1.0)])
+def test_parallel_rule(ks: list[float], expected: float) -> None:
+    assert parallel(ks) == expected  # fsum: exact for these
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 7, 100, 1000])
+@pytest.mark.parametrize("k", [1.0, 350.0, 2.5e7])
+def test_equal_springs_in_series_give_k_over_n(n: int, k: float) -> None:
+    assert reduce_system(make(chain(n, k))).keq == pytest.approx(k / n, rel=1e-12)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 7, 100])
+@pytest.mark.parametrize("k", [1.0, 350.0, 2.5e7])
+def test_equal_springs_in_parallel_give_n_k(n: int, k: float) -> None:
+    result = reduce_system(make([("mass", "ground", k)] * n))
+    assert result.keq == pytest.approx(n * k, rel=1e-15)
+    assert len(result.steps) == (1 if n > 1 else 0)
+
+
+def test_textbook_network_fig_2_8() -> None:
+    # k1, k2 in series, in parallel with k3 above the mass; k4 and k5 below it.
+    system = make(
+        [
+            ("ceiling", "n1", 1000),
+            ("n1", "mass", 1000),
+            ("ceiling", "mass", 500),
+            ("mass", "floor", 300),
+            ("mass", "floor", 300),
+        ],
+        ground=("ceiling", "floor"),
+    )
+    r = reduce_system(system)
+    assert r.keq == 1000 * 1000 / 2000 + 500 + 300 + 300 == 1600
+    assert [(s.rule, s.springs, s.result, s.k) for s in r.steps] == [
+        ("parallel", ("k3", "k4", "k5"), "P1", 1100.0),
+        ("series", ("k1", "k2"), "S1", 500.0),
+        ("parallel", ("P1", "S1"), "P2", 1600.0),
+    ]
+    assert r.method == "series-parallel"
+    assert r.unused == ()
+
+
+def test_series_result_meeting_a_parallel_spring_is_merged() -> None:
+    r = reduce_system(make([("mass", "a", 2.0), ("a", "ground", 2.0), ("mass", "ground", 3.0)]))
+    assert r.keq == 4.0
+    assert [s.rule for s in r.steps] == ["series", "parallel"]
+
+
+def test_dead_ends_detached_parts_and_self_loops_are_unused() -> None:
+    springs = [
+        ("mass", "ground", 100.0),  # k1 carries the load
+        ("mass", "tip", 5.0),  # k2: dead end
+        ("tip", "tip2", 5.0),  # k3: dead end behind it
+        ("x", "y", 7.0),  # k4: touches neither terminal
+        ("mass", "mass", 9.0),  # k5: self-loop
+        ("ceiling", "ground", 9.0),  # k6: support to support, a self-loop of the fixed node
+    ]
+    r = reduce_system(make(springs, ground=("ground", "ceiling")))
+    assert r.keq == 100.0
+    assert r.unused == ("k2", "k3", "k4", "k5", "k6")
+    assert [s.rule for s in r.steps] == ["dead-end", "dead-end"]
+
+
+def test_dead_end_that_is_itself_a_reduced_branch_reports_its_springs() -> None:
+    springs = [("mass", "ground", 1.0), ("mass", "a", 1.0), ("a", "b", 1.0), ("a", "b", 1.0), ("b", "c", 1.0)]
+    r = reduce_system(make(springs))
+    assert r.keq == 1.0
+    assert r.unused == ("k2", "k3", "k4", "k5")
+
+
+def test_generated_names_never_shadow_input_names() -> None:
+    system = System(
+        name="t",
+        mass=1.0,
+        springs=(
+            Spring("P1", "mass", "ground", 1.0),
+            Spring("S1", "mass", "ground", 1.0),
+            Spring("x", "mass", "a", 1.0),
+            Spring("y", "a", "ground", 1.0),
+        ),
+    )
+    r = reduce_system(system)
+    assert {s.result for s in r.steps}.isdisjoint({"P1", "S1"})
+    assert r.keq == 2.5
+
+
+def test_free_mass() -> None:
+    with pytest.raises(FreeBodyError, match="no path of springs joins node 'mass' to a support"):
+        reduce_system(make([("mass", "a", 1.0), ("b", "ground", 1.0)]))
+    with pytest.raises(FreeBodyError, match="no spring ends at node 'cart'"):
+        reduce_system(make([("mass", "ground", 1.0)], mass="cart"))
+
+
+def test_bridge_is_not_series_parallel() -> None:
+    bridge = [("a", "b", 1.0), ("a", "c", 2.0), ("b", "c", 3.0), ("b", "d", 4.0), ("c", "d", 5.0)]
+    with pytest.raises(NotSeriesParallelError) as info:
+        reduce_system(make(bridge, ground=("d",), mass="a"))
+    assert "leave 5 springs (k1, k2, k3, k4, k5) between nodes ground, a, b, c" in str(info.value)
+
+
+def test_same_input_gives_the_same_trace() -> None:
+    springs = [("mass", f"n{i}", float(i + 1)) for i in range(20)] + [(f"n{i}", "ground", 2.0) for i in range(20)]
+    traces = {tuple(reduce_system(make(springs)).steps) for _ in range(5)}
+    assert len(traces) == 1
+
+
+@settings(max_examples=300, deadline=None)
+@given(networks())
+def test_random_series_parallel_networks_match_nodal_solve(net: tuple) -> None:
+    springs, supports, closed_form = net
+    r = reduce_system(make(springs, ground=tuple(supports)))
+    assert r.keq == pytest.approx(nodal_keq(springs, "mass", supports), rel=1e-9)
+    assert r.keq == pytest.approx(closed_form, rel=1e-12)
+    # Springs used and unused partition the input.
+    assert len(set(r.unused)) == len(r.unused) <= len(springs)
+
+
+def test_long_chain_is_exact_and_linear() -> None:
+    n = 20_000
+    r = reduce_system(make(chain(n, 3.0)))
+    assert r.keq == pytest.approx(3.0 / n, rel=1e-10)
+    assert len(r.steps) == n - 1
+    assert math.isfinite(r.keq)
