@@ -130,7 +130,7 @@ def test_table_shows_systems_and_steps_plainly_when_not_a_terminal() -> None:
 
 def test_table_summarises_long_traces_unless_all_steps(tmp_path: Path) -> None:
     nodes = ["mass", *(f"n{i}" for i in range(1, 60)), "ground"]
-    chain = "mass: 1\nsprings:\n" + "".join(f"  - [{a}, {b}, 10]\n" for a, b in zip(nodes, nodes[1:]))
+    chain = "mass: 1\nsprings:\n" + "".join(f"  - [{a}, {b}, 10]\n" for a, b in zip(nodes, nodes[1:], strict=False))
     path = tmp_path / "chain.yaml"
     path.write_text(chain)
     short = run("solve", str(path)).stdout

@@ -224,7 +224,7 @@ def test_alias_bomb_is_refused_quickly() -> None:
     import time
 
     lines = ["a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1]"]
-    for prev, name in zip("abcdefgh", "bcdefghi"):
+    for prev, name in zip("abcdefgh", "bcdefghi", strict=True):
         lines.append(f"{name}: &{name} [" + ", ".join([f"*{prev}"] * 9) + "]")
     start = time.perf_counter()
     assert messages("\n".join(lines) + "\n") == [
