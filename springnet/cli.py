@@ -7,9 +7,9 @@ failed, 2 for a usage error, 130 when interrupted.
 from __future__ import annotations
 
 import sys
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from enum import Enum
-from typing import Annotated
+from typing import Annotated, TypeVar
 
 import typer
 
@@ -103,14 +103,18 @@ def _sources(files: list[str] | None) -> list[str]:
     return files
 
 
-def _each_file(files: list[str], job: object) -> Iterator[Outcome]:
+T = TypeVar("T")
+
+
+def _each_file(files: list[str], job: Callable[[str, str], Iterable[T]]) -> Iterator[T | Failure]:
+    """``job(text, name)`` over each file; an unreadable file is a failure of its own."""
     for path in files:
         try:
             name, text = _read(path)
         except SpringnetError as exc:
             yield Failure(name=None, source=path, error=exc)
             continue
-        yield from job(text, name)  # type: ignore[operator]
+        yield from job(text, name)
 
 
 def _report(outcomes: Iterable[Outcome]) -> int:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
@@ -54,31 +55,43 @@ def _shown(value: Any) -> str:
     return str(value)
 
 
+# Integers that yaml-rs reads whose text is not what str() gives back: 007, +7, 1_000, 0x1F.
+_ODD_INT = re.compile(r"(?:^|[\s\[{,])(?:\+|-?_|-?0[0-9_xXoObB]|-0(?![.0-9eE_])|-?[0-9]+_)", re.M)
+
+
 @dataclass
 class _Document:
-    """One YAML document being checked: where it is, and how to find a line in it."""
+    """One system being checked: its YAML document, and where in it the system is."""
 
-    file: str
-    index: int  # 0-based document number within the file
-    located: yamlio.Located
+    doc: yamlio.Document
     prefix: Path = ()  # where the system is in the document, e.g. ("systems", 2)
+    _odd_ints: bool | None = None
+
+    @property
+    def file(self) -> str:
+        return self.doc.file
 
     def error(self, path: Path, message: str, *, key: bool = False, shown: Path | None = None) -> FieldError:
         """An error at ``path``; ``shown`` names the field otherwise (``springs[3].k`` for
         the k of a spring written ``[a, b, k]``)."""
         full = (*self.prefix, *path)
-        line = self.located.line(self.index, full, key=key)
+        line = self.doc.line(full, key=key)
         name = field_name((*self.prefix, *(path if shown is None else shown)))
         return FieldError(message, file=self.file, line=line, field=name or None)
 
     def line(self) -> int | None:
-        return self.located.line(self.index, self.prefix)
+        return self.doc.line(self.prefix)
 
     def text(self, path: Path, value: Any) -> str:
-        """A scalar used as a name: as written in the file (``1.50`` stays ``1.50``)."""
+        """A scalar used as a name, as written in the file: ``1.50`` stays ``1.50``."""
         if isinstance(value, str):
             return value
-        raw = self.located.scalar_text(self.index, (*self.prefix, *path))
+        if type(value) is int:
+            if self._odd_ints is None:
+                self._odd_ints = bool(_ODD_INT.search(self.doc.text))
+            if not self._odd_ints:  # str() gives the text back; no need to look it up
+                return str(value)
+        raw = self.doc.scalar_text((*self.prefix, *path))
         return raw if raw is not None else str(value)
 
 
@@ -223,7 +236,8 @@ def _system(sub: _Document, data: Any, number: int) -> System:
         ground=ground,
         source=f"{sub.file}#{number}",
         file=sub.file,
-        line=sub.line(),
+        line=sub.line() if not sub.prefix else None,
+        locate=sub.line if sub.prefix else None,
     )
 
 
@@ -232,25 +246,24 @@ def _stem(file: str) -> str:
     return base.rsplit(".", 1)[0] if "." in base.lstrip(".") else base
 
 
-def iter_systems(text: str, file: str = "<input>") -> Iterator[System | Failure]:
+def iter_systems(text: str, file: str = "<input>", *, fast: bool = True) -> Iterator[System | Failure]:
     """Each system in ``text``, or a :class:`Failure` for each one that cannot be read.
 
     A file holds one system per YAML document (documents separated by ``---``), or a
-    document ``systems: [...]`` with a list of them. A syntax error ends the file there: it is
-    yielded as a failure after the systems before it.
+    document ``systems: [...]`` with a list of them. Systems are numbered in file order
+    (``file#1``, ``file#2``, …); a document that is not valid YAML counts as one. ``fast``
+    picks the parser (see :mod:`springnet.yamlio`); both give the same systems.
     """
     number = 0
-    try:
-        located = yamlio.parse(text, file)
-    except SpringnetError as exc:
-        yield Failure(name=None, source=file, error=exc)
-        return
-    if not located.documents:
-        yield Failure(None, file, InputError("no system found: the file holds no YAML document", file=file))
-        return
-    for index, data in enumerate(located.documents):
-        doc = _Document(file, index, located)
-        if isinstance(data, dict) and "systems" in data:
+    documents = 0
+    for document in yamlio.iter_documents(text, file, fast=fast):
+        documents += 1
+        data = document.data
+        doc = _Document(document)
+        if document.error is not None:
+            number += 1
+            yield Failure(None, f"{file}#{number}", document.error)
+        elif isinstance(data, dict) and "systems" in data:
             group = data["systems"]
             try:
                 _check_keys(doc, (), data, ("systems",))
@@ -262,14 +275,13 @@ def iter_systems(text: str, file: str = "<input>") -> Iterator[System | Failure]
                 continue
             for j, item in enumerate(group):
                 number += 1
-                yield _one(_Document(file, index, located, ("systems", j)), item, number)
-        elif data is None:
-            continue  # an empty document, e.g. after a trailing '---'
-        else:
+                yield _one(_Document(document, ("systems", j)), item, number)
+        elif data is not None:  # None: an empty document, e.g. after a trailing '---'
             number += 1
             yield _one(doc, data, number)
     if number == 0:
-        yield Failure(None, file, InputError("no system found: the file holds only empty documents", file=file))
+        what = "no YAML document" if documents <= 1 and "---" not in text else "only empty documents"
+        yield Failure(None, file, InputError(f"no system found: the file holds {what}", file=file))
 
 
 def _one(doc: _Document, data: Any, number: int) -> System | Failure:
@@ -280,10 +292,10 @@ def _one(doc: _Document, data: Any, number: int) -> System | Failure:
         return Failure(name=name if isinstance(name, str) else None, source=f"{doc.file}#{number}", error=exc)
 
 
-def load(text: str, file: str = "<input>") -> list[System]:
+def load(text: str, file: str = "<input>", *, fast: bool = True) -> list[System]:
     """Every system in ``text``; raises the first input error instead of reporting it."""
     systems = []
-    for item in iter_systems(text, file):
+    for item in iter_systems(text, file, fast=fast):
         if isinstance(item, Failure):
             raise item.error
         systems.append(item)

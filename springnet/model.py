@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -24,7 +25,8 @@ class System:
     """One mass on a network of springs, as the input describes it.
 
     ``ground`` lists the fixed supports; all of them are one fixed node. ``source`` is
-    ``file#document`` (1-based), ``line`` the line where the system starts.
+    ``file#n`` (the n-th system in the file), ``line`` the line where the system starts;
+    where finding that line costs a second parse, ``locate`` finds it on demand instead.
     """
 
     name: str
@@ -35,6 +37,7 @@ class System:
     source: str = "<input>#1"
     file: str | None = None
     line: int | None = None
+    locate: Callable[[], int | None] | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)

@@ -17,16 +17,18 @@ def solve_system(system: System) -> Result:
     return Result(system=system, reduction=reduction, oscillation=natural(reduction.keq, system.mass))
 
 
-def solve_text(text: str, file: str = "<input>") -> Iterator[Outcome]:
+def solve_text(text: str, file: str = "<input>", *, fast: bool = True) -> Iterator[Outcome]:
     """Every system in ``text``, solved, or a :class:`Failure` saying why not.
 
     A user's mistake in one system never stops the others; nothing here raises for one.
     """
-    for item in iter_systems(text, file):
+    for item in iter_systems(text, file, fast=fast):
         if isinstance(item, Failure):
             yield item
             continue
         try:
             yield solve_system(item)
         except SpringnetError as exc:
+            if exc.line is None and item.locate is not None:
+                exc.line = item.locate()
             yield Failure(name=item.name, source=item.source, error=exc)

@@ -1,98 +1,134 @@
-"""YAML text → plain Python data, safely, with line numbers available on demand.
+"""YAML text → plain Python data, safely, with line numbers on demand.
 
-springnet reads YAML with the YAML 1.2 core schema whatever the parser: ``yes``, ``on`` and
-``no`` are text, ``1e3`` is a number. It refuses tags (no Python objects, ever), duplicate
-keys, and alias expansion beyond a fixed budget (a "billion laughs" file fails fast).
+Two parsers, chosen on measurement (see ``benchmarks/``):
 
-:func:`parse` returns a :class:`Located`: the documents as plain data, and a way to find
-the line of any path in them. Finding lines costs a second, slower pass over the text
-with PyYAML's composer, made only when an error needs a line.
+- **yaml-rs** (Rust) reads every document on the fast path: about ten times faster than
+  PyYAML's C loader on a 10^5-spring file; it refuses duplicate keys and bounds alias
+  expansion, but has no line numbers and ignores tags.
+- **PyYAML's composer** (its C parser, nodes with marks) is the exact path: it runs on a
+  document only when the fast path cannot be trusted with it (a tag, a ``...`` line, or an
+  error from yaml-rs) and, lazily, when an error message needs a line.
+
+Both give the same data: scalars are resolved by yaml-rs's rules (the YAML 1.2 core schema,
+with ``_`` allowed between digits and ``0b`` binary), emulated in :func:`plain_scalar` for
+the exact path. So ``yes``, ``on`` and ``no`` are text and ``1e3`` is a number. Tags are
+refused (no Python objects, ever), duplicate keys are errors, and alias expansion has a
+budget, so a "billion laughs" file fails at once.
+
+Documents are split at their ``---`` lines before parsing, so each is parsed on its own:
+one bad document leaves the others readable, and the documents stream one at a time.
 """
 
 from __future__ import annotations
 
+import gc
 import re
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import Any
 
 from .errors import YAMLSyntaxError
 
 Path = tuple[str | int, ...]
 
-#: At most this many values may be built from a file, aliases expanded: a bound on the
-#: time and memory an alias bomb can take, far above any real network (10 per spring).
-MAX_VALUES = 50_000_000
-#: Aliases may at most multiply a file's own size by this.
+#: Aliases may at most multiply a document's own size (in nodes) by this, plus a margin.
 MAX_ALIAS_GROWTH = 10
+ALIAS_MARGIN = 10_000
 #: Lists and mappings nest at most this deep; a spring network needs five levels.
 MAX_DEPTH = 64
 
 _STANDARD = "tag:yaml.org,2002:"
-_PLAIN_TAGS = frozenset(_STANDARD + t for t in ("str", "int", "float", "bool", "null", "timestamp", "value"))
-_INT = re.compile(r"[-+]?[0-9]+\Z")
-_OCT = re.compile(r"0o[0-7]+\Z")
-_HEX = re.compile(r"0x[0-9a-fA-F]+\Z")
-_FLOAT = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?\Z")
-_INF = re.compile(r"[-+]?\.(inf|Inf|INF)\Z")
-_NAN = re.compile(r"\.(nan|NaN|NAN)\Z")
+_IMPLICIT = frozenset(_STANDARD + t for t in ("str", "int", "float", "bool", "null", "timestamp", "value", "merge"))
+_COLLECTIONS = frozenset(_STANDARD + t for t in ("seq", "map"))
+
+_DOC_START = re.compile(r"^---(?=[ \t\r\n]|$)", re.M)
+_DOC_END = re.compile(r"^\.\.\.(?=[ \t\r\n]|$)", re.M)
+# A '!' where a token starts can only be a tag (or sit in a comment or quoted text, which
+# the exact path reads correctly too).
+_MAYBE_TAG = re.compile(r"(?:^|[\s\[{,])!", re.M)
+_PREAMBLE = re.compile(r"(?:[ \t]*(?:#.*|%.*)?\r?\n)*[ \t]*(?:#.*|%.*)?\Z")
+
+# yaml-rs allows '_' among the digits (after the sign and any 0x, 0o or 0b).
+_INT = re.compile(r"[-+]?[0-9_]*[0-9][0-9_]*\Z")
+_HEX = re.compile(r"[-+]?0[xX][0-9a-fA-F_]*[0-9a-fA-F][0-9a-fA-F_]*\Z")
+_OCT = re.compile(r"[-+]?0[oO][0-7_]*[0-7][0-7_]*\Z")
+_BIN = re.compile(r"[-+]?0[bB][01_]*[01][01_]*\Z")
+_FLOAT = re.compile(r"[-+]?(?=[0-9_.]*[0-9])[0-9_]*(?:\.[0-9_]*)?(?:[eE][-+]?[0-9_]*[0-9][0-9_]*)?\Z")
+_INF = re.compile(r"[-+]?\.(?:inf|Inf|INF)\Z")
+_NAN = re.compile(r"\.(?:nan|NaN|NAN)\Z")
 _NULL = frozenset(("", "~", "null", "Null", "NULL"))
 _TRUE = frozenset(("true", "True", "TRUE"))
 _FALSE = frozenset(("false", "False", "FALSE"))
+# Python will not turn digit strings much longer than this into an int.
+_LONGEST_INT = 4000
+
+
+def _based(digits: str, base: int) -> int | float:
+    sign = -1 if digits[0] == "-" else 1
+    body = digits.lstrip("+-")[2:]
+    return sign * int(body, base) if len(body) < _LONGEST_INT else float("inf") * sign
 
 
 def plain_scalar(text: str) -> Any:
-    """The value of an unquoted scalar under the YAML 1.2 core schema."""
+    """The value of an unquoted scalar, by the rules yaml-rs applies."""
     if text in _NULL:
         return None
     if text in _TRUE:
         return True
     if text in _FALSE:
         return False
-    if _INT.match(text):
-        # Python refuses to convert very long digit strings to int; as a float it is inf.
-        return int(text) if len(text) < 300 else float(text)
-    if _FLOAT.match(text):
-        return float(text)
-    if _OCT.match(text) and len(text) < 300:
-        return int(text[2:], 8)
-    if _HEX.match(text) and len(text) < 300:
-        return int(text[2:], 16)
     if _INF.match(text):
         return float("-inf") if text[0] == "-" else float("inf")
     if _NAN.match(text):
         return float("nan")
+    t = text.replace("_", "") if "_" in text else text
+    if _INT.match(text):
+        return int(t) if len(t) < _LONGEST_INT else float(t)
+    if _FLOAT.match(text):
+        return float(t)
+    if _HEX.match(text):
+        return _based(t, 16)
+    if _OCT.match(text):
+        return _based(t, 8)
+    if _BIN.match(text):
+        return _based(t, 2)
     return text
 
 
-def _loader_class() -> type:
-    import yaml
+@contextmanager
+def _no_gc() -> Iterator[None]:
+    # Building a large tree of containers triggers the cyclic collector again and again
+    # for nothing (none of them is garbage yet): measured 2.8x slower with it on.
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
-    return getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
-
-def _syntax_error(exc: Exception, file: str) -> YAMLSyntaxError:
+def _syntax_error(exc: Exception, file: str, offset: int) -> YAMLSyntaxError:
     mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
     problem = getattr(exc, "problem", None) or str(exc)
     context = getattr(exc, "context", None)
     message = f"not valid YAML: {problem}" + (f" ({context})" if context else "")
-    line = mark.line + 1 if mark is not None else None
+    line = mark.line + 1 + offset if mark is not None else None
     return YAMLSyntaxError(message, file=file, line=line)
 
 
-def compose_documents(text: str, file: str) -> list[Any]:
-    """The YAML node trees of ``text`` (PyYAML's composer; nodes carry their marks)."""
+def compose(text: str, file: str, offset: int = 0) -> Any:
+    """The node tree of one document (PyYAML's composer; nodes carry their marks)."""
     import yaml
 
-    loader = _loader_class()(text)
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)(text)
     try:
-        docs = []
-        while loader.check_node():
-            docs.append(loader.get_node())
-        return docs
+        with _no_gc():
+            return loader.get_single_node()
     except yaml.YAMLError as exc:
-        raise _syntax_error(exc, file) from None
+        raise _syntax_error(exc, file, offset) from None
     except (ValueError, UnicodeError) as exc:  # e.g. a NUL or other unprintable character
-        raise YAMLSyntaxError(f"not valid YAML: {exc}", file=file) from None
+        raise YAMLSyntaxError(f"not valid YAML: {exc}", file=file, line=offset + 1) from None
     except RecursionError:
         raise YAMLSyntaxError("not valid YAML: lists and mappings nested too deeply", file=file) from None
     finally:
@@ -102,12 +138,13 @@ def compose_documents(text: str, file: str) -> list[Any]:
 class _Builder:
     """Plain data from composed nodes, with springnet's checks on the way."""
 
-    def __init__(self, file: str, budget: int) -> None:
+    def __init__(self, file: str, offset: int, budget: int) -> None:
         self.file = file
+        self.offset = offset
         self.budget = budget
 
-    def error(self, node: Any, message: str) -> YAMLSyntaxError:
-        return YAMLSyntaxError(message, file=self.file, line=node.start_mark.line + 1)
+    def error(self, node: Any, message: str, field: str | None = None) -> YAMLSyntaxError:
+        return YAMLSyntaxError(message, file=self.file, line=node.start_mark.line + 1 + self.offset, field=field)
 
     def build(self, node: Any, depth: int = 0) -> Any:
         import yaml
@@ -121,112 +158,186 @@ class _Builder:
             raise self.error(node, f"lists and mappings are nested more than {MAX_DEPTH} deep")
         tag = node.tag
         if isinstance(node, yaml.ScalarNode):
-            if tag not in _PLAIN_TAGS:
+            if tag not in _IMPLICIT:
                 raise self.error(node, f"unknown tag {tag.replace(_STANDARD, '!!')!r}: springnet reads plain YAML only")
-            if not node.style:  # plain (PyYAML says None, its C parser "")
-                return plain_scalar(node.value)
-            return node.value
-        if not tag.startswith(_STANDARD) or tag[len(_STANDARD) :] not in ("seq", "map", "omap"):
+            return plain_scalar(node.value) if not node.style else node.value  # style None or "": plain
+        if tag not in _COLLECTIONS:
             raise self.error(node, f"unknown tag {tag.replace(_STANDARD, '!!')!r}: springnet reads plain YAML only")
         if isinstance(node, yaml.SequenceNode):
             return [self.build(item, depth + 1) for item in node.value]
-        out: dict[str, Any] = {}
-        first: dict[str, int] = {}
+        out: dict[Any, Any] = {}
+        first: dict[Any, int] = {}
         for key_node, value_node in node.value:
             if not isinstance(key_node, yaml.ScalarNode):
                 raise self.error(key_node, "a key must be plain text, not a list or mapping")
-            key = key_node.value
+            key = self.build(key_node, depth + 1)
+            line = key_node.start_mark.line + 1 + self.offset
             if key in first:
-                raise YAMLSyntaxError(
-                    f"duplicate key (first given at line {first[key]})",
-                    file=self.file,
-                    line=key_node.start_mark.line + 1,
-                    field=key,
-                )
-            first[key] = key_node.start_mark.line + 1
+                raise self.error(key_node, f"duplicate key (first given at line {first[key]})", field=str(key))
+            first[key] = line
             out[key] = self.build(value_node, depth + 1)
         return out
 
 
-def _count(node: Any, seen: set[int]) -> int:
+def _count(root: Any) -> int:
     """How many distinct nodes a tree has (an alias is the node it names)."""
     import yaml
 
-    stack = [node]
-    total = 0
+    seen: set[int] = set()
+    stack = [root]
     while stack:
         n = stack.pop()
         if id(n) in seen:
             continue
         seen.add(id(n))
-        total += 1
         if isinstance(n, yaml.SequenceNode):
             stack.extend(n.value)
         elif isinstance(n, yaml.MappingNode):
             for k, v in n.value:
                 stack.append(k)
                 stack.append(v)
-    return total
+    return len(seen)
 
 
-class Located:
-    """Parsed documents as plain data, and the lines of paths in them on demand."""
+def exact_load(text: str, file: str, offset: int = 0) -> tuple[Any, Any]:
+    """(data, node tree) of one document by the exact path."""
+    root = compose(text, file, offset)
+    if root is None:
+        return None, None
+    builder = _Builder(file, offset, MAX_ALIAS_GROWTH * _count(root) + ALIAS_MARGIN)
+    with _no_gc():
+        return builder.build(root), root
 
-    def __init__(self, text: str, file: str, documents: list[Any], nodes: list[Any] | None = None) -> None:
+
+def _fast_loader() -> Callable[[str], Any] | None:
+    try:
+        import yaml_rs
+    except ImportError:  # pragma: no cover - yaml-rs is a dependency; PyYAML still works
+        return None
+    limits = yaml_rs.AliasLimits(max_total_replayed_events=1_000_000)
+
+    def load(text: str) -> Any:
+        return yaml_rs.loads(text, parse_datetime=False, alias_limits=limits)
+
+    return load
+
+
+_FAST: list[Callable[[str], Any] | None] = []
+
+
+def fast_loader() -> Callable[[str], Any] | None:
+    """yaml-rs's ``loads`` with springnet's settings, or ``None`` to use PyYAML alone."""
+    if not _FAST:
+        _FAST.append(_fast_loader())
+    return _FAST[0]
+
+
+class Document:
+    """One YAML document: its data, where it is, and the lines of paths in it on demand.
+
+    ``data`` is the document as plain data (``None`` when empty); ``error`` is set instead
+    when the document cannot be read.
+    """
+
+    __slots__ = ("_nodes", "data", "error", "file", "offset", "text")
+
+    def __init__(self, text: str, file: str, offset: int) -> None:
         self.text = text
         self.file = file
-        self.documents = documents
-        self._nodes = nodes
+        self.offset = offset  # lines in the file before this document
+        self.data: Any = None
+        self.error: YAMLSyntaxError | None = None
+        self._nodes: Any = None
 
-    def _node(self, doc: int, path: Path, *, key: bool = False) -> Any:
+    def _load(self, fast: Callable[[str], Any] | None) -> None:
+        if fast is not None and not _MAYBE_TAG.search(self.text) and not _DOC_END.search(self.text):
+            try:
+                with _no_gc():
+                    self.data = fast(self.text)
+                return
+            except Exception:  # noqa: BLE001 - any complaint: the exact path says what it is
+                pass
+        try:
+            self.data, self._nodes = exact_load(self.text, self.file, self.offset)
+        except YAMLSyntaxError as exc:
+            self.error = exc
+
+    @property
+    def start(self) -> int:
+        """The 1-based line where the document's content starts."""
+        lines = self.text.split("\n", 50)
+        for i, line in enumerate(lines[:50]):
+            bare = line.strip()
+            if bare.startswith("---"):
+                bare = bare[3:].strip()
+            if bare and not bare.startswith(("#", "%")):
+                return self.offset + i + 1
+        return self.offset + 1
+
+    def node(self, path: Path, *, key: bool = False) -> Any:
+        """The node at ``path``, or the nearest enclosing one that exists."""
         import yaml
 
         if self._nodes is None:
             try:
-                self._nodes = compose_documents(self.text, self.file)
+                self._nodes = compose(self.text, self.file, self.offset)
             except YAMLSyntaxError:
-                self._nodes = []
-        if doc >= len(self._nodes):
-            return None
-        node = self._nodes[doc]
+                return None
+        node = self._nodes
         for i, part in enumerate(path):
             last = i == len(path) - 1
             if isinstance(node, yaml.SequenceNode) and isinstance(part, int) and part < len(node.value):
                 node = node.value[part]
             elif isinstance(node, yaml.MappingNode):
                 for k, v in node.value:
-                    if k.value == part:
+                    if k.value == str(part):
                         node = k if (key and last) else v
                         break
                 else:
-                    return node  # the nearest enclosing node that exists
+                    return node
             else:
                 return node
         return node
 
-    def line(self, doc: int, path: Path, *, key: bool = False) -> int | None:
-        """The 1-based line of ``path`` in document ``doc`` (of its key, if ``key``)."""
-        node = self._node(doc, path, key=key)
-        return node.start_mark.line + 1 if node is not None else None
+    def line(self, path: Path, *, key: bool = False) -> int | None:
+        """The 1-based line in the file of ``path`` (of its key, if ``key``)."""
+        if not path:
+            return self.start
+        node = self.node(path, key=key)
+        return node.start_mark.line + 1 + self.offset if node is not None else None
 
-    def scalar_text(self, doc: int, path: Path) -> str | None:
+    def scalar_text(self, path: Path) -> str | None:
         """The text of the scalar at ``path`` exactly as written, if it is one."""
         import yaml
 
-        node = self._node(doc, path)
+        node = self.node(path)
         return node.value if isinstance(node, yaml.ScalarNode) else None
 
 
-def parse(text: str, file: str) -> Located:
-    """Every document of ``text`` as plain data (empty documents are ``None``)."""
-    nodes = compose_documents(text, file)
-    seen: set[int] = set()
-    distinct = sum(_count(n, seen) for n in nodes)
-    builder = _Builder(file, min(MAX_VALUES, MAX_ALIAS_GROWTH * distinct + 10_000))
-    documents = [builder.build(n) for n in nodes]
-    return Located(text, file, documents, nodes)
+def split_documents(text: str) -> Iterator[tuple[str, int]]:
+    """(text, lines before it) of each document, split at the ``---`` lines.
+
+    A ``---`` at the start of a line always starts a document: YAML forbids one inside a
+    quoted scalar, and block scalars are indented. Comments and directives before a
+    ``---`` belong to the document it starts.
+    """
+    start, line = 0, 0
+    for match in _DOC_START.finditer(text):
+        chunk = text[start : match.start()]
+        if _PREAMBLE.match(chunk):
+            continue  # only comments, directives or blank lines: they lead into this document
+        yield chunk, line
+        line += chunk.count("\n")
+        start = match.start()
+    yield text[start:], line
 
 
-def iter_parse(text: str, file: str) -> Iterator[Any]:
-    """The documents of ``text`` one at a time (see :func:`parse`)."""
-    yield from parse(text, file).documents
+def iter_documents(text: str, file: str, *, fast: bool = True) -> Iterator[Document]:
+    """Each document of ``text``, read, one at a time (``fast=False``: PyYAML alone)."""
+    loader = fast_loader() if fast else None
+    if text.startswith("\ufeff"):  # a byte order mark; yaml-rs would keep it in the first key
+        text = text[1:]
+    for chunk, offset in split_documents(text):
+        doc = Document(chunk, file, offset)
+        doc._load(loader)
+        yield doc

@@ -11,8 +11,8 @@ from springnet import Failure, FieldError, SpringnetError, YAMLSyntaxError, solv
 GOOD = "  - [mass, ground, 100]\n"
 
 
-def messages(text: str, file: str = "fig.yaml") -> list[str]:
-    return [str(o.error) for o in solve_text(textwrap.dedent(text), file) if isinstance(o, Failure)]
+def messages(text: str, fast: bool = True, file: str = "fig.yaml") -> list[str]:
+    return [str(o.error) for o in solve_text(textwrap.dedent(text), file, fast=fast) if isinstance(o, Failure)]
 
 
 @pytest.mark.parametrize(
@@ -153,8 +153,8 @@ def messages(text: str, file: str = "fig.yaml") -> list[str]:
         ),
     ],
 )
-def test_exact_message(text: str, message: str) -> None:
-    assert messages(text) == [message]
+def test_exact_message(text: str, message: str, fast: bool) -> None:
+    assert messages(text, fast) == [message]
 
 
 @pytest.mark.parametrize(
@@ -184,24 +184,30 @@ def test_exact_message(text: str, message: str) -> None:
         ("---\n---\n", "fig.yaml: no system found: the file holds only empty documents"),
     ],
 )
-def test_exact_message_for_unreadable_yaml(text: str, message: str) -> None:
-    assert messages(text) == [message]
+def test_exact_message_for_unreadable_yaml(text: str, message: str, fast: bool) -> None:
+    assert messages(text, fast) == [message]
 
 
-def test_a_bad_system_fails_alone() -> None:
+def test_a_bad_system_fails_alone(fast: bool) -> None:
     text = "mass: 1\nsprings: [[mass, ground, 1]]\n---\nmass: -1\nsprings: [[mass, ground, 1]]\n---\nname: c\nmass: 4\nsprings: [[mass, ground, 16]]\n"
-    outcomes = list(solve_text(text, "b.yaml"))
+    outcomes = list(solve_text(text, "b.yaml", fast=fast))
     assert [o.ok for o in outcomes] == [True, False, True]
     assert [o.source for o in outcomes] == ["b.yaml#1", "b.yaml#2", "b.yaml#3"]
     assert str(outcomes[1].error) == "b.yaml:4: mass: mass must be a positive finite number, got -1"
     assert outcomes[2].oscillation.omega == 2.0
 
 
-def test_systems_before_a_syntax_error_are_kept() -> None:
-    text = "mass: 1\nsprings: [[mass, ground, 1]]\n---\nmass: [\n"
-    outcomes = list(solve_text(text, "s.yaml"))
-    assert [o.ok for o in outcomes] == [True, False]
+def test_documents_around_a_syntax_error_are_kept(fast: bool) -> None:
+    text = "mass: 1\nsprings: [[mass, ground, 1]]\n---\nmass: [\n---\nmass: 1\nsprings: [[mass, ground, 9]]\n"
+    outcomes = list(solve_text(text, "s.yaml", fast=fast))
+    assert [o.ok for o in outcomes] == [True, False, True]
     assert isinstance(outcomes[1].error, YAMLSyntaxError)
+    assert outcomes[1].source == "s.yaml#2"
+    assert (
+        str(outcomes[1].error)
+        == "s.yaml:5: not valid YAML: did not find expected node content (while parsing a flow node)"
+    )
+    assert outcomes[2].reduction.keq == 9.0
 
 
 def test_errors_carry_structured_fields_and_builtin_bases() -> None:
@@ -220,25 +226,32 @@ def test_errors_pickle_with_their_fields() -> None:
     assert type(again) is FieldError and str(again) == "f.yaml:3: mass: bad"
 
 
-def test_alias_bomb_is_refused_quickly() -> None:
+def test_alias_bomb_is_refused_quickly(fast: bool) -> None:
     import time
 
     lines = ["a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1]"]
     for prev, name in zip("abcdefgh", "bcdefghi", strict=True):
         lines.append(f"{name}: &{name} [" + ", ".join([f"*{prev}"] * 9) + "]")
     start = time.perf_counter()
-    assert messages("\n".join(lines) + "\n") == [
+    assert messages("\n".join(lines) + "\n", fast) == [
         "fig.yaml:1: alias expansion is too large: this file expands to too many values (an alias bomb?)"
     ]
     assert time.perf_counter() - start < 5
 
 
-def test_modest_aliases_are_fine() -> None:
+def test_modest_aliases_are_fine(fast: bool) -> None:
     text = "mass: 1\nsprings:\n  - [mass, ground, &k 250]\n  - [mass, ground, *k]\n"
-    (result,) = list(solve_text(text))
+    (result,) = list(solve_text(text, fast=fast))
     assert result.reduction.keq == 500.0
 
 
-def test_deep_nesting_is_refused() -> None:
-    text = "mass: 1\nsprings: " + "[" * 100 + "]" * 100 + "\n"
-    assert messages(text) == ["fig.yaml:2: lists and mappings are nested more than 64 deep"]
+@pytest.mark.parametrize(
+    ("depth", "message"),
+    [
+        (300, "fig.yaml:2: lists and mappings are nested more than 64 deep"),
+        (10**5, "fig.yaml:2: not valid YAML: exceeded maximum nesting depth (while increasing flow level)"),
+    ],
+)
+def test_deep_nesting_is_refused(depth: int, message: str, fast: bool) -> None:
+    text = "mass: 1\nsprings: " + "[" * depth + "]" * depth + "\n"
+    assert messages(text, fast) == [message]
