@@ -17,6 +17,7 @@ from typing import Any
 from . import yamlio
 from .errors import FieldError, InputError, SpringnetError
 from .model import Failure, Spring, System
+from .perf import no_gc
 
 Path = tuple[str | int, ...]
 
@@ -116,13 +117,14 @@ def _positive(doc: _Document, path: Path, value: Any, what: str, shown: Path | N
     raise doc.error(path, f"{what} must be a positive finite number, got {got}", shown=shown)
 
 
-def _node(doc: _Document, path: Path, value: Any) -> str:
+def _node(doc: _Document, path: Path, value: Any, what: str = "a node name") -> str:
+    """A name (of a node, by default) as written: text, or a number taken as its text."""
     if isinstance(value, str):
         if not value:
-            raise doc.error(path, "a node name must not be empty")
+            raise doc.error(path, f"{what} must not be empty")
         return value
     if value is None or isinstance(value, (dict, list)):
-        raise doc.error(path, f"a node name must be text, got {_shown(value)}")
+        raise doc.error(path, f"{what} must be text, got {_shown(value)}")
     return doc.text(path, value)
 
 
@@ -149,6 +151,10 @@ def _ground(doc: _Document, data: dict[str, Any]) -> tuple[str, ...]:
     return (_node(doc, ("ground",), value),)
 
 
+_SPRING_KEYSET = frozenset(SPRING_KEYS)
+_LARGEST = 1.7976931348623157e308
+
+
 def _springs(doc: _Document, data: dict[str, Any]) -> tuple[Spring, ...]:
     if "springs" not in data:
         raise doc.error((), "springs: missing: list the springs, e.g. 'springs: [[mass, ground, 1000]]'")
@@ -158,58 +164,84 @@ def _springs(doc: _Document, data: dict[str, Any]) -> tuple[Spring, ...]:
     if not items:
         raise doc.error(("springs",), "the list is empty: the mass needs at least one spring")
     springs: list[Spring] = []
-    explicit: dict[str, int] = {}
+    explicit: dict[str, int] = {}  # names given in the file, and where
+    defaulted: list[int] = []  # springs named k1, k2, … by position
     for i, item in enumerate(items):
-        path: Path = ("springs", i)
-        if isinstance(item, list):
-            if len(item) != 3:
-                raise doc.error(path, f"a spring in short form is [end, end, k], got {len(item)} items")
-            a, b, k, name = item[0], item[1], item[2], None
-            ends_path: tuple[Path, Path] = ((*path, 0), (*path, 1))
-            k_path: Path = (*path, 2)
-        elif isinstance(item, dict):
-            _check_keys(doc, path, item, SPRING_KEYS)
-            for required in ("between", "k"):
-                if required not in item:
-                    raise doc.error(path, f"missing {required!r}")
+        # The common, valid forms are taken in a few checks; anything else goes through
+        # _spring, which names exactly what is wrong.
+        kind = type(item)
+        name: Any = None
+        if kind is list and len(item) == 3:
+            a, b, k = item
+        elif kind is dict and item.keys() <= _SPRING_KEYSET and type(item.get("between")) is list:
             between = item["between"]
-            if not isinstance(between, list):
-                raise doc.error(
-                    (*path, "between"), f"must be a list of the spring's two end nodes, got {_shown(between)}"
-                )
-            if len(between) != 2:
-                raise doc.error((*path, "between"), f"a spring has two ends, got {len(between)}")
-            a, b, k = between[0], between[1], item["k"]
-            ends_path = ((*path, "between", 0), (*path, "between", 1))
-            k_path = (*path, "k")
-            name = doc.text((*path, "name"), item["name"]) if "name" in item else None
-            if name is not None:
-                if name in explicit:
-                    raise doc.error(
-                        (*path, "name"), f"spring name {name!r} is already used by springs[{explicit[name]}]"
-                    )
-                explicit[name] = i
+            a, b = between if len(between) == 2 else (None, None)
+            k = item.get("k")
+            name = item.get("name")
         else:
-            raise doc.error(path, f"a spring is {{between: [a, b], k: ...}} or [a, b, k], got {_shown(item)}")
-        springs.append(
-            Spring(
-                name=name if name is not None else "",
-                a=_node(doc, ends_path[0], a),
-                b=_node(doc, ends_path[1], b),
-                k=_positive(doc, k_path, k, "stiffness", shown=(*path, "k")),
+            a = None
+        if (
+            type(a) is str
+            and type(b) is str
+            and a
+            and b
+            and (type(k) is float or type(k) is int)
+            and 0 < k <= _LARGEST
+            and (name is None or (type(name) is str and name not in explicit))
+        ):
+            spring = Spring(name or f"k{i + 1}", a, b, float(k))
+        else:
+            spring = _spring(doc, i, item, explicit)
+            name = spring.name if spring.name else None
+        if name is None:
+            defaulted.append(i)
+            spring = Spring(f"k{i + 1}", spring.a, spring.b, spring.k) if not spring.name else spring
+        else:
+            explicit[name] = i
+        springs.append(spring)
+    for i in defaulted:
+        default = springs[i].name
+        if default in explicit:
+            raise doc.error(
+                ("springs", i),
+                f"its default name {default!r} is taken by springs[{explicit[default]}]; give this spring a name",
             )
-        )
-    # Unnamed springs are named by position; a clash with a name given elsewhere is an error.
-    for i, s in enumerate(springs):
-        if not s.name:
-            default = f"k{i + 1}"
-            if default in explicit:
-                raise doc.error(
-                    ("springs", i),
-                    f"its default name {default!r} is taken by springs[{explicit[default]}]; give this spring a name",
-                )
-            springs[i] = Spring(default, s.a, s.b, s.k)
     return tuple(springs)
+
+
+def _spring(doc: _Document, i: int, item: Any, explicit: dict[str, int]) -> Spring:
+    """One spring, checked field by field; its name is empty when the file gives none."""
+    path: Path = ("springs", i)
+    if isinstance(item, list):
+        if len(item) != 3:
+            raise doc.error(path, f"a spring in short form is [end, end, k], got {len(item)} items")
+        a, b, k, name = item[0], item[1], item[2], None
+        ends_path: tuple[Path, Path] = ((*path, 0), (*path, 1))
+        k_path: Path = (*path, 2)
+    elif isinstance(item, dict):
+        _check_keys(doc, path, item, SPRING_KEYS)
+        for required in ("between", "k"):
+            if required not in item:
+                raise doc.error(path, f"missing {required!r}")
+        between = item["between"]
+        if not isinstance(between, list):
+            raise doc.error((*path, "between"), f"must be a list of the spring's two end nodes, got {_shown(between)}")
+        if len(between) != 2:
+            raise doc.error((*path, "between"), f"a spring has two ends, got {len(between)}")
+        a, b, k = between[0], between[1], item["k"]
+        ends_path = ((*path, "between", 0), (*path, "between", 1))
+        k_path = (*path, "k")
+        name = _node(doc, (*path, "name"), item["name"], "a spring's name") if "name" in item else None
+        if name is not None and name in explicit:
+            raise doc.error((*path, "name"), f"spring name {name!r} is already used by springs[{explicit[name]}]")
+    else:
+        raise doc.error(path, f"a spring is {{between: [a, b], k: ...}} or [a, b, k], got {_shown(item)}")
+    return Spring(
+        name=name or "",
+        a=_node(doc, ends_path[0], a),
+        b=_node(doc, ends_path[1], b),
+        k=_positive(doc, k_path, k, "stiffness", shown=(*path, "k")),
+    )
 
 
 def _system(sub: _Document, data: Any, number: int) -> System:
@@ -286,7 +318,8 @@ def iter_systems(text: str, file: str = "<input>", *, fast: bool = True) -> Iter
 
 def _one(doc: _Document, data: Any, number: int) -> System | Failure:
     try:
-        return _system(doc, data, number)
+        with no_gc():
+            return _system(doc, data, number)
     except SpringnetError as exc:
         name = data.get("name") if isinstance(data, dict) else None
         return Failure(name=name if isinstance(name, str) else None, source=f"{doc.file}#{number}", error=exc)

@@ -4,20 +4,22 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 from .errors import SpringnetError
 
 
-@dataclass(frozen=True, slots=True)
-class Spring:
-    """A linear spring of stiffness ``k`` (N/m) between nodes ``a`` and ``b``."""
+class Spring(NamedTuple):
+    """A linear spring of stiffness ``k`` (N/m) between nodes ``a`` and ``b``.
+
+    Springs and steps are named tuples, not frozen dataclasses: as immutable, and a third
+    of the cost to make, which counts at 10^5 of them.
+    """
 
     name: str
     a: str
     b: str
     k: float
-    line: int | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -40,8 +42,7 @@ class System:
     locate: Callable[[], int | None] | None = field(default=None, compare=False, repr=False)
 
 
-@dataclass(frozen=True, slots=True)
-class Step:
+class Step(NamedTuple):
     """One application of a reduction rule.
 
     ``rule`` is ``parallel``, ``series`` or ``dead-end``; ``springs`` are the inputs,

@@ -10,13 +10,11 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from collections.abc import Iterable
-from typing import Any
-
-import networkx as nx
+from collections.abc import Hashable, Iterable
 
 from .errors import FreeBodyError, NotSeriesParallelError
 from .model import Reduction, Spring, Step, System
+from .perf import no_gc
 
 #: How many springs and nodes an error message names before it says "and N more".
 _LIST_LIMIT = 8
@@ -45,46 +43,10 @@ class _Ground:
     def __repr__(self) -> str:
         return "ground"
 
-    def __lt__(self, other: object) -> bool:  # sorts before every named node
-        return True
-
 
 GROUND = _Ground()
 
-
-def build_graph(system: System) -> tuple[nx.Graph, list[Step], list[str]]:
-    """The system's springs as a graph with every support merged into :data:`GROUND`.
-
-    Springs joining the same two nodes are merged into one edge as they are added (the
-    parallel rule); self-loops, which carry no load, are left out. Returns the graph (each
-    edge's ``"name"`` and ``"k"`` attributes are the spring it stands for), the parallel
-    steps, and the names of the self-loops.
-    """
-    supports = set(system.ground)
-    graph = nx.Graph()
-    graph.add_node(system.mass_node)
-    graph.add_node(GROUND)
-    groups: dict[tuple[object, object], list[Spring]] = {}
-    loops: list[str] = []
-    for spring in system.springs:
-        a: object = GROUND if spring.a in supports else spring.a
-        b: object = GROUND if spring.b in supports else spring.b
-        if a == b:
-            loops.append(spring.name)
-            continue
-        groups.setdefault((a, b) if (b, a) not in groups else (b, a), []).append(spring)
-    names = _Namer(s.name for s in system.springs)
-    steps: list[Step] = []
-    for (a, b), members in groups.items():
-        if len(members) == 1:
-            graph.add_edge(a, b, name=members[0].name, k=members[0].k)
-            continue
-        k = parallel(s.k for s in members)
-        name = names.parallel()
-        steps.append(Step("parallel", tuple(s.name for s in members), name, k))
-        graph.add_edge(a, b, name=name, k=k)
-    graph.graph["namer"] = names
-    return graph, steps, loops
+Node = Hashable
 
 
 class _Namer:
@@ -94,21 +56,83 @@ class _Namer:
     """
 
     def __init__(self, taken: Iterable[str]) -> None:
-        self._taken = set(taken)
+        # Only names of the same shape can clash; most inputs have none, and then the
+        # next name needs no look-up.
+        self._taken = {name for name in taken if name[:1] in ("P", "S") and name[1:].isdigit()}
         self._count = {"P": 0, "S": 0}
 
-    def _next(self, prefix: str) -> str:
-        while True:
-            self._count[prefix] += 1
-            name = f"{prefix}{self._count[prefix]}"
-            if name not in self._taken:
-                return name
+    def next(self, prefix: str) -> str:
+        count = self._count[prefix] + 1
+        name = f"{prefix}{count}"
+        while name in self._taken:
+            count += 1
+            name = f"{prefix}{count}"
+        self._count[prefix] = count
+        return name
 
-    def parallel(self) -> str:
-        return self._next("P")
 
-    def series(self) -> str:
-        return self._next("S")
+class _Network:
+    """The springs as an adjacency map, every support merged into :data:`GROUND`.
+
+    ``adj[u][v]`` is the index of the one spring between ``u`` and ``v`` in ``names`` and
+    ``ks``: springs joining the same two nodes are merged as they are added (the parallel
+    rule). A plain dict of dicts, as networkx keeps a graph, but without the views that
+    cost networkx ten times the work of the rules themselves on this walk.
+    """
+
+    def __init__(self, system: System) -> None:
+        self.names: list[str] = []
+        self.ks: list[float] = []
+        self.steps: list[Step] = []
+        self.unused: list[str] = []  # springs that carry no load (composites included)
+        self.namer = _Namer(s.name for s in system.springs)
+        supports = set(system.ground)
+        adj: dict[Node, dict[Node, int]] = {system.mass_node: {}, GROUND: {}}
+        names, ks = self.names, self.ks
+        more: dict[int, list[Spring]] = {}  # the springs beside an edge's first one
+        for spring in system.springs:
+            a: Node = GROUND if spring.a in supports else spring.a
+            b: Node = GROUND if spring.b in supports else spring.b
+            if a == b:
+                self.unused.append(spring.name)
+                continue
+            row = adj.get(a)
+            if row is None:
+                row = adj[a] = {}
+            elif b in row:
+                more.setdefault(row[b], []).append(spring)
+                continue
+            edge = len(names)
+            names.append(spring.name)
+            ks.append(spring.k)
+            row[b] = edge
+            other = adj.get(b)
+            if other is None:
+                adj[b] = {a: edge}
+            else:
+                other[a] = edge
+        for edge, members in more.items():
+            springs = (names[edge], *(s.name for s in members))
+            self._combine("P", edge, springs, parallel([ks[edge], *(s.k for s in members)]))
+        self.adj = adj
+
+    def _combine(self, rule: str, edge: int, springs: tuple[str, ...], k: float) -> None:
+        """Record a rule (``P`` or ``S``) applied to ``springs``; ``edge`` becomes their result."""
+        name = self.namer.next(rule)
+        self.steps.append(Step("parallel" if rule == "P" else "series", springs, name, k))
+        self.names[edge] = name
+        self.ks[edge] = k
+
+    def connect(self, a: Node, b: Node, edge: int) -> bool:
+        """Join ``a`` and ``b`` by ``edge``; merge it with a spring already there (True)."""
+        row = self.adj[a]
+        if b in row:
+            old = row[b]
+            self._combine("P", old, (self.names[old], self.names[edge]), parallel((self.ks[old], self.ks[edge])))
+            return True
+        row[b] = edge
+        self.adj[b][a] = edge
+        return False
 
 
 def reduce_system(system: System) -> Reduction:
@@ -117,77 +141,86 @@ def reduce_system(system: System) -> Reduction:
     Raises :class:`FreeBodyError` when no spring path joins the mass to a support and
     :class:`NotSeriesParallelError` when the rules leave more than one spring.
     """
-    graph, steps, unused = build_graph(system)
+    with no_gc():
+        return _reduce(system)
+
+
+def _reduce(system: System) -> Reduction:
+    net = _Network(system)
+    adj = net.adj
     mass = system.mass_node
-    names: _Namer = graph.graph["namer"]
-    inputs = {s.result: s.springs for s in steps}
 
-    part = nx.node_connected_component(graph, mass)
+    part = _reach(adj, mass)
     if GROUND not in part:
-        raise _free_body(system, graph)
-    outside = [n for n in graph if n not in part]
-    for _, _, name in graph.edges(outside, data="name"):
-        unused.append(name)
-    graph.remove_nodes_from(outside)
+        raise _free_body(system, adj)
+    detached = {edge for node in [n for n in adj if n not in part] for edge in adj.pop(node).values()}
+    net.unused.extend(net.names[edge] for edge in sorted(detached))  # parts that reach neither terminal
 
-    adj = graph.adj
     # Dead ends go first, so that a dangling branch is dropped whole, not reduced first.
-    ends: deque[object] = deque()
-    work: deque[object] = deque()
-    for node in graph:
-        _enqueue(node, adj, mass, ends, work)
+    ends: deque[Node] = deque()
+    work: deque[Node] = deque()
+
+    def enqueue(node: Node) -> None:
+        if node is GROUND or node == mass:
+            return
+        degree = len(adj[node])
+        if degree <= 1:
+            ends.append(node)
+        elif degree == 2:
+            work.append(node)
+
+    for node in adj:
+        enqueue(node)
+    names, ks, steps, combine = net.names, net.ks, net.steps, net._combine
     while ends or work:
         node = ends.popleft() if ends else work.popleft()
-        if node not in adj:
+        row = adj.get(node)
+        if row is None:
             continue
-        degree = len(adj[node])
-        if degree == 1:
-            ((other, edge),) = adj[node].items()
-            steps.append(Step("dead-end", (edge["name"],), None, edge["k"]))
-            unused.append(edge["name"])
-            graph.remove_node(node)
-            _enqueue(other, adj, mass, ends, work)
-        elif degree == 2:
-            (a, ea), (b, eb) = adj[node].items()
-            k = series(ea["k"], eb["k"])
-            name = names.series()
-            steps.append(Step("series", (ea["name"], eb["name"]), name, k))
-            inputs[name] = (ea["name"], eb["name"])
-            graph.remove_node(node)
-            if b in adj[a]:
-                old = adj[a][b]
-                k = parallel((old["k"], k))
-                merged = names.parallel()
-                steps.append(Step("parallel", (old["name"], name), merged, k))
-                inputs[merged] = (old["name"], name)
-                name = merged
-                graph.add_edge(a, b, name=name, k=k)
-                _enqueue(a, adj, mass, ends, work)
-                _enqueue(b, adj, mass, ends, work)
-            else:
-                graph.add_edge(a, b, name=name, k=k)
-        elif degree == 0:
-            graph.remove_node(node)
+        if len(row) == 2:
+            (a, ea), (b, eb) = row.items()
+            del adj[node], adj[a][node], adj[b][node]
+            combine("S", ea, (names[ea], names[eb]), series(ks[ea], ks[eb]))
+            if net.connect(a, b, ea):
+                enqueue(a)
+                enqueue(b)
+        elif len(row) == 1:
+            ((other, edge),) = row.items()
+            steps.append(Step("dead-end", (names[edge],), None, ks[edge]))
+            net.unused.append(names[edge])
+            del adj[node], adj[other][node]
+            enqueue(other)
+        elif not row:
+            del adj[node]
 
-    if graph.number_of_edges() != 1:
-        raise _not_series_parallel(system, graph)
-    (keq,) = (k for _, _, k in graph.edges(data="k"))
-    return Reduction(keq=keq, steps=tuple(steps), unused=_leaves_in_order(system, unused, inputs))
+    left = {edge for row in adj.values() for edge in row.values()}
+    if len(left) != 1:
+        raise _not_series_parallel(system, adj, net.names)
+    keq = net.ks[left.pop()]
+    return Reduction(keq=keq, steps=tuple(net.steps), unused=_leaves_in_order(system, net.unused, net.steps))
 
 
-def _enqueue(node: object, adj: Any, mass: str, ends: deque[object], work: deque[object]) -> None:
-    """Queue an internal node that a rule may now apply to."""
-    if node is GROUND or node == mass:
-        return
-    degree = len(adj[node])
-    if degree <= 1:
-        ends.append(node)
-    elif degree == 2:
-        work.append(node)
+def _key(node: Node) -> tuple[bool, str]:
+    return (node is not GROUND, str(node))
 
 
-def _leaves_in_order(system: System, dropped: list[str], inputs: dict[str | None, tuple[str, ...]]) -> tuple[str, ...]:
+def _reach(adj: dict[Node, dict[Node, int]], start: Node) -> set[Node]:
+    """The nodes joined to ``start`` by springs."""
+    seen = {start}
+    stack = [start]
+    while stack:
+        for other in adj[stack.pop()]:
+            if other not in seen:
+                seen.add(other)
+                stack.append(other)
+    return seen
+
+
+def _leaves_in_order(system: System, dropped: list[str], steps: list[Step]) -> tuple[str, ...]:
     """The input springs inside the dropped springs, in input order."""
+    if not dropped:
+        return ()
+    inputs = {s.result: s.springs for s in steps if s.result is not None}
     leaves: set[str] = set()
     stack = list(dropped)
     while stack:
@@ -204,8 +237,8 @@ def _names(items: list[str], limit: int = _LIST_LIMIT) -> str:
     return shown if len(items) <= limit else f"{shown} and {len(items) - limit} more"
 
 
-def _free_body(system: System, graph: nx.Graph) -> FreeBodyError:
-    if len(graph.adj[system.mass_node]) == 0:
+def _free_body(system: System, adj: dict[Node, dict[Node, int]]) -> FreeBodyError:
+    if not adj[system.mass_node]:
         why = f"no spring ends at node {system.mass_node!r}"
     else:
         why = f"no path of springs joins node {system.mass_node!r} to a support"
@@ -218,9 +251,9 @@ def _free_body(system: System, graph: nx.Graph) -> FreeBodyError:
     )
 
 
-def _not_series_parallel(system: System, graph: nx.Graph) -> NotSeriesParallelError:
-    nodes = sorted(graph.nodes, key=lambda n: (n is not GROUND, str(n)))
-    springs = sorted(name for _, _, name in graph.edges(data="name"))
+def _not_series_parallel(system: System, adj: dict[Node, dict[Node, int]], names: list[str]) -> NotSeriesParallelError:
+    nodes = sorted(adj, key=_key)
+    springs = sorted({names[edge] for row in adj.values() for edge in row.values()})
     return NotSeriesParallelError(
         "the network is not series-parallel: series and parallel rules leave "
         f"{len(springs)} springs ({_names(springs)}) between nodes "

@@ -61,6 +61,58 @@ def _num(x: float) -> str:
     return f"{x:.6g}"
 
 
+SUMMARY = ("name", "keq (N/m)", "mass (kg)", "ω (rad/s)", "f (Hz)", "T (s)", "source")
+STEPS = ("#", "rule", "springs", "result", "k (N/m)")
+_LEFT = {"name", "source", "rule", "springs", "result"}
+#: On a terminal, the steps of at most this many systems are drawn (rich takes a few
+#: milliseconds a table); plain text has no such limit.
+TERMINAL_STEP_TABLES = 20
+
+
+def _summary_row(r: Result) -> list[str]:
+    o = r.oscillation
+    return [
+        r.name,
+        r.source,
+        _num(r.reduction.keq),
+        _num(r.system.mass),
+        _num(o.omega),
+        _num(o.frequency),
+        _num(o.period),
+    ]
+
+
+def _step_rows(r: Result, max_steps: int | None) -> tuple[list[list[str]], list[str]]:
+    """The rows of a system's steps table, and the notes printed under it."""
+    steps = r.reduction.steps
+    shown = steps if max_steps is None else steps[:max_steps]
+    rows = [
+        [str(i), s.rule, ", ".join(s.springs), s.result if s.result is not None else "(dropped)", _num(s.k)]
+        for i, s in enumerate(shown, 1)
+    ]
+    notes = []
+    if len(shown) < len(steps):
+        notes.append(f"… {len(steps) - len(shown)} more steps (--all-steps shows them; --format json lists them)")
+    if not steps:
+        notes.append(f"one spring joins the mass to the ground: keq = {_num(r.reduction.keq)} N/m")
+    if r.reduction.unused:
+        notes.append(f"unused (carry no load): {', '.join(r.reduction.unused)}")
+    return rows, notes
+
+
+def _plain(out: IO[str], headers: tuple[str, ...], rows: list[list[str]]) -> None:
+    """Columns aligned with spaces: no colour, no box, one line a row."""
+    widths = [max(len(h), *(len(row[i]) for row in rows)) for i, h in enumerate(headers)]
+
+    def line(cells: Iterable[str]) -> str:
+        parts = [c.ljust(w) if h in _LEFT else c.rjust(w) for c, w, h in zip(cells, widths, headers, strict=True)]
+        return "  ".join(parts).rstrip()
+
+    out.write(line(headers) + "\n")
+    for row in rows:
+        out.write(line(row) + "\n")
+
+
 def write_table(
     outcomes: Iterable[Outcome],
     out: IO[str],
@@ -70,23 +122,10 @@ def write_table(
 ) -> Iterator[Outcome]:
     """A table of the solved systems, then each one's reduction steps.
 
-    On a terminal the tables are drawn with rich's boxes and colours; elsewhere
-    (``terminal=False``) they are plain aligned text. ``max_steps=None`` shows every step.
-    Failed systems are not drawn here: the CLI reports them on stderr.
+    On a terminal the tables are drawn by rich, with colour; elsewhere (``terminal=False``)
+    they are plain aligned text. ``max_steps=None`` shows every step. Failed systems are
+    not drawn here: the CLI reports them on stderr.
     """
-    from rich import box
-    from rich.console import Console
-    from rich.table import Table
-
-    console = Console(
-        file=out,
-        force_terminal=terminal,
-        no_color=not terminal,
-        highlight=False,
-        soft_wrap=not terminal,
-        width=None if terminal else 10_000,
-    )
-    style = box.SIMPLE_HEAD if terminal else None
     results: list[Result] = []
     for outcome in outcomes:
         if isinstance(outcome, Result):
@@ -94,52 +133,48 @@ def write_table(
         yield outcome
     if not results:
         return
-
-    summary = Table(box=style, title="springnet" if terminal else None, header_style="bold")
-    for header in ("name", "source", "keq (N/m)", "mass (kg)", "ω (rad/s)", "f (Hz)", "T (s)"):
-        summary.add_column(header, justify="left" if header in ("name", "source") else "right")
+    if terminal:
+        _rich_tables(out, results, max_steps)
+        return
+    _plain(out, SUMMARY, [_summary_row(r) for r in results])
     for r in results:
-        o = r.oscillation
-        summary.add_row(
-            r.name,
-            r.source,
-            _num(r.reduction.keq),
-            _num(r.system.mass),
-            _num(o.omega),
-            _num(o.frequency),
-            _num(o.period),
-        )
-    console.print(summary)
-
-    for r in results:
-        _print_steps(console, r, style, max_steps)
+        rows, notes = _step_rows(r, max_steps)
+        out.write(f"\n{r.name}: reduction to keq\n")
+        if rows:
+            _plain(out, STEPS, rows)
+        for note in notes:
+            out.write(f"  {note}\n")
+    out.flush()
 
 
-def _print_steps(console: Any, r: Result, style: Any, max_steps: int | None) -> None:
+def _rich_tables(out: IO[str], results: list[Result], max_steps: int | None) -> None:
+    from rich import box
+    from rich.console import Console
     from rich.table import Table
 
-    steps = r.reduction.steps
-    shown = steps if max_steps is None else steps[:max_steps]
-    table = Table(box=style, title=f"{r.name}: reduction to keq", header_style="bold")
-    for header in ("#", "rule", "springs", "result", "k (N/m)"):
-        table.add_column(header, justify="right" if header in ("#", "k (N/m)") else "left")
-    for i, step in enumerate(shown, 1):
-        table.add_row(
-            str(i),
-            step.rule,
-            ", ".join(step.springs),
-            step.result if step.result is not None else "(dropped)",
-            _num(step.k),
-        )
-    console.print(table)
-    if len(shown) < len(steps):
-        more = len(steps) - len(shown)
-        console.print(f"  … {more} more steps (--all-steps shows them; --format json lists them)")
-    if not steps:
-        console.print(f"  one spring joins the mass to the ground: keq = {_num(r.reduction.keq)} N/m")
-    if r.reduction.unused:
-        console.print(f"  unused (carry no load): {', '.join(r.reduction.unused)}")
-    console.print()
+    console = Console(file=out, force_terminal=True, highlight=False)
+
+    def table(title: str | None, headers: tuple[str, ...], rows: list[list[str]]) -> Table:
+        t = Table(box=box.SIMPLE_HEAD, title=title, header_style="bold cyan", title_style="bold")
+        for h in headers:
+            t.add_column(h, justify="left" if h in _LEFT else "right", no_wrap=h not in ("springs", "source"))
+        for row in rows:
+            t.add_row(*row)
+        return t
+
+    console.print(table("springnet", SUMMARY, [_summary_row(r) for r in results]))
+    for r in results[:TERMINAL_STEP_TABLES]:
+        rows, notes = _step_rows(r, max_steps)
+        if rows:
+            console.print(table(f"{r.name}: reduction to keq", STEPS, rows))
+        else:
+            console.print(f"[bold]{r.name}[/bold]")
+        for note in notes:
+            console.print(f"  {note}", markup=False, style="dim")
+        console.print()
+    if len(results) > TERMINAL_STEP_TABLES:
+        more = len(results) - TERMINAL_STEP_TABLES
+        console.print(f"… the steps of {more} more systems: --format json lists them, or pipe the table", style="dim")
 
 
 WRITERS = {"json": write_json, "ndjson": write_ndjson, "csv": write_csv}

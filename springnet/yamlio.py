@@ -21,13 +21,12 @@ one bad document leaves the others readable, and the documents stream one at a t
 
 from __future__ import annotations
 
-import gc
 import re
 from collections.abc import Callable, Iterator
-from contextlib import contextmanager
 from typing import Any
 
 from .errors import YAMLSyntaxError
+from .perf import no_gc
 
 Path = tuple[str | int, ...]
 
@@ -95,19 +94,6 @@ def plain_scalar(text: str) -> Any:
     return text
 
 
-@contextmanager
-def _no_gc() -> Iterator[None]:
-    # Building a large tree of containers triggers the cyclic collector again and again
-    # for nothing (none of them is garbage yet): measured 2.8x slower with it on.
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if enabled:
-            gc.enable()
-
-
 def _syntax_error(exc: Exception, file: str, offset: int) -> YAMLSyntaxError:
     mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
     problem = getattr(exc, "problem", None) or str(exc)
@@ -123,7 +109,7 @@ def compose(text: str, file: str, offset: int = 0) -> Any:
 
     loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)(text)
     try:
-        with _no_gc():
+        with no_gc():
             return loader.get_single_node()
     except yaml.YAMLError as exc:
         raise _syntax_error(exc, file, offset) from None
@@ -205,7 +191,7 @@ def exact_load(text: str, file: str, offset: int = 0) -> tuple[Any, Any]:
     if root is None:
         return None, None
     builder = _Builder(file, offset, MAX_ALIAS_GROWTH * _count(root) + ALIAS_MARGIN)
-    with _no_gc():
+    with no_gc():
         return builder.build(root), root
 
 
@@ -250,9 +236,13 @@ class Document:
         self._nodes: Any = None
 
     def _load(self, fast: Callable[[str], Any] | None) -> None:
-        if fast is not None and not _MAYBE_TAG.search(self.text) and not _DOC_END.search(self.text):
+        text = self.text
+        # str's own search first: it is ten times quicker than the regex over a big file.
+        tagged = "!" in text and _MAYBE_TAG.search(text)
+        ended = "..." in text and _DOC_END.search(text)
+        if fast is not None and not tagged and not ended:
             try:
-                with _no_gc():
+                with no_gc():
                     self.data = fast(self.text)
                 return
             except Exception:  # noqa: BLE001 - any complaint: the exact path says what it is

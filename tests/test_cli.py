@@ -136,7 +136,8 @@ def test_table_summarises_long_traces_unless_all_steps(tmp_path: Path) -> None:
     short = run("solve", str(path)).stdout
     assert "… 19 more steps" in short
     full = run("solve", str(path), "--all-steps").stdout
-    assert "more steps" not in full and " 59 " in full
+    assert "more steps" not in full
+    assert any(line.startswith("59  series") for line in full.splitlines())
 
 
 def test_check_validates_without_solving() -> None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import networkx as nx
 import pytest
 from conftest import nodal_keq
 from hypothesis import given, settings
@@ -155,8 +156,21 @@ def test_random_series_parallel_networks_match_nodal_solve(net: tuple) -> None:
     r = reduce_system(make(springs, ground=tuple(supports)))
     assert r.keq == pytest.approx(nodal_keq(springs, "mass", supports), rel=1e-9)
     assert r.keq == pytest.approx(closed_form, rel=1e-12)
-    # Springs used and unused partition the input.
-    assert len(set(r.unused)) == len(r.unused) <= len(springs)
+    assert set(r.unused) == {f"k{i + 1}" for i in range(len(springs))} - loaded_springs(springs, supports)
+    assert len(set(r.unused)) == len(r.unused)
+
+
+def loaded_springs(springs: list[tuple[str, str, float]], supports: list[str]) -> set[str]:
+    """Independent oracle (networkx): a spring carries load iff it shares a biconnected
+    component with a virtual spring from the mass to the ground."""
+    merged = [("⏚" if a in supports else a, "⏚" if b in supports else b) for a, b, _ in springs]
+    graph = nx.Graph([e for e in merged if e[0] != e[1]])
+    graph.add_edge("mass", "⏚")
+    for component in nx.biconnected_component_edges(graph):
+        edges = {frozenset(e) for e in component}
+        if frozenset(("mass", "⏚")) in edges:
+            break
+    return {f"k{i + 1}" for i, e in enumerate(merged) if e[0] != e[1] and frozenset(e) in edges}
 
 
 def test_long_chain_is_exact_and_linear() -> None:

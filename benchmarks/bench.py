@@ -1,0 +1,132 @@
+"""springnet's speed, end to end, against the issue's targets.
+
+    python benchmarks/bench.py            # all cases, best of 5 runs each
+    python benchmarks/bench.py --quick    # best of 2
+
+Writes its generated inputs to benchmarks/data/ (not committed). Each case runs the
+installed ``springnet`` in a fresh process, as a user would, and reports the best wall time
+and the peak memory. In-process figures split the big cases into their stages.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+DATA = HERE / "data"
+ROOT = HERE.parent
+SCRIPT = Path(sys.executable).parent / "springnet"
+
+
+def write_parallel_chains(path: Path, branches: int, length: int) -> int:
+    """``branches`` chains of ``length`` springs each, side by side between mass and ground."""
+    lines = ["name: chains", "mass: 10.0", "springs:"]
+    n = 0
+    for b in range(branches):
+        prev = "mass"
+        for i in range(length):
+            nxt = "ground" if i == length - 1 else f"b{b}n{i}"
+            n += 1
+            lines.append(f"  - {{name: k{n}, between: [{prev}, {nxt}], k: {1000.0 + (n % 97)}}}")
+            prev = nxt
+    path.write_text("\n".join(lines) + "\n")
+    return n
+
+
+def write_batch(path: Path, systems: int) -> int:
+    """``systems`` documents of 8 springs each: a small series-parallel network."""
+    docs = []
+    for s in range(systems):
+        k = 100.0 + s % 50
+        docs.append(
+            f"name: sys{s}\nmass: {1.0 + s % 7}\nground: [top, bottom]\nsprings:\n"
+            f"  - [top, a, {k}]\n  - [a, mass, {k}]\n  - [top, mass, {2 * k}]\n  - [a, b, 50]\n"
+            f"  - [b, mass, 50]\n  - [mass, bottom, {k}]\n  - [mass, c, 30]\n  - [c, bottom, 30]\n"
+        )
+    path.write_text("---\n".join(docs))
+    return systems * 8
+
+
+def timed(cmd: list[str], repeat: int) -> tuple[float, float]:
+    """(best wall seconds, peak RSS MiB) of ``cmd`` over ``repeat`` runs."""
+    best = float("inf")
+    peak = 0.0
+    probe = (
+        "import resource, subprocess, sys, time\n"
+        "t = time.perf_counter()\n"
+        "subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL, check=False)\n"
+        "print(time.perf_counter() - t, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)\n"
+    )
+    for _ in range(repeat):
+        out = subprocess.run([sys.executable, "-c", probe, *cmd], capture_output=True, text=True, check=True).stdout
+        seconds, rss_kb = out.split()
+        best = min(best, float(seconds))
+        peak = max(peak, int(rss_kb) / 1024)
+    return best, peak
+
+
+def stages(path: Path) -> dict[str, float]:
+    """Seconds spent reading, loading and solving one file, in this process."""
+    import springnet
+    from springnet import yamlio
+
+    text = path.read_text()
+    t0 = time.perf_counter()
+    docs = list(yamlio.iter_documents(text, str(path)))
+    t1 = time.perf_counter()
+    systems = springnet.load(text, str(path))
+    t2 = time.perf_counter()
+    for system in systems:
+        springnet.solve_system(system)
+    t3 = time.perf_counter()
+    assert all(d.error is None for d in docs)
+    return {"parse": t1 - t0, "parse+validate": t2 - t1, "reduce+dynamics": t3 - t2}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--quick", action="store_true", help="best of 2 instead of 5")
+    args = parser.parse_args()
+    repeat = 2 if args.quick else 5
+    DATA.mkdir(exist_ok=True)
+    big = DATA / "chains-1e5.yaml"
+    batch = DATA / "batch-1e4.yaml"
+    springs = write_parallel_chains(big, branches=1000, length=100)
+    write_batch(batch, 10_000)
+    small = ROOT / "examples" / "fig-2-8.yaml"
+
+    baseline, base_rss = timed([sys.executable, "-c", "import typer, rich, networkx, yaml"], repeat)
+    rows = [("python -c 'import typer, rich, networkx, yaml'", baseline, base_rss, "")]
+    cases = [
+        ("solve fig-2-8.yaml (table)", [str(SCRIPT), "solve", str(small)], f"≤ {1.3 * baseline:.3f} s (1.3× imports)"),
+        (
+            "solve fig-2-8.yaml --format json",
+            [str(SCRIPT), "solve", str(small), "-f", "json"],
+            f"≤ {1.3 * baseline:.3f} s",
+        ),
+        (f"solve {springs:,}-spring network --format json", [str(SCRIPT), "solve", str(big), "-f", "json"], "< 1 s"),
+        ("solve 10^4 systems × 8 springs --format ndjson", [str(SCRIPT), "solve", str(batch), "-f", "ndjson"], "< 1 s"),
+        ("solve 10^4 systems × 8 springs (table)", [str(SCRIPT), "solve", str(batch)], ""),
+    ]
+    for label, cmd, target in cases:
+        seconds, rss = timed(cmd, repeat)
+        rows.append((label, seconds, rss, target))
+
+    width = max(len(r[0]) for r in rows)
+    print(f"{'case':<{width}}  {'best s':>7}  {'peak MiB':>8}  target")
+    for label, seconds, rss, target in rows:
+        print(f"{label:<{width}}  {seconds:7.3f}  {rss:8.1f}  {target}")
+    print(f"\nsmall solve / imports: {rows[2][1] / baseline:.2f}× (json), {rows[1][1] / baseline:.2f}× (table)")
+    for path in (big, batch):
+        print(f"stages of {path.name} (in process): {json.dumps({k: round(v, 3) for k, v in stages(path).items()})}")
+    print(f"\n{os.cpu_count()} cores, Python {sys.version.split()[0]}")
+
+
+if __name__ == "__main__":
+    main()
