@@ -56,7 +56,11 @@ class Step(NamedTuple):
     k: float
 
     def to_dict(self) -> dict[str, Any]:
-        return {"rule": self.rule, "springs": list(self.springs), "result": self.result, "k": self.k}
+        # ``springs`` stays a tuple: JSON writes it as a list. One C-level call per step.
+        return dict(zip(_STEP_KEYS, self, strict=True))
+
+
+_STEP_KEYS = Step._fields
 
 
 @dataclass(frozen=True, slots=True)

@@ -1,0 +1,52 @@
+"""Every file in examples/ runs through the CLI, and its numbers match an independent solve."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+from conftest import nodal_keq
+from typer.testing import CliRunner
+
+from springnet import load
+from springnet.cli import app
+
+EXAMPLES = sorted((Path(__file__).resolve().parent.parent / "examples").glob("*.yaml"))
+
+
+def test_there_are_examples() -> None:
+    assert len(EXAMPLES) >= 4
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
+def test_example_solves_and_matches_a_nodal_solve(path: Path) -> None:
+    result = CliRunner().invoke(app, ["solve", str(path), "--format", "json"])
+    assert result.exit_code == 0, result.stderr
+    objects = json.loads(result.stdout)
+    systems = load(path.read_text(), str(path))
+    assert [o["name"] for o in objects] == [s.name for s in systems]
+    for obj, system in zip(objects, systems, strict=True):
+        expected = nodal_keq([(s.a, s.b, s.k) for s in system.springs], system.mass_node, system.ground)
+        assert obj["keq"] == pytest.approx(expected, rel=1e-12)
+        assert obj["omega"] == pytest.approx(math.sqrt(expected / system.mass), rel=1e-12)
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
+def test_example_table_and_check(path: Path) -> None:
+    runner = CliRunner()
+    assert runner.invoke(app, ["solve", str(path)]).exit_code == 0
+    assert runner.invoke(app, ["check", str(path)]).exit_code == 0
+
+
+def test_textbook_answers() -> None:
+    by_name = {}
+    for path in EXAMPLES:
+        for system_json in json.loads(CliRunner().invoke(app, ["solve", str(path), "-f", "json"]).stdout):
+            by_name[system_json["name"]] = system_json
+    assert by_name["fig-2-8"]["keq"] == 1600.0  # k1·k2/(k1+k2) + k3 + k4 + k5
+    assert by_name["compressor-on-mounts"]["keq"] == 4 * 4.0e5 / 2  # four mounts of two pads in series
+    assert by_name["two-in-series"]["keq"] == 100.0 and by_name["two-in-parallel"]["keq"] == 400.0
+    assert by_name["with-dead-end"]["unused"] == ["dangling"]
+    assert by_name["with-detached-pair"]["unused"] == ["left", "right"]

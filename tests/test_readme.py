@@ -1,0 +1,66 @@
+"""The README stays true: every command it shows runs, and its examples say what happens."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from springnet import solve_text
+
+ROOT = Path(__file__).resolve().parent.parent
+README = (ROOT / "README.md").read_text()
+
+
+def blocks(language: str) -> list[str]:
+    return re.findall(rf"```{language}\n(.*?)```", README, flags=re.S)
+
+
+def console_commands() -> list[str]:
+    return [line[2:] for block in blocks("console") for line in block.splitlines() if line.startswith("$ ")]
+
+
+def test_the_two_first_commands_are_what_ci_runs() -> None:
+    install, test = (block.strip() for block in blocks("sh")[:2])
+    assert install == "pip install . && springnet solve examples/fig-2-8.yaml"
+    assert test == "pip install -e '.[test]' && pytest"
+    ci = (ROOT / ".ci" / "run").read_text().splitlines()
+    assert install in ci and test in ci
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("command", console_commands())
+def test_console_command_runs(command: str) -> None:
+    if "jq" in command.split() and shutil.which("jq") is None:
+        pytest.skip("jq is not installed here")
+    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
+    done = subprocess.run(
+        ["bash", "-o", "pipefail", "-c", command], cwd=ROOT, env=env, capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip(), "the command printed nothing"
+    assert done.stderr == ""
+
+
+def test_python_example_runs(capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    (code,) = blocks("python")
+    monkeypatch.chdir(ROOT)
+    exec(compile(code, "README.md", "exec"), {})
+    assert capsys.readouterr().out.startswith("fig-2-8 1600.0 4.50158")
+
+
+def test_the_error_examples_are_what_springnet_says() -> None:
+    (block,) = blocks("text")
+    shown = block.strip().splitlines()
+    fig = (ROOT / "examples" / "fig-2-8.yaml").read_text().splitlines()
+    # Two lines of comments fewer, so that springs[3] sits on line 9 as in the README.
+    negative = "\n".join(fig[1:9] + ["  - {name: k4, between: [mass, floor], k: -5}"]) + "\n"
+    typo = "\n".join(fig[1:9] + ["  - {name: k4, betwen: [mass, floor], k: 300}"]) + "\n"
+    duplicate = "mass: 1\nmass: 2\nsprings: [[mass, ground, 1]]\n"
+    said = [str(next(iter(solve_text(text, "fig.yaml"))).error) for text in (negative, typo, duplicate)]
+    assert said == shown
