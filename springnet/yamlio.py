@@ -45,6 +45,8 @@ _DOC_END = re.compile(r"^\.\.\.(?=[ \t\r\n]|$)", re.M)
 # A '!' where a token starts can only be a tag (or sit in a comment or quoted text, which
 # the exact path reads correctly too).
 _MAYBE_TAG = re.compile(r"(?:^|[\s\[{,])!", re.M)
+# The first line with content: not blank, a comment, a directive or a bare '---'.
+_CONTENT = re.compile(r"^(?:---[ \t]+(?=[^\s#])|[ \t]*(?!---(?:\s|$))(?=[^\s#%]))", re.M)
 _PREAMBLE = re.compile(r"(?:[ \t]*(?:#.*|%.*)?\r?\n)*[ \t]*(?:#.*|%.*)?\Z")
 
 # yaml-rs allows '_' among the digits (after the sign and any 0x, 0o or 0b).
@@ -255,14 +257,8 @@ class Document:
     @property
     def start(self) -> int:
         """The 1-based line where the document's content starts."""
-        lines = self.text.split("\n", 50)
-        for i, line in enumerate(lines[:50]):
-            bare = line.strip()
-            if bare.startswith("---"):
-                bare = bare[3:].strip()
-            if bare and not bare.startswith(("#", "%")):
-                return self.offset + i + 1
-        return self.offset + 1
+        match = _CONTENT.search(self.text)
+        return self.offset + 1 + (self.text.count("\n", 0, match.start()) if match else 0)
 
     def node(self, path: Path, *, key: bool = False) -> Any:
         """The node at ``path``, or the nearest enclosing one that exists."""
