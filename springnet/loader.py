@@ -270,7 +270,6 @@ def _system(sub: _Document, data: Any, number: int) -> System:
         file=sub.file,
         line=sub.line() if not sub.prefix else None,
         locate=sub.line if sub.prefix else None,  # a second parse: only if an error needs it
-
     )
 
 
