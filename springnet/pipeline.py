@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from .dynamics import natural
-from .errors import SpringnetError
+from .errors import SpringnetError, UnsolvableError
 from .loader import iter_systems
 from .model import Failure, Outcome, Result, System
 from .reduce import reduce_system
@@ -14,7 +14,11 @@ from .reduce import reduce_system
 def solve_system(system: System) -> Result:
     """Reduce the network and find the natural frequency; raises a ``SpringnetError``."""
     reduction = reduce_system(system)
-    return Result(system=system, reduction=reduction, oscillation=natural(reduction.keq, system.mass))
+    try:
+        oscillation = natural(reduction.keq, system.mass)
+    except UnsolvableError as exc:
+        raise UnsolvableError(exc.message, file=system.file, line=system.line, field="mass") from None
+    return Result(system=system, reduction=reduction, oscillation=oscillation)
 
 
 def solve_text(text: str, file: str = "<input>", *, fast: bool = True) -> Iterator[Outcome]:

@@ -179,3 +179,18 @@ def test_long_chain_is_exact_and_linear() -> None:
     assert r.keq == pytest.approx(3.0 / n, rel=1e-10)
     assert len(r.steps) == n - 1
     assert math.isfinite(r.keq)
+
+
+def test_to_networkx_has_one_edge_per_spring_and_merged_supports() -> None:
+    from springnet.graph import to_networkx
+
+    system = make([("ceiling", "n1", 1.0), ("n1", "mass", 2.0), ("mass", "floor", 3.0)], ground=("ceiling", "floor"))
+    graph = to_networkx(system)
+    assert {(frozenset((u, v)), key, k) for u, v, key, k in graph.edges(keys=True, data="k")} == {
+        (frozenset(("ground", "n1")), "k1", 1.0),
+        (frozenset(("n1", "mass")), "k2", 2.0),
+        (frozenset(("mass", "ground")), "k3", 3.0),
+    }
+    assert graph.nodes["mass"]["role"] == "mass" and graph.nodes["ground"]["role"] == "support"
+    separate = to_networkx(system, merge_supports=False)
+    assert {"ceiling", "floor"} <= set(separate) and "ground" not in separate

@@ -1,0 +1,62 @@
+"""Rendering: machine formats keep every bit of every number; the table is for people."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from springnet import Spring, System, solve_system
+from springnet.render import render
+
+positive = st.floats(min_value=1e-300, max_value=1e300, allow_nan=False, allow_infinity=False)
+
+
+def result(k1: float, k2: float, mass: float):  # noqa: ANN201
+    springs = (Spring("a", "mass", "n", k1), Spring("b", "n", "ground", k2), Spring("c", "mass", "ground", k1))
+    return solve_system(System(name="t", mass=mass, springs=springs))
+
+
+@settings(max_examples=300)
+@given(positive, positive, positive)
+def test_json_ndjson_and_csv_numbers_read_back_exactly(k1: float, k2: float, mass: float) -> None:
+    r = result(k1, k2, mass)
+    expected = r.to_dict()
+    for fmt in ("json", "ndjson"):
+        out = io.StringIO()
+        list(render([r], out, fmt))
+        text = out.getvalue()
+        obj = json.loads(text)[0] if fmt == "json" else json.loads(text.splitlines()[0])
+        assert obj == json.loads(json.dumps(expected))  # tuples become lists; floats unchanged
+        for key in ("keq", "mass", "omega", "frequency", "period"):
+            assert obj[key] == expected[key]
+    out = io.StringIO()
+    list(render([r], out, "csv"))
+    (row,) = csv.DictReader(io.StringIO(out.getvalue()))
+    for key in ("keq", "mass", "omega", "frequency", "period"):
+        assert float(row[key]) == expected[key]
+
+
+def test_terminal_table_is_drawn_by_rich_with_colour() -> None:
+    out = io.StringIO()
+    list(render([result(3.0, 6.0, 2.0)], out, "table", terminal=True))
+    text = out.getvalue()
+    assert "\x1b[" in text and "─" in text
+    assert "springnet" in text and "reduction to keq" in text
+
+
+def test_plain_table_rounds_to_six_figures() -> None:
+    out = io.StringIO()
+    list(render([result(3.0, 6.0, 2.0)], out, "table"))
+    first, row = out.getvalue().splitlines()[:2]
+    assert first.split() == ["name", "keq", "(N/m)", "mass", "(kg)", "ω", "(rad/s)", "f", "(Hz)", "T", "(s)", "source"]
+    assert row.split()[:4] == ["t", "5", "2", "1.58114"]
+
+
+def test_empty_json_array_is_valid() -> None:
+    out = io.StringIO()
+    list(render([], out, "json"))
+    assert json.loads(out.getvalue()) == []
