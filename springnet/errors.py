@@ -74,5 +74,9 @@ class FreeBodyError(UnsolvableError):
     """The mass is joined to no support by springs: it is free, with no natural frequency."""
 
 
+class RigidBodyError(UnsolvableError):
+    """Rigid links fix the mass to a support: nothing is left to vibrate."""
+
+
 class NotSeriesParallelError(UnsolvableError):
     """Series and parallel rules alone cannot reduce the network to one spring."""

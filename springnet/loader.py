@@ -25,6 +25,8 @@ SYSTEM_KEYS = ("name", "kind", "mass", "ground", "springs")
 SPRING_KEYS = ("name", "between", "k")
 MASS_KEYS = ("value", "at")
 KINDS = ("translational",)
+#: ``k: rigid`` joins a spring's two nodes into one; it is kept as an infinite stiffness.
+RIGID = "rigid"
 
 
 def field_name(path: Path) -> str:
@@ -114,7 +116,10 @@ def _positive(doc: _Document, path: Path, value: Any, what: str, shown: Path | N
         if x > 0.0 and math.isfinite(x):
             return x
     got = _clip(doc.text(path, value)) if number else _shown(value)  # a number as written: 1e400, not .inf
-    raise doc.error(path, f"{what} must be a positive finite number, got {got}", shown=shown)
+    hint = ""
+    if what == "stiffness" and isinstance(value, str):
+        hint = "; did you mean 'rigid'?" if difflib.get_close_matches(value, [RIGID]) else " (or 'rigid')"
+    raise doc.error(path, f"{what} must be a positive finite number, got {got}{hint}", shown=shown)
 
 
 def _node(doc: _Document, path: Path, value: Any, what: str = "a node name") -> str:
@@ -240,7 +245,7 @@ def _spring(doc: _Document, i: int, item: Any, explicit: dict[str, int]) -> Spri
         name=name or "",
         a=_node(doc, ends_path[0], a),
         b=_node(doc, ends_path[1], b),
-        k=_positive(doc, k_path, k, "stiffness", shown=(*path, "k")),
+        k=math.inf if k == RIGID else _positive(doc, k_path, k, "stiffness", shown=(*path, "k")),
     )
 
 

@@ -45,15 +45,16 @@ class System:
 class Step(NamedTuple):
     """One application of a reduction rule.
 
-    ``rule`` is ``parallel``, ``series`` or ``dead-end``; ``springs`` are the inputs,
-    ``result`` the name of the spring they become (``None`` for a dead end, which is
-    dropped), ``k`` the stiffness of the result (of the dropped spring for a dead end).
+    ``rule`` is ``rigid``, ``parallel``, ``series``, ``dead-end`` or ``nodal``; ``springs``
+    are the inputs, ``result`` the name of the spring they become (``None`` for a dead end,
+    which is dropped, and for a rigid link, which joins its two nodes into one), ``k`` the
+    stiffness of the result (of the dropped spring for a dead end; ``None`` when rigid).
     """
 
     rule: str
     springs: tuple[str, ...]
     result: str | None
-    k: float
+    k: float | None
 
     def to_dict(self) -> dict[str, Any]:
         # ``springs`` stays a tuple: JSON writes it as a list. One C-level call per step.
@@ -65,12 +66,17 @@ _STEP_KEYS = Step._fields
 
 @dataclass(frozen=True, slots=True)
 class Reduction:
-    """The network reduced to one spring ``keq`` between the mass and the fixed node."""
+    """The network reduced to one spring ``keq`` between the mass and the fixed node.
+
+    ``core`` holds the springs the rules could not reduce, solved by nodal analysis, as
+    (name, a, b, k), the fixed node being ``reduce.GROUND``; empty when the rules sufficed.
+    """
 
     keq: float
     steps: tuple[Step, ...]
     unused: tuple[str, ...] = ()
     method: str = "series-parallel"
+    core: tuple[tuple[str, Any, Any, float], ...] = ()
 
 
 @dataclass(frozen=True, slots=True)

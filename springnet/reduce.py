@@ -12,7 +12,7 @@ import math
 from collections import deque
 from collections.abc import Hashable, Iterable
 
-from .errors import FreeBodyError, NotSeriesParallelError
+from .errors import FreeBodyError, NotSeriesParallelError, RigidBodyError
 from .model import Reduction, Spring, Step, System
 from .perf import no_gc
 
@@ -50,7 +50,7 @@ Node = Hashable
 
 
 class _Namer:
-    """Names for the springs that reductions make: ``P1, P2, …`` and ``S1, S2, …``.
+    """Names for the springs that reductions make: ``P1, …``, ``S1, …`` and ``N1`` (nodal).
 
     A name the input already uses is skipped, so a result never shadows a spring.
     """
@@ -58,8 +58,8 @@ class _Namer:
     def __init__(self, taken: Iterable[str]) -> None:
         # Only names of the same shape can clash; most inputs have none, and then the
         # next name needs no look-up.
-        self._taken = {name for name in taken if name[:1] in ("P", "S") and name[1:].isdigit()}
-        self._count = {"P": 0, "S": 0}
+        self._taken = {name for name in taken if name[:1] in ("P", "S", "N") and name[1:].isdigit()}
+        self._count = {"P": 0, "S": 0, "N": 0}
 
     def next(self, prefix: str) -> str:
         count = self._count[prefix] + 1
@@ -87,12 +87,17 @@ class _Network:
         self.unused: list[str] = []  # springs that carry no load (composites included)
         self.namer = _Namer(s.name for s in system.springs)
         supports = set(system.ground)
+        merged = self._rigid(system, supports)
         adj: dict[Node, dict[Node, int]] = {system.mass_node: {}, GROUND: {}}
         names, ks = self.names, self.ks
         more: dict[int, list[Spring]] = {}  # the springs beside an edge's first one
         for spring in system.springs:
             a: Node = GROUND if spring.a in supports else spring.a
             b: Node = GROUND if spring.b in supports else spring.b
+            if merged:
+                if spring.k == math.inf:
+                    continue
+                a, b = merged.get(a, a), merged.get(b, b)
             if a == b:
                 self.unused.append(spring.name)
                 continue
@@ -118,18 +123,73 @@ class _Network:
             names[edge], ks[edge] = name, k
         self.adj = adj
 
+    def _rigid(self, system: System, supports: set[str]) -> dict[Node, Node]:
+        """Join the nodes of each rigid link into one; the node each node became.
 
-def reduce_system(system: System) -> Reduction:
+        The joined node is the fixed node if a support is among them, else the mass's node
+        if it is, else the first to appear. A rigid link from the mass to a support leaves
+        nothing to vibrate: :class:`RigidBodyError`.
+        """
+        rigid = [s for s in system.springs if s.k == math.inf]
+        if not rigid:
+            return {}
+        mass = system.mass_node
+        parent: dict[Node, Node] = {}
+
+        def find(n: Node) -> Node:
+            root = n
+            while parent.get(root, root) != root:
+                root = parent[root]
+            while parent.get(n, n) != root:
+                parent[n], n = root, parent[n]
+            return root
+
+        def rank(n: Node) -> int:
+            return 0 if n is GROUND else 1 if n == mass else 2
+
+        for spring in rigid:
+            a = find(GROUND if spring.a in supports else spring.a)
+            b = find(GROUND if spring.b in supports else spring.b)
+            if a == b:  # already one node: a self-loop carries nothing, else it is redundant
+                if spring.a == spring.b or (spring.a in supports and spring.b in supports):
+                    self.unused.append(spring.name)
+                else:
+                    self.steps.append(Step("rigid", (spring.name,), None, None))
+                continue
+            if rank(b) < rank(a):
+                a, b = b, a
+            parent[b] = a
+            self.steps.append(Step("rigid", (spring.name,), None, None))
+            if find(mass) is GROUND:
+                raise RigidBodyError(
+                    f"the mass is joined rigidly to a support (rigid links: {', '.join(s.name for s in rigid)}): "
+                    "it cannot vibrate",
+                    file=system.file,
+                    line=system.line,
+                    field="springs",
+                )
+        return {n: find(n) for n in list(parent)}
+
+
+METHODS = ("auto", "series-parallel", "nodal")
+
+
+def reduce_system(system: System, method: str = "auto") -> Reduction:
     """Reduce ``system``'s network to the stiffness ``keq`` felt by its mass.
 
-    Raises :class:`FreeBodyError` when no spring path joins the mass to a support and
-    :class:`NotSeriesParallelError` when the rules leave more than one spring.
+    ``method="auto"`` applies the series and parallel rules, then solves what they leave
+    (the irreducible core: a bridge, a grid) by nodal analysis; ``"series-parallel"`` uses
+    the rules alone and raises :class:`NotSeriesParallelError` if they leave more than one
+    spring; ``"nodal"`` solves the whole network nodally, with no rule (a check on the
+    rules). Raises :class:`FreeBodyError` when no spring path joins the mass to a support.
     """
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {', '.join(METHODS)}, not {method!r}")
     with no_gc():
-        return _reduce(system)
+        return _reduce(system, method)
 
 
-def _reduce(system: System) -> Reduction:
+def _reduce(system: System, method: str) -> Reduction:
     net = _Network(system)
     adj = net.adj
     mass = system.mass_node
@@ -153,8 +213,9 @@ def _reduce(system: System) -> Reduction:
         elif degree == 2:
             work.append(node)
 
-    for node in adj:
-        enqueue(node)
+    if method != "nodal":
+        for node in adj:
+            enqueue(node)
     names, ks, steps, namer = net.names, net.ks, net.steps, net.namer
     while ends or work:
         node = ends.popleft() if ends else work.popleft()
@@ -189,11 +250,33 @@ def _reduce(system: System) -> Reduction:
         elif not row:
             del adj[node]
 
-    left = {edge for row in adj.values() for edge in row.values()}
-    if len(left) != 1:
+    left = sorted({edge for row in adj.values() for edge in row.values()})
+    unused = _leaves_in_order(system, net.unused, net.steps)
+    if len(left) == 1 and method != "nodal":
+        return Reduction(keq=net.ks[left[0]], steps=tuple(net.steps), unused=unused)
+    if method == "series-parallel":
         raise _not_series_parallel(system, adj, net.names)
-    keq = net.ks[left.pop()]
-    return Reduction(keq=keq, steps=tuple(net.steps), unused=_leaves_in_order(system, net.unused, net.steps))
+    return _nodal_core(system, net, left, unused, forced=method == "nodal")
+
+
+def _nodal_core(
+    system: System, net: _Network, left: list[int], unused: tuple[str, ...], *, forced: bool = False
+) -> Reduction:
+    """Solve the springs the rules leave by nodal analysis: one ``nodal`` step."""
+    from . import nodal
+
+    ends: dict[int, tuple[Node, Node]] = {}
+    for u, row in net.adj.items():
+        for v, edge in row.items():
+            ends.setdefault(edge, (u, v))
+    core = tuple((net.names[e], *ends[e], net.ks[e]) for e in left)
+    keq = nodal.keq([(a, b, k) for _, a, b, k in core], system.mass_node, GROUND)
+    applied = not forced and any(s.rule != "rigid" for s in net.steps)
+    name = net.namer.next("N")
+    steps = (*net.steps, Step("nodal", tuple(c[0] for c in core), name, keq))
+    return Reduction(
+        keq=keq, steps=steps, unused=unused, method="series-parallel+nodal" if applied else "nodal", core=core
+    )
 
 
 def _key(node: Node) -> tuple[bool, str]:

@@ -47,7 +47,15 @@ def messages(text: str, fast: bool = True, file: str = "fig.yaml") -> list[str]:
         ),
         (
             "mass: 1\nsprings:\n  - [mass, ground, stiff]\n",
-            "fig.yaml:3: springs[0].k: stiffness must be a positive finite number, got 'stiff'",
+            "fig.yaml:3: springs[0].k: stiffness must be a positive finite number, got 'stiff' (or 'rigid')",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [mass, ground, rigd]\n",
+            "fig.yaml:3: springs[0].k: stiffness must be a positive finite number, got 'rigd'; did you mean 'rigid'?",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [mass, a, 5]\n  - {name: weld, between: [a, mass], k: rigid}\n  - [a, ground, rigid]\n",
+            "fig.yaml:1: springs: the mass is joined rigidly to a support (rigid links: weld, k3): it cannot vibrate",
         ),
         (
             "mass: 1\nsprings:\n  - [mass, ground, true]\n",
@@ -55,7 +63,7 @@ def messages(text: str, fast: bool = True, file: str = "fig.yaml") -> list[str]:
         ),
         (
             "mass: 1\nsprings:\n  - [mass, ground, '100']\n",
-            "fig.yaml:3: springs[0].k: stiffness must be a positive finite number, got '100'",
+            "fig.yaml:3: springs[0].k: stiffness must be a positive finite number, got '100' (or 'rigid')",
         ),
         (
             "mass: 1\nsprings:\n  - [mass, ground, ]\n",
@@ -145,11 +153,6 @@ def messages(text: str, fast: bool = True, file: str = "fig.yaml") -> list[str]:
             "mass: 1\nsprings:\n  - [mass, a, 1]\n  - [b, ground, 1]\n",
             "fig.yaml:1: springs: the mass is free: no path of springs joins node 'mass' to a support "
             "(supports: 'ground'); there is no natural frequency",
-        ),
-        (
-            "mass: {value: 1, at: a}\nground: d\nsprings:\n  - [a, b, 1]\n  - [a, c, 1]\n  - [b, c, 1]\n  - [b, d, 1]\n  - [c, d, 1]\n",
-            "fig.yaml:1: springs: the network is not series-parallel: series and parallel rules leave 5 springs "
-            "(k1, k2, k3, k4, k5) between nodes ground, a, b, c",
         ),
     ],
 )

@@ -8,7 +8,8 @@ import networkx as nx
 import pytest
 from conftest import nodal_keq
 from hypothesis import given, settings
-from strategies import networks
+from hypothesis import strategies as st
+from strategies import networks, stiffness
 
 from springnet import FreeBodyError, NotSeriesParallelError, Spring, System, parallel, reduce_system, series
 
@@ -136,11 +137,65 @@ def test_free_mass() -> None:
         reduce_system(make([("mass", "ground", 1.0)], mass="cart"))
 
 
-def test_bridge_is_not_series_parallel() -> None:
+def bridge_keq(k1: float, k2: float, k3: float, k4: float, k5: float) -> float:
+    """Closed form of the bridge a-b (k1), a-c (k2), b-c (k3), b-d (k4), c-d (k5), from a to d."""
+    top = k1 * k2 * (k4 + k5) + (k1 + k2) * k4 * k5 + k3 * (k1 + k2) * (k4 + k5)
+    return top / ((k1 + k4) * (k2 + k5) + k3 * (k1 + k2 + k4 + k5))
+
+
+@pytest.mark.parametrize("ks", [(1.0, 1.0, 1.0, 1.0, 1.0), (1.0, 2.0, 3.0, 4.0, 5.0), (1e3, 2e5, 7.0, 3e4, 0.5)])
+def test_bridge_by_nodal_analysis_matches_its_closed_form(ks: tuple[float, ...]) -> None:
+    names = [("a", "b"), ("a", "c"), ("b", "c"), ("b", "d"), ("c", "d")]
+    bridge = [(a, b, k) for (a, b), k in zip(names, ks, strict=True)]
+    r = reduce_system(make(bridge, ground=("d",), mass="a"))
+    assert r.keq == pytest.approx(bridge_keq(*ks), rel=1e-12)
+    assert r.method == "nodal"
+    assert r.steps[-1].rule == "nodal" and r.steps[-1].springs == ("k1", "k2", "k3", "k4", "k5")
+
+
+def test_bridge_is_not_series_parallel_when_asked_for_rules_only() -> None:
     bridge = [("a", "b", 1.0), ("a", "c", 2.0), ("b", "c", 3.0), ("b", "d", 4.0), ("c", "d", 5.0)]
     with pytest.raises(NotSeriesParallelError) as info:
-        reduce_system(make(bridge, ground=("d",), mass="a"))
+        reduce_system(make(bridge, ground=("d",), mass="a"), method="series-parallel")
     assert "leave 5 springs (k1, k2, k3, k4, k5) between nodes ground, a, b, c" in str(info.value)
+
+
+def test_bridge_inside_series_parallel_parts() -> None:
+    # A bridge behind a series spring, with a parallel pair on one arm and a dead end.
+    springs = [
+        ("mass", "a", 10.0),
+        ("a", "b", 1.0),
+        ("a", "b", 1.0),
+        ("a", "c", 2.0),
+        ("b", "c", 3.0),
+        ("b", "d", 4.0),
+        ("c", "d", 5.0),
+        ("c", "tip", 9.0),
+    ]
+    r = reduce_system(make(springs, ground=("d",)))
+    assert r.keq == pytest.approx(series(10.0, bridge_keq(2.0, 2.0, 3.0, 4.0, 5.0)), rel=1e-12)
+    assert r.method == "series-parallel+nodal"
+    # 'a' meets three springs, so the spring from the mass joins the core with the bridge.
+    assert [(s.rule, s.springs, s.result) for s in r.steps] == [
+        ("parallel", ("k2", "k3"), "P1"),
+        ("dead-end", ("k8",), None),
+        ("nodal", ("k1", "P1", "k4", "k5", "k6", "k7"), "N1"),
+    ]
+    assert r.unused == ("k8",)
+
+
+@pytest.mark.parametrize(("rows", "cols"), [(2, 2), (3, 4), (6, 6), (10, 7)])
+def test_grid_matches_an_independent_dense_solve(rows: int, cols: int) -> None:
+    springs = []
+    for i in range(rows):
+        for j in range(cols):
+            if j + 1 < cols:
+                springs.append((f"n{i}_{j}", f"n{i}_{j + 1}", 100.0 + i + 3 * j))
+            if i + 1 < rows:
+                springs.append((f"n{i}_{j}", f"n{i + 1}_{j}", 50.0 + 2 * i + j))
+    springs = [(a.replace("n0_0", "mass"), b.replace(f"n{rows - 1}_{cols - 1}", "ground"), k) for a, b, k in springs]
+    r = reduce_system(make(springs))
+    assert r.keq == pytest.approx(nodal_keq(springs, "mass", ["ground"]), rel=1e-12)
 
 
 def test_same_input_gives_the_same_trace() -> None:
@@ -194,3 +249,61 @@ def test_to_networkx_has_one_edge_per_spring_and_merged_supports() -> None:
     assert graph.nodes["mass"]["role"] == "mass" and graph.nodes["ground"]["role"] == "support"
     separate = to_networkx(system, merge_supports=False)
     assert {"ceiling", "floor"} <= set(separate) and "ground" not in separate
+
+
+@settings(max_examples=200, deadline=None)
+@given(networks())
+def test_nodal_route_agrees_with_the_rules_on_series_parallel_networks(net: tuple) -> None:
+    springs, supports, _ = net
+    system = make(springs, ground=tuple(supports))
+    by_rules, by_nodes = reduce_system(system), reduce_system(system, method="nodal")
+    assert by_nodes.keq == pytest.approx(by_rules.keq, rel=1e-12)
+    assert by_nodes.method == "nodal"
+
+
+@st.composite
+def random_graphs(draw: st.DrawFn) -> list[tuple[str, str, float]]:
+    """Connected random networks, most of them not series-parallel."""
+    n = draw(st.integers(3, 12))
+    nodes = ["mass", "ground", *(f"n{i}" for i in range(n - 2))]
+    # A random spanning tree keeps every node connected, then extra edges make cycles.
+    springs = []
+    for i in range(1, n):
+        springs.append((nodes[draw(st.integers(0, i - 1))], nodes[i], draw(stiffness)))
+    for _ in range(draw(st.integers(0, 2 * n))):
+        a, b = draw(st.sampled_from(nodes)), draw(st.sampled_from(nodes))
+        if a != b:
+            springs.append((a, b, draw(stiffness)))
+    return springs
+
+
+@settings(max_examples=300, deadline=None)
+@given(random_graphs())
+def test_any_network_matches_an_independent_dense_solve(springs: list[tuple[str, str, float]]) -> None:
+    r = reduce_system(make(springs))
+    assert r.keq == pytest.approx(nodal_keq(springs, "mass", ["ground"]), rel=1e-10)
+    assert r.method in ("series-parallel", "nodal", "series-parallel+nodal")
+
+
+def test_rigid_links_join_their_nodes() -> None:
+    inf = math.inf
+    # mass -k1- n1 =rigid= n2, and n1, n2 each to ground: k1 in series with (k3 + k4).
+    springs = [("mass", "n1", 30.0), ("n1", "n2", inf), ("n1", "ground", 10.0), ("n2", "ground", 20.0)]
+    r = reduce_system(make(springs))
+    assert r.keq == pytest.approx(series(30.0, 30.0), rel=1e-15)
+    assert r.steps[0] == ("rigid", ("k2",), None, None)
+    # The same with the rigid link replaced by a very stiff spring, solved independently.
+    stiff = [(a, b, 1e13 if k == inf else k) for a, b, k in springs]
+    assert r.keq == pytest.approx(nodal_keq(stiff, "mass", ["ground"]), rel=1e-9)
+
+
+def test_rigid_link_to_a_support_makes_a_node_part_of_the_ground() -> None:
+    springs = [("mass", "a", 5.0), ("a", "ground", math.inf), ("mass", "ground", 7.0)]
+    assert reduce_system(make(springs)).keq == 12.0
+
+
+def test_rigid_link_from_mass_to_ground_is_a_clear_error() -> None:
+    from springnet import RigidBodyError
+
+    with pytest.raises(RigidBodyError, match=r"joined rigidly to a support \(rigid links: k2\)"):
+        reduce_system(make([("mass", "ground", 5.0), ("mass", "ground", math.inf)]))
