@@ -39,6 +39,26 @@ def write_parallel_chains(path: Path, branches: int, length: int) -> int:
     return n
 
 
+def write_grid(path: Path, side: int) -> int:
+    """A side × side grid of springs (not series-parallel): mass at one corner, ground opposite."""
+
+    def node(i: int, j: int) -> str:
+        if (i, j) == (0, 0):
+            return "mass"
+        return "ground" if (i, j) == (side - 1, side - 1) else f"n{i}_{j}"
+
+    lines = ["name: grid", "mass: 10.0", "springs:"]
+    n = 0
+    for i in range(side):
+        for j in range(side):
+            for di, dj in ((0, 1), (1, 0)):
+                if i + di < side and j + dj < side:
+                    n += 1
+                    lines.append(f"  - [{node(i, j)}, {node(i + di, j + dj)}, {1000.0 + n % 89}]")
+    path.write_text("\n".join(lines) + "\n")
+    return n
+
+
 def write_batch(path: Path, systems: int) -> int:
     """``systems`` documents of 8 springs each: a small series-parallel network."""
     docs = []
@@ -92,6 +112,7 @@ def stages(path: Path) -> dict[str, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true", help="best of 2 instead of 5")
+    parser.add_argument("--heavy", action="store_true", help="also the 10^6-spring grid (a minute or more)")
     args = parser.parse_args()
     repeat = 2 if args.quick else 5
     DATA.mkdir(exist_ok=True)
@@ -99,6 +120,8 @@ def main() -> None:
     batch = DATA / "batch-1e4.yaml"
     springs = write_parallel_chains(big, branches=1000, length=100)
     write_batch(batch, 10_000)
+    grid = DATA / "grid-1e5.yaml"
+    grid_springs = write_grid(grid, 224)
     small = ROOT / "examples" / "fig-2-8.yaml"
 
     baseline, base_rss = timed([sys.executable, "-c", "import typer, rich, networkx, yaml"], repeat)
@@ -113,9 +136,20 @@ def main() -> None:
         (f"solve {springs:,}-spring network --format json", [str(SCRIPT), "solve", str(big), "-f", "json"], "< 1 s"),
         ("solve 10^4 systems × 8 springs --format ndjson", [str(SCRIPT), "solve", str(batch), "-f", "ndjson"], "< 1 s"),
         ("solve 10^4 systems × 8 springs (table)", [str(SCRIPT), "solve", str(batch)], ""),
+        (f"solve {grid_springs:,}-spring grid --format json", [str(SCRIPT), "solve", str(grid), "-f", "json"], "< 2 s"),
+        ("  the same with --loads", [str(SCRIPT), "solve", str(grid), "-f", "json", "--loads"], ""),
     ]
+    heavy = []
+    if args.heavy:
+        huge = DATA / "grid-1e6.yaml"
+        huge_springs = write_grid(huge, 708)
+        cmd = [str(SCRIPT), "solve", str(huge), "-f", "json"]
+        heavy.append((f"solve {huge_springs:,}-spring grid --format json", cmd, "< 15 s, < 3 GB"))
     for label, cmd, target in cases:
         seconds, rss = timed(cmd, repeat)
+        rows.append((label, seconds, rss, target))
+    for label, cmd, target in heavy:
+        seconds, rss = timed(cmd, 1)
         rows.append((label, seconds, rss, target))
 
     width = max(len(r[0]) for r in rows)

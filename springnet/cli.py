@@ -17,7 +17,7 @@ from . import __version__
 from .errors import SourceError, SpringnetError
 from .loader import iter_systems
 from .model import Failure, Outcome
-from .pipeline import solve_text
+from .pipeline import Options, solve_text
 from .render import render
 
 app = typer.Typer(
@@ -30,6 +30,12 @@ app = typer.Typer(
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 STDIN = "-"
+
+
+class Method(str, Enum):
+    auto = "auto"
+    series_parallel = "series-parallel"
+    nodal = "nodal"
 
 
 class Format(str, Enum):
@@ -134,6 +140,26 @@ def solve(
         Format, typer.Option("--format", "-f", help="Output: table for people; json, ndjson or csv for programs.")
     ] = Format.table,
     all_steps: Annotated[bool, typer.Option("--all-steps", help="Show every reduction step in the table.")] = False,
+    loads: Annotated[
+        bool,
+        typer.Option(
+            "--loads",
+            help="Each spring's deflection, force and energy under the static force at the mass "
+            "(`force:` in the file, default 1 N), and ∂f/∂k for every spring.",
+        ),
+    ] = False,
+    sensitivity: Annotated[
+        bool, typer.Option("--sensitivity", help="∂f/∂k for every spring: which to stiffen to raise f most.")
+    ] = False,
+    formula: Annotated[bool, typer.Option("--formula", help="keq as a formula in the springs' names.")] = False,
+    method: Annotated[
+        Method,
+        typer.Option(
+            "--method",
+            help="auto: series-parallel rules, then nodal analysis of what they leave; "
+            "series-parallel: the rules alone; nodal: nodal analysis of the whole network.",
+        ),
+    ] = Method.auto,
 ) -> None:
     """Reduce each system's springs to keq and report ω, f and T.
 
@@ -141,9 +167,12 @@ def solve(
     system was solved, 1 when any failed, 2 for a usage error.
 
     Example: springnet solve examples/fig-2-8.yaml --format json
+
+    Example: springnet solve examples/bridge.yaml --loads --formula
     """
     sources = _sources(files)
-    outcomes = _each_file(sources, solve_text)
+    options = Options(method=method.value, loads=loads, sensitivity=sensitivity, formula=formula)
+    outcomes = _each_file(sources, lambda text, name: solve_text(text, name, options))
     written = render(
         outcomes,
         sys.stdout,

@@ -21,7 +21,7 @@ from .perf import no_gc
 
 Path = tuple[str | int, ...]
 
-SYSTEM_KEYS = ("name", "kind", "mass", "ground", "springs")
+SYSTEM_KEYS = ("name", "kind", "mass", "ground", "springs", "force")
 SPRING_KEYS = ("name", "between", "k")
 MASS_KEYS = ("value", "at")
 KINDS = ("translational",)
@@ -131,6 +131,15 @@ def _node(doc: _Document, path: Path, value: Any, what: str = "a node name") -> 
     if value is None or isinstance(value, (dict, list)):
         raise doc.error(path, f"{what} must be text, got {_shown(value)}")
     return doc.text(path, value)
+
+
+def _force(doc: _Document, value: Any) -> float:
+    """The static force at the mass (N): any finite number but zero; its sign is its direction."""
+    number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if number and value != 0 and math.isfinite(value) and abs(value) <= _LARGEST:
+        return float(value)
+    got = _clip(doc.text(("force",), value)) if number else _shown(value)
+    raise doc.error(("force",), f"force must be a finite, non-zero number (N), got {got}")
 
 
 def _mass(doc: _Document, data: dict[str, Any]) -> tuple[float, str]:
@@ -264,6 +273,7 @@ def _system(sub: _Document, data: Any, number: int) -> System:
             where, f"node {at!r} holds the mass and is also a support: a mass fixed to the ground cannot move"
         )
     springs = _springs(sub, data)
+    force = _force(sub, data["force"]) if "force" in data else 1.0
     name = sub.text(("name",), data["name"]) if data.get("name") is not None else f"{_stem(sub.file)}#{number}"
     return System(
         name=name,
@@ -273,6 +283,7 @@ def _system(sub: _Document, data: Any, number: int) -> System:
         ground=ground,
         source=f"{sub.file}#{number}",
         file=sub.file,
+        force=force,
         line=sub.line() if not sub.prefix else None,
         locate=sub.line if sub.prefix else None,  # a second parse: only if an error needs it
     )

@@ -39,6 +39,7 @@ class System:
     source: str = "<input>#1"
     file: str | None = None
     line: int | None = None
+    force: float = 1.0  # N: the static force at the mass for --loads
     locate: Callable[[], int | None] | None = field(default=None, compare=False, repr=False)
 
 
@@ -77,6 +78,7 @@ class Reduction:
     unused: tuple[str, ...] = ()
     method: str = "series-parallel"
     core: tuple[tuple[str, Any, Any, float], ...] = ()
+    spring: str = ""  # the name of the one spring left: the last step's result, or an input's
 
 
 @dataclass(frozen=True, slots=True)
@@ -90,11 +92,14 @@ class Oscillation:
 
 @dataclass(frozen=True, slots=True)
 class Result:
-    """A solved system."""
+    """A solved system; ``loads`` and ``formula`` when they were asked for."""
 
     system: System
     reduction: Reduction
     oscillation: Oscillation
+    loads: Any = None  # springnet.loads.Loads
+    formula: Any = None  # springnet.formula.Formula
+    sensitivity_only: bool = False  # report the sensitivities without each spring's loads
     ok: bool = field(default=True, init=False)
 
     @property
@@ -120,6 +125,16 @@ class Result:
         if steps:
             out["steps"] = [s.to_dict() for s in self.reduction.steps]
         out["unused"] = list(self.reduction.unused)
+        if self.loads is not None:
+            if not self.sensitivity_only:
+                out["force"] = self.loads.force
+                out["displacement"] = self.loads.displacement
+                out["springs"] = [s.to_dict() for s in self.loads.springs]
+            out["sensitivity"] = dict(self.loads.sensitivity)
+        if self.formula is not None:
+            out["formula"] = self.formula.text
+            if self.formula.note:
+                out["formula_note"] = self.formula.note
         return out
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from collections.abc import Hashable, Iterable
+from collections.abc import Callable, Hashable, Iterable, Mapping
 
 from .errors import FreeBodyError, NotSeriesParallelError, RigidBodyError
 from .model import Reduction, Spring, Step, System
@@ -87,7 +87,7 @@ class _Network:
         self.unused: list[str] = []  # springs that carry no load (composites included)
         self.namer = _Namer(s.name for s in system.springs)
         supports = set(system.ground)
-        merged = self._rigid(system, supports)
+        merged = join_rigid(system, self.steps, self.unused)
         adj: dict[Node, dict[Node, int]] = {system.mass_node: {}, GROUND: {}}
         names, ks = self.names, self.ks
         more: dict[int, list[Spring]] = {}  # the springs beside an edge's first one
@@ -123,52 +123,68 @@ class _Network:
             names[edge], ks[edge] = name, k
         self.adj = adj
 
-    def _rigid(self, system: System, supports: set[str]) -> dict[Node, Node]:
-        """Join the nodes of each rigid link into one; the node each node became.
 
-        The joined node is the fixed node if a support is among them, else the mass's node
-        if it is, else the first to appear. A rigid link from the mass to a support leaves
-        nothing to vibrate: :class:`RigidBodyError`.
-        """
-        rigid = [s for s in system.springs if s.k == math.inf]
-        if not rigid:
-            return {}
-        mass = system.mass_node
-        parent: dict[Node, Node] = {}
+def join_rigid(system: System, steps: list[Step], unused: list[str]) -> dict[Node, Node]:
+    """Join the nodes of each rigid link into one: the node each joined node became.
 
-        def find(n: Node) -> Node:
-            root = n
-            while parent.get(root, root) != root:
-                root = parent[root]
-            while parent.get(n, n) != root:
-                parent[n], n = root, parent[n]
-            return root
+    Records a ``rigid`` step for each link in ``steps`` (a self-loop goes to ``unused``).
+    The joined node is the fixed node if a support is among them, else the mass's node
+    if it is, else the first to appear. A rigid link from the mass to a support leaves
+    nothing to vibrate: :class:`RigidBodyError`.
+    """
+    rigid = [s for s in system.springs if s.k == math.inf]
+    if not rigid:
+        return {}
+    supports = set(system.ground)
+    mass = system.mass_node
+    parent: dict[Node, Node] = {}
 
-        def rank(n: Node) -> int:
-            return 0 if n is GROUND else 1 if n == mass else 2
+    def find(n: Node) -> Node:
+        root = n
+        while parent.get(root, root) != root:
+            root = parent[root]
+        while parent.get(n, n) != root:
+            parent[n], n = root, parent[n]
+        return root
 
-        for spring in rigid:
-            a = find(GROUND if spring.a in supports else spring.a)
-            b = find(GROUND if spring.b in supports else spring.b)
-            if a == b:  # already one node: a self-loop carries nothing, else it is redundant
-                if spring.a == spring.b or (spring.a in supports and spring.b in supports):
-                    self.unused.append(spring.name)
-                else:
-                    self.steps.append(Step("rigid", (spring.name,), None, None))
-                continue
-            if rank(b) < rank(a):
-                a, b = b, a
-            parent[b] = a
-            self.steps.append(Step("rigid", (spring.name,), None, None))
-            if find(mass) is GROUND:
-                raise RigidBodyError(
-                    f"the mass is joined rigidly to a support (rigid links: {', '.join(s.name for s in rigid)}): "
-                    "it cannot vibrate",
-                    file=system.file,
-                    line=system.line,
-                    field="springs",
-                )
-        return {n: find(n) for n in list(parent)}
+    def rank(n: Node) -> int:
+        return 0 if n is GROUND else 1 if n == mass else 2
+
+    for spring in rigid:
+        a = find(GROUND if spring.a in supports else spring.a)
+        b = find(GROUND if spring.b in supports else spring.b)
+        if a == b:  # already one node: a self-loop carries nothing, else it is redundant
+            if spring.a == spring.b or (spring.a in supports and spring.b in supports):
+                unused.append(spring.name)
+            else:
+                steps.append(Step("rigid", (spring.name,), None, None))
+            continue
+        if rank(b) < rank(a):
+            a, b = b, a
+        parent[b] = a
+        steps.append(Step("rigid", (spring.name,), None, None))
+        if find(mass) is GROUND:
+            raise RigidBodyError(
+                f"the mass is joined rigidly to a support (rigid links: {', '.join(s.name for s in rigid)}): "
+                "it cannot vibrate",
+                file=system.file,
+                line=system.line,
+                field="springs",
+            )
+    return {n: find(n) for n in list(parent)}
+
+
+def node_map(system: System) -> Callable[[str], Node]:
+    """Each node's place in the reduced network: :data:`GROUND` for a support, the node a
+    rigid link joined it to, or itself."""
+    supports = set(system.ground)
+    merged = join_rigid(system, [], [])
+
+    def where(node: str) -> Node:
+        n: Node = GROUND if node in supports else node
+        return merged.get(n, n)
+
+    return where
 
 
 METHODS = ("auto", "series-parallel", "nodal")
@@ -194,7 +210,7 @@ def _reduce(system: System, method: str) -> Reduction:
     adj = net.adj
     mass = system.mass_node
 
-    part = _reach(adj, mass)
+    part = reach(adj, mass)
     if GROUND not in part:
         raise _free_body(system, adj)
     detached = {edge for node in [n for n in adj if n not in part] for edge in adj.pop(node).values()}
@@ -253,7 +269,7 @@ def _reduce(system: System, method: str) -> Reduction:
     left = sorted({edge for row in adj.values() for edge in row.values()})
     unused = _leaves_in_order(system, net.unused, net.steps)
     if len(left) == 1 and method != "nodal":
-        return Reduction(keq=net.ks[left[0]], steps=tuple(net.steps), unused=unused)
+        return Reduction(keq=net.ks[left[0]], steps=tuple(net.steps), unused=unused, spring=net.names[left[0]])
     if method == "series-parallel":
         raise _not_series_parallel(system, adj, net.names)
     return _nodal_core(system, net, left, unused, forced=method == "nodal")
@@ -274,21 +290,20 @@ def _nodal_core(
     applied = not forced and any(s.rule != "rigid" for s in net.steps)
     name = net.namer.next("N")
     steps = (*net.steps, Step("nodal", tuple(c[0] for c in core), name, keq))
-    return Reduction(
-        keq=keq, steps=steps, unused=unused, method="series-parallel+nodal" if applied else "nodal", core=core
-    )
+    method = "series-parallel+nodal" if applied else "nodal"
+    return Reduction(keq=keq, steps=steps, unused=unused, method=method, core=core, spring=name)
 
 
 def _key(node: Node) -> tuple[bool, str]:
     return (node is not GROUND, str(node))
 
 
-def _reach(adj: dict[Node, dict[Node, int]], start: Node) -> set[Node]:
-    """The nodes joined to ``start`` by springs."""
+def reach(adj: Mapping[Node, Iterable[Node]], start: Node) -> set[Node]:
+    """The nodes joined to ``start`` in an adjacency map (node → its neighbours)."""
     seen = {start}
     stack = [start]
     while stack:
-        for other in adj[stack.pop()]:
+        for other in adj.get(stack.pop(), ()):
             if other not in seen:
                 seen.add(other)
                 stack.append(other)

@@ -90,7 +90,13 @@ def _step_rows(r: Result, max_steps: int | None) -> tuple[list[list[str]], list[
     steps = r.reduction.steps
     shown = steps if max_steps is None else steps[:max_steps]
     rows = [
-        [str(i), s.rule, ", ".join(s.springs), s.result if s.result is not None else "(dropped)", _num(s.k)]
+        [
+            str(i),
+            s.rule,
+            ", ".join(s.springs),
+            s.result if s.result is not None else ("(joined)" if s.rule == "rigid" else "(dropped)"),
+            "rigid" if s.k is None else _num(s.k),
+        ]
         for i, s in enumerate(shown, 1)
     ]
     notes = []
@@ -100,7 +106,50 @@ def _step_rows(r: Result, max_steps: int | None) -> tuple[list[list[str]], list[
         notes.append(f"one spring joins the mass to the ground: keq = {_num(r.reduction.keq)} N/m")
     if r.reduction.unused:
         notes.append(f"unused (carry no load): {', '.join(r.reduction.unused)}")
+    if r.formula is not None:
+        notes.append(f"keq = {r.formula.text}" if r.formula.text else str(r.formula.note))
     return rows, notes
+
+
+LOADS = ("spring", "between", "k (N/m)", "deflection (m)", "force (N)", "energy (J)", "share")
+SENSITIVITY = ("rank", "spring", "∂f/∂k (Hz per N/m)", "share of energy")
+_LEFT.update({"spring", "between"})
+
+
+def _load_rows(r: Result) -> list[list[str]]:
+    return [
+        [
+            s.name,
+            " → ".join(s.between),
+            "rigid" if s.force is None else _num(s.k),
+            _num(s.deflection),
+            "—" if s.force is None else _num(s.force),
+            _num(s.energy),
+            f"{100 * s.energy_share:.1f}%",
+        ]
+        for s in r.loads.springs
+    ]
+
+
+def _sensitivity_rows(r: Result) -> list[list[str]]:
+    share = {s.name: s.energy_share for s in r.loads.springs}
+    return [
+        [str(i), name, _num(value), f"{100 * share[name]:.1f}%"] for i, (name, value) in enumerate(r.loads.ranked(), 1)
+    ]
+
+
+def _extra_tables(r: Result) -> list[tuple[str, tuple[str, ...], list[list[str]]]]:
+    """The loads and sensitivity tables a result carries: (title, headers, rows)."""
+    if r.loads is None:
+        return []
+    tables: list[tuple[str, tuple[str, ...], list[list[str]]]] = []
+    if not r.sensitivity_only:
+        force = f"{_num(r.loads.force)} N at the mass; it moves {_num(r.loads.displacement)} m"
+        tables.append((f"{r.name}: static loads ({force})", LOADS, _load_rows(r)))
+    tables.append(
+        (f"{r.name}: springs by influence on f (stiffen the first to raise f most)", SENSITIVITY, _sensitivity_rows(r))
+    )
+    return tables
 
 
 def _plain(out: IO[str], headers: tuple[str, ...], rows: list[list[str]]) -> None:
@@ -147,6 +196,9 @@ def write_table(
             _plain(out, STEPS, rows)
         for note in notes:
             out.write(f"  {note}\n")
+        for title, headers, extra in _extra_tables(r):
+            out.write(f"\n{title}\n")
+            _plain(out, headers, extra)
     out.flush()
 
 
@@ -174,6 +226,8 @@ def _rich_tables(out: IO[str], results: list[Result], max_steps: int | None) -> 
             console.print(f"[bold]{r.name}[/bold]")
         for note in notes:
             console.print(f"  {note}", markup=False, style="dim")
+        for title, headers, extra in _extra_tables(r):
+            console.print(table(title, headers, extra))
         console.print()
     if len(results) > TERMINAL_STEP_TABLES:
         more = len(results) - TERMINAL_STEP_TABLES

@@ -206,3 +206,40 @@ def test_no_input_on_a_terminal_is_a_usage_error() -> None:
     done = subprocess.run([str(SCRIPT), "solve"], stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=60)
     assert done.returncode == 1
     assert done.stderr == "<stdin>: no system found: the file holds no YAML document\n"
+
+
+BRIDGE = str(ROOT / "examples" / "bridge.yaml")
+
+
+def test_loads_sensitivity_and_formula_in_json() -> None:
+    result = run("solve", BRIDGE, "--loads", "--formula", "-f", "json")
+    assert result.exit_code == 0, result.stderr
+    (obj,) = json.loads(result.stdout)
+    assert obj["method"] == "nodal" and obj["steps"][-1]["rule"] == "nodal"
+    assert obj["force"] == 10.0 and obj["displacement"] == 10.0 / obj["keq"]
+    assert [s["name"] for s in obj["springs"]] == ["k1", "k2", "k3", "k4", "k5"]
+    assert set(obj["springs"][0]) == {"name", "between", "k", "deflection", "force", "energy", "energy_share"}
+    assert obj["springs"][0]["between"] == ["mass", "top"]
+    assert set(obj["sensitivity"]) == {"k1", "k2", "k3", "k4", "k5"}
+    assert obj["formula"].startswith("(k1*k2*k4 + ")
+
+
+def test_sensitivity_alone_and_no_extras_by_default() -> None:
+    (obj,) = json.loads(run("solve", BRIDGE, "--sensitivity", "-f", "json").stdout)
+    assert "sensitivity" in obj and "springs" not in obj and "formula" not in obj
+    (plain,) = json.loads(run("solve", BRIDGE, "-f", "json").stdout)
+    assert not {"sensitivity", "springs", "formula", "force"} & set(plain)
+
+
+def test_method_option() -> None:
+    rules_only = run("solve", BRIDGE, "--method", "series-parallel", "-f", "json")
+    assert rules_only.exit_code == 1
+    assert "the network is not series-parallel" in json.loads(rules_only.stdout)[0]["error"]
+    (nodal,) = json.loads(run("solve", FIG, "--method", "nodal", "-f", "json").stdout)
+    assert nodal["method"] == "nodal" and abs(nodal["keq"] - 1600.0) < 1e-9
+
+
+def test_tables_for_loads_and_influence() -> None:
+    out = run("solve", BRIDGE, "--loads", "--formula").stdout
+    for text in ("static loads (10 N at the mass", "springs by influence on f", "keq = (k1*k2*k4", "mass → top"):
+        assert text in out

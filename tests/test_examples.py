@@ -28,9 +28,13 @@ def test_example_solves_and_matches_a_nodal_solve(path: Path) -> None:
     systems = load(path.read_text(), str(path))
     assert [o["name"] for o in objects] == [s.name for s in systems]
     for obj, system in zip(objects, systems, strict=True):
-        expected = nodal_keq([(s.a, s.b, s.k) for s in system.springs], system.mass_node, system.ground)
-        assert obj["keq"] == pytest.approx(expected, rel=1e-12)
-        assert obj["omega"] == pytest.approx(math.sqrt(expected / system.mass), rel=1e-12)
+        # A rigid link is, to the oracle, a spring 10^8 times stiffer than the stiffest.
+        stiffest = max(s.k for s in system.springs if math.isfinite(s.k))
+        springs = [(s.a, s.b, s.k if math.isfinite(s.k) else 1e8 * stiffest) for s in system.springs]
+        rigid = len(springs) != sum(math.isfinite(s.k) for s in system.springs)
+        expected = nodal_keq(springs, system.mass_node, system.ground)
+        assert obj["keq"] == pytest.approx(expected, rel=1e-7 if rigid else 1e-12)
+        assert obj["omega"] == pytest.approx(math.sqrt(expected / system.mass), rel=1e-7 if rigid else 1e-12)
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)

@@ -1,0 +1,98 @@
+"""keq as a formula in the springs' names, the way a textbook solution writes it.
+
+Built with SymPy (imported only here) from the reduction's steps: a parallel step is a
+sum, a series step k1·k2/(k1 + k2). A core the rules could not reduce is solved
+symbolically when it is small: by Cramer's rule on the grounded stiffness matrix K,
+keq = det K / det K₀ with K₀ the minor without the mass's row and column; both are
+polynomials in the springs (sums over spanning forests, by the matrix-tree theorem).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from .model import Reduction, System
+
+#: A core of more springs than this gets a note instead of a symbolic solve.
+MAX_CORE_SPRINGS = 12
+#: Beyond this many springs in all, the formula would fill pages: a note instead.
+MAX_SPRINGS = 300
+
+
+@dataclass(frozen=True)
+class Formula:
+    """``text`` is the formula (``None`` with a ``note`` saying why there is none)."""
+
+    text: str | None
+    expression: Any = None  # the SymPy expression
+    note: str | None = None
+
+
+def keq_formula(system: System, reduction: Reduction) -> Formula:
+    """keq of ``reduction`` as a formula in the names of ``system``'s springs."""
+    import sympy
+
+    used = len(system.springs) - len(reduction.unused)
+    if used > MAX_SPRINGS:
+        return Formula(
+            None, note=f"no formula: {used} springs carry load (springnet writes one for at most {MAX_SPRINGS})"
+        )
+    symbols = {s.name: sympy.Symbol(s.name, positive=True) for s in system.springs}
+    exprs: dict[str, Any] = dict(symbols)
+    for step in reduction.steps:
+        if step.result is None:  # rigid links and dead ends add nothing to keq
+            continue
+        parts = [exprs[name] for name in step.springs]
+        if step.rule == "parallel":
+            exprs[step.result] = sympy.Add(*parts)
+        elif step.rule == "series":
+            a, b = parts
+            exprs[step.result] = a * b / (a + b)
+        elif step.rule == "nodal":
+            if len(reduction.core) > MAX_CORE_SPRINGS:
+                return Formula(
+                    None,
+                    note=f"no formula: the network's core of {len(reduction.core)} springs is not series-parallel "
+                    f"(springnet solves cores of at most {MAX_CORE_SPRINGS} springs symbolically)",
+                )
+            exprs[step.result] = _core(reduction.core, system.mass_node, exprs)
+    final = exprs[reduction.spring]
+    return Formula(text=to_text(final), expression=final)
+
+
+def _core(core: tuple[tuple[str, Any, Any, float], ...], mass: Any, exprs: dict[str, Any]) -> Any:
+    import sympy
+
+    from .reduce import GROUND
+
+    nodes = [mass] + sorted({n for _, a, b, _ in core for n in (a, b) if n is not GROUND and n != mass}, key=str)
+    index = {n: i for i, n in enumerate(nodes)}
+    # Placeholders keep the determinants small; the springs' own formulas go in after.
+    place = {name: sympy.Symbol(f"_c{i}", positive=True) for i, (name, *_) in enumerate(core)}
+    K = sympy.zeros(len(nodes), len(nodes))
+    for name, a, b, _ in core:
+        k = place[name]
+        ia, ib = index.get(a), index.get(b)
+        for i in (ia, ib):
+            if i is not None:
+                K[i, i] += k
+        if ia is not None and ib is not None:
+            K[ia, ib] -= k
+            K[ib, ia] -= k
+    whole = K.det(method="berkowitz")
+    minor = K[1:, 1:].det(method="berkowitz") if len(nodes) > 1 else sympy.Integer(1)
+    ratio = sympy.cancel(sympy.expand(whole) / sympy.expand(minor))
+    return ratio.xreplace({place[name]: exprs[name] for name, *_ in core})
+
+
+def to_text(expression: Any) -> str:
+    """The formula as text: names that are not identifiers are written in brackets."""
+    from sympy.printing.str import StrPrinter
+
+    class _Printer(StrPrinter):
+        def _print_Symbol(self, expr: Any) -> str:
+            name = str(expr.name)
+            return name if name.isidentifier() else f"[{name}]"
+
+    return str(_Printer().doprint(expression))
