@@ -1,11 +1,13 @@
 """The ``springnet`` command. The only module that touches argv, files and exit codes.
 
 Exit codes: 0 when every system was solved (or checked), 1 when any system or file
-failed, 2 for a usage error, 130 when interrupted.
+failed, 2 for a usage error, 130 when interrupted, 141 when the reader of the output has
+gone (``| head -1``).
 """
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Callable, Iterable, Iterator
 from enum import Enum
@@ -16,9 +18,9 @@ import typer
 from . import __version__
 from .errors import SourceError, SpringnetError
 from .loader import iter_systems
-from .model import Failure, Outcome
+from .model import Failure, Outcome, System
 from .pipeline import Options, solve_text
-from .render import render
+from .render import DEFAULT_MAX_STEPS, render
 
 app = typer.Typer(
     name="springnet",
@@ -29,6 +31,7 @@ app = typer.Typer(
 )
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+EXIT_BROKEN_PIPE = 128 + 13  # as a shell reports a process ended by SIGPIPE
 STDIN = "-"
 
 
@@ -123,7 +126,7 @@ def _each_file(files: list[str], job: Callable[[str, str], Iterable[T]]) -> Iter
         yield from job(text, name)
 
 
-def _report(outcomes: Iterable[Outcome]) -> int:
+def _report(outcomes: Iterable[Outcome | System]) -> int:
     """Pass over ``outcomes``, telling stderr of each failure; the exit code."""
     code = EXIT_OK
     for outcome in outcomes:
@@ -178,9 +181,15 @@ def solve(
         sys.stdout,
         fmt.value,
         terminal=sys.stdout.isatty(),
-        max_steps=None if all_steps else 40,
+        max_steps=None if all_steps else DEFAULT_MAX_STEPS,
     )
-    raise typer.Exit(_report(written))
+    try:
+        code = _report(written)
+    except BrokenPipeError:
+        # The reader has gone (`| head -1`): stop quietly, as tools killed by SIGPIPE do.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        code = EXIT_BROKEN_PIPE
+    raise typer.Exit(code)
 
 
 @app.command()
@@ -191,14 +200,14 @@ def check(files: Files = None) -> None:
 
     Example: springnet check examples/*.yaml
     """
-    code = EXIT_OK
-    for outcome in _each_file(_sources(files), iter_systems):
-        if isinstance(outcome, Failure):
-            typer.echo(str(outcome.error), err=True)
-            code = EXIT_FAILED
-        else:
-            typer.echo(f"ok {outcome.source} {outcome.name}: {len(outcome.springs)} springs")
-    raise typer.Exit(code)
+
+    def checked() -> Iterator[System | Failure]:
+        for outcome in _each_file(_sources(files), iter_systems):
+            if isinstance(outcome, System):
+                typer.echo(f"ok {outcome.source} {outcome.name}: {len(outcome.springs)} springs")
+            yield outcome
+
+    raise typer.Exit(_report(checked()))
 
 
 def main() -> None:

@@ -18,6 +18,7 @@ from . import yamlio
 from .errors import FieldError, InputError, SpringnetError
 from .model import Failure, Spring, System
 from .perf import no_gc
+from .yamlio import field_name
 
 Path = tuple[str | int, ...]
 
@@ -27,14 +28,6 @@ MASS_KEYS = ("value", "at")
 KINDS = ("translational",)
 #: ``k: rigid`` joins a spring's two nodes into one; it is kept as an infinite stiffness.
 RIGID = "rigid"
-
-
-def field_name(path: Path) -> str:
-    """``("springs", 3, "k")`` → ``springs[3].k``."""
-    out = ""
-    for part in path:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else part)
-    return out
 
 
 def _clip(text: str, limit: int = 40) -> str:
@@ -53,9 +46,11 @@ def _shown(value: Any) -> str:
         return ".nan" if math.isnan(value) else ("-.inf" if value < 0 else ".inf")
     if isinstance(value, dict):
         return "a mapping"
-    if isinstance(value, list):
+    if isinstance(value, (list, tuple)):
         return "a list"
-    return str(value)
+    if isinstance(value, int) and value.bit_length() > 10_000:
+        return "a number of thousands of digits"
+    return _clip(str(value))
 
 
 # Integers that yaml-rs reads whose text is not what str() gives back: 007, +7, 1_000, 0x1F.
@@ -68,7 +63,6 @@ class _Document:
 
     doc: yamlio.Document
     prefix: Path = ()  # where the system is in the document, e.g. ("systems", 2)
-    _odd_ints: bool | None = None
 
     @property
     def file(self) -> str:
@@ -89,10 +83,10 @@ class _Document:
         """A scalar used as a name, as written in the file: ``1.50`` stays ``1.50``."""
         if isinstance(value, str):
             return value
-        if type(value) is int:
-            if self._odd_ints is None:
-                self._odd_ints = bool(_ODD_INT.search(self.doc.text))
-            if not self._odd_ints:  # str() gives the text back; no need to look it up
+        if type(value) is int and value.bit_length() < 10_000:  # str() refuses 4,300 digits or more
+            if self.doc.odd_ints is None:  # once a document, however many systems it lists
+                self.doc.odd_ints = bool(_ODD_INT.search(self.doc.text))
+            if not self.doc.odd_ints:  # str() gives the text back; no need to look it up
                 return str(value)
         raw = self.doc.scalar_text((*self.prefix, *path))
         return raw if raw is not None else str(value)
@@ -100,6 +94,8 @@ class _Document:
 
 def _check_keys(doc: _Document, path: Path, mapping: dict[str, Any], allowed: tuple[str, ...]) -> None:
     for key in mapping:
+        if not isinstance(key, str):
+            raise doc.error(path, f"a key must be text, got {_shown(key)}")
         if key not in allowed:
             hint = difflib.get_close_matches(str(key), allowed, n=1)
             suggestion = f"; did you mean {hint[0]!r}?" if hint else f"; expected one of {', '.join(allowed)}"
@@ -136,7 +132,7 @@ def _node(doc: _Document, path: Path, value: Any, what: str = "a node name") -> 
 def _force(doc: _Document, value: Any) -> float:
     """The static force at the mass (N): any finite number but zero; its sign is its direction."""
     number = isinstance(value, (int, float)) and not isinstance(value, bool)
-    if number and value != 0 and math.isfinite(value) and abs(value) <= _LARGEST:
+    if number and value != 0 and -_LARGEST <= value <= _LARGEST:  # NaN fails this too
         return float(value)
     got = _clip(doc.text(("force",), value)) if number else _shown(value)
     raise doc.error(("force",), f"force must be a finite, non-zero number (N), got {got}")
@@ -201,7 +197,7 @@ def _springs(doc: _Document, data: dict[str, Any]) -> tuple[Spring, ...]:
             and b
             and (type(k) is float or type(k) is int)
             and 0 < k <= _LARGEST
-            and (name is None or (type(name) is str and name not in explicit))
+            and (name is None or (type(name) is str and name and name not in explicit))
         ):
             spring = Spring(name or f"k{i + 1}", a, b, float(k))
         else:
@@ -274,7 +270,8 @@ def _system(sub: _Document, data: Any, number: int) -> System:
         )
     springs = _springs(sub, data)
     force = _force(sub, data["force"]) if "force" in data else 1.0
-    name = sub.text(("name",), data["name"]) if data.get("name") is not None else f"{_stem(sub.file)}#{number}"
+    given = data.get("name")
+    name = _node(sub, ("name",), given, "a system's name") if given is not None else f"{_stem(sub.file)}#{number}"
     return System(
         name=name,
         mass=mass,
@@ -300,7 +297,7 @@ def iter_systems(text: str, file: str = "<input>", *, fast: bool = True) -> Iter
     A file holds one system per YAML document (documents separated by ``---``), or a
     document ``systems: [...]`` with a list of them. Systems are numbered in file order
     (``file#1``, ``file#2``, …); a document that is not valid YAML counts as one. ``fast``
-    picks the parser (see :mod:`springnet.yamlio`); both give the same systems.
+    picks the parser (see :mod:`springnet.yamlio`).
     """
     number = 0
     documents = 0

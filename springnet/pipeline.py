@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -26,6 +27,14 @@ def solve_system(system: System, options: Options | None = None) -> Result:
     """Reduce the network and find the natural frequency; raises a ``SpringnetError``."""
     options = options or Options()
     reduction = reduce_system(system, options.method)
+    if not 0.0 < reduction.keq < math.inf:
+        raise UnsolvableError(
+            f"keq is beyond the range of floating-point numbers ({reduction.keq!r}): "
+            "the stiffnesses are too far apart to combine",
+            file=system.file,
+            line=system.line,
+            field="springs",
+        )
     try:
         oscillation = natural(reduction.keq, system.mass)
     except UnsolvableError as exc:

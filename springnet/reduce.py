@@ -21,8 +21,14 @@ _LIST_LIMIT = 8
 
 
 def parallel(ks: Iterable[float]) -> float:
-    """Springs side by side share one deflection: their stiffnesses add."""
-    return math.fsum(ks)
+    """Springs side by side share one deflection: their stiffnesses add.
+
+    A sum beyond the float range is ``inf``, as float addition gives it; the caller says so.
+    """
+    try:
+        return math.fsum(ks)
+    except OverflowError:
+        return math.inf
 
 
 def series(k1: float, k2: float) -> float:
@@ -232,6 +238,32 @@ def _reduce(system: System, method: str) -> Reduction:
     if method != "nodal":
         for node in adj:
             enqueue(node)
+    _apply_rules(net, mass, ends, work, enqueue)
+    remaining = {edge for row in adj.values() for edge in row.values()}
+    if len(remaining) > 1 and method != "nodal":
+        # A part hanging off a single node (a bridge standing on the floor, say) carries
+        # no load, like a dead end, but the rules cannot see it: drop what lies outside the
+        # block that joins the mass to the ground, then let the rules try again.
+        held = main_block(adj, mass, GROUND)
+        if len(held) < len(remaining):
+            _drop_hanging(net, mass, held, enqueue)
+            _apply_rules(net, mass, ends, work, enqueue)
+            remaining = {edge for row in adj.values() for edge in row.values()}
+    left = sorted(remaining)
+    unused = _leaves_in_order(system, net.unused, net.steps)
+    if len(left) == 1 and method != "nodal":
+        return Reduction(keq=net.ks[left[0]], steps=tuple(net.steps), unused=unused, spring=net.names[left[0]])
+    if method == "series-parallel":
+        raise _not_series_parallel(system, adj, net.names)
+    return _nodal_core(system, net, left, unused, forced=method == "nodal")
+
+
+def _apply_rules(
+    net: _Network, mass: Node, ends: deque[Node], work: deque[Node], enqueue: Callable[[Node], None]
+) -> None:
+    """The series and dead-end rules (and parallel, where a series result meets a spring)
+    at every queued node, dead ends first, until no rule applies."""
+    adj = net.adj
     names, ks, steps, namer = net.names, net.ks, net.steps, net.namer
     while ends or work:
         node = ends.popleft() if ends else work.popleft()
@@ -266,13 +298,75 @@ def _reduce(system: System, method: str) -> Reduction:
         elif not row:
             del adj[node]
 
-    left = sorted({edge for row in adj.values() for edge in row.values()})
-    unused = _leaves_in_order(system, net.unused, net.steps)
-    if len(left) == 1 and method != "nodal":
-        return Reduction(keq=net.ks[left[0]], steps=tuple(net.steps), unused=unused, spring=net.names[left[0]])
-    if method == "series-parallel":
-        raise _not_series_parallel(system, adj, net.names)
-    return _nodal_core(system, net, left, unused, forced=method == "nodal")
+
+def _drop_hanging(net: _Network, mass: Node, held: set[int], enqueue: Callable[[Node], None]) -> None:
+    """Drop every spring outside ``held``: each is a dead end, recorded as one."""
+    adj = net.adj
+    dropped = set()
+    for row in adj.values():
+        for other, edge in list(row.items()):
+            if edge not in held:
+                del row[other]
+                dropped.add(edge)
+    for edge in sorted(dropped):  # in the order the springs (or their results) were made
+        net.steps.append(Step("dead-end", (net.names[edge],), None, net.ks[edge]))
+        net.unused.append(net.names[edge])
+    for node in [n for n, row in adj.items() if not row and n is not GROUND and n != mass]:
+        del adj[node]
+    for node in list(adj):
+        enqueue(node)
+
+
+def main_block(adj: dict[Node, dict[Node, int]], mass: Node, ground: Node) -> set[int]:
+    """The springs (edge ids) of the biconnected block holding a virtual spring mass–ground.
+
+    A spring carries load only if it lies on a path from the mass to the ground that
+    repeats no node: exactly the springs of that block. Tarjan's depth-first search with a
+    stack of edges, iterative (no recursion limit), linear in the springs: 1.6 s for 10^6.
+    """
+    virtual = adj[mass].get(ground)
+    added = virtual is None
+    if added:
+        virtual = -1
+        adj[mass][ground] = adj[ground][mass] = -1
+    try:
+        disc = {mass: 0}  # discovery order
+        low = [0]  # by discovery order: the earliest node reachable by one back edge
+        edges: list[int] = []
+        stack = [(mass, -2, iter(adj[mass].items()))]
+        while stack:
+            node, via, neighbours = stack[-1]
+            d = disc[node]
+            for other, edge in neighbours:
+                if edge == via:
+                    continue
+                seen = disc.get(other)
+                if seen is None:
+                    disc[other] = len(low)
+                    low.append(len(low))
+                    edges.append(edge)
+                    stack.append((other, edge, iter(adj[other].items())))
+                    break
+                if seen < d:  # a back edge
+                    edges.append(edge)
+                    low[d] = min(low[d], seen)
+            else:
+                stack.pop()
+                if stack:
+                    parent = disc[stack[-1][0]]
+                    low[parent] = min(low[parent], low[d])
+                    if low[d] >= parent:  # ``node``'s subtree and its edge to the parent: a block
+                        cut = len(edges) - 1
+                        while edges[cut] != via:
+                            cut -= 1
+                        block = edges[cut:]
+                        del edges[cut:]
+                        if virtual in block:
+                            return {e for e in block if e != -1}
+        return set()
+    finally:
+        if added:
+            del adj[mass][ground], adj[ground][mass]
 
 
 def _nodal_core(
@@ -332,8 +426,11 @@ def _names(items: list[str], limit: int = _LIST_LIMIT) -> str:
 
 
 def _free_body(system: System, adj: dict[Node, dict[Node, int]]) -> FreeBodyError:
-    if not adj[system.mass_node]:
-        why = f"no spring ends at node {system.mass_node!r}"
+    mass = system.mass_node
+    if not any(mass in (s.a, s.b) for s in system.springs):
+        why = f"no spring ends at node {mass!r}"
+    elif not adj[mass]:
+        why = f"no spring joins node {mass!r} to another node"
     else:
         why = f"no path of springs joins node {system.mass_node!r} to a support"
     supports = ", ".join(repr(g) for g in system.ground)
@@ -347,11 +444,12 @@ def _free_body(system: System, adj: dict[Node, dict[Node, int]]) -> FreeBodyErro
 
 def _not_series_parallel(system: System, adj: dict[Node, dict[Node, int]], names: list[str]) -> NotSeriesParallelError:
     nodes = sorted(adj, key=_key)
+    fixed = "ground" if system.ground == ("ground",) else f"ground ({', '.join(system.ground)})"
     springs = sorted({names[edge] for row in adj.values() for edge in row.values()})
     return NotSeriesParallelError(
         "the network is not series-parallel: series and parallel rules leave "
         f"{len(springs)} springs ({_names(springs)}) between nodes "
-        f"{_names([str(n) for n in nodes])}",
+        f"{_names([fixed if n is GROUND else str(n) for n in nodes])}",
         file=system.file,
         line=system.line,
         field="springs",

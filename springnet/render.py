@@ -13,9 +13,8 @@ from typing import IO, Any
 
 import orjson
 
-from .model import Failure, Outcome, Result
+from .model import Outcome, Result
 
-FORMATS = ("table", "json", "ndjson", "csv")
 CSV_COLUMNS = ("name", "source", "keq", "mass", "omega", "frequency", "period", "error")
 
 #: How many reduction steps a table shows before it summarises the rest.
@@ -249,8 +248,3 @@ def render(
     if fmt == "table":
         return write_table(outcomes, out, terminal=terminal, max_steps=max_steps)
     return WRITERS[fmt](outcomes, out)
-
-
-def failure_message(failure: Failure) -> str:
-    """The one line a failed system or file gets on stderr."""
-    return str(failure.error)

@@ -9,11 +9,14 @@ Two parsers, chosen on measurement (see ``benchmarks/``):
   document only when the fast path cannot be trusted with it (a tag, a ``...`` line, or an
   error from yaml-rs) and, lazily, when an error message needs a line.
 
-Both give the same data: scalars are resolved by yaml-rs's rules (the YAML 1.2 core schema,
-with ``_`` allowed between digits and ``0b`` binary), emulated in :func:`plain_scalar` for
-the exact path. So ``yes``, ``on`` and ``no`` are text and ``1e3`` is a number. Tags are
-refused (no Python objects, ever), duplicate keys are errors, and alias expansion has a
-budget, so a "billion laughs" file fails at once.
+Both read scalars by yaml-rs's rules (the YAML 1.2 core schema, with ``_`` allowed between
+digits and ``0b`` binary), emulated in :func:`plain_scalar` for the exact path, so ``yes``,
+``on`` and ``no`` are text and ``1e3`` is a number; the tests check that they give the same
+data. Where one refuses what the other takes (nesting deeper than yaml-rs's limit, alias
+expansion past one budget but not the other), the exact path has the last word. Before
+either runs, a document is refused for a character YAML forbids and for any explicit tag
+(no Python objects, ever); duplicate keys are errors, and alias expansion has a budget, so
+a "billion laughs" file fails at once.
 
 Documents are split at their ``---`` lines before parsing, so each is parsed on its own:
 one bad document leaves the others readable, and the documents stream one at a time.
@@ -40,8 +43,10 @@ _STANDARD = "tag:yaml.org,2002:"
 _IMPLICIT = frozenset(_STANDARD + t for t in ("str", "int", "float", "bool", "null", "timestamp", "value", "merge"))
 _COLLECTIONS = frozenset(_STANDARD + t for t in ("seq", "map"))
 
-_DOC_START = re.compile(r"^---(?=[ \t\r\n]|$)", re.M)
-_DOC_END = re.compile(r"^\.\.\.(?=[ \t\r\n]|$)", re.M)
+_MARKER = re.compile(r"^(?:---|\.\.\.)(?=[ \t\r\n]|$)", re.M)
+# What YAML allows in a stream (its printable set), less the characters YAML 1.1 reads as
+# line breaks (NEL, LS, PS) and a byte order mark past the start: parsers disagree on them.
+_FORBIDDEN = re.compile("[^\t\n\r\x20-\x7e\xa0-\u2027\u202a-\ud7ff\ue000-\ufefe\uff00-\ufffd\U00010000-\U0010ffff]")
 # A '!' where a token starts can only be a tag (or sit in a comment or quoted text, which
 # the exact path reads correctly too).
 _MAYBE_TAG = re.compile(r"(?:^|[\s\[{,])!", re.M)
@@ -68,6 +73,14 @@ def _based(digits: str, base: int) -> int | float:
     sign = -1 if digits[0] == "-" else 1
     body = digits.lstrip("+-")[2:]
     return sign * int(body, base) if len(body) < _LONGEST_INT else float("inf") * sign
+
+
+def field_name(path: Path) -> str:
+    """``("springs", 3, "k")`` → ``springs[3].k``."""
+    out = ""
+    for part in path:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
 
 
 def plain_scalar(text: str) -> Any:
@@ -134,9 +147,10 @@ class _Builder:
     def error(self, node: Any, message: str, field: str | None = None) -> YAMLSyntaxError:
         return YAMLSyntaxError(message, file=self.file, line=node.start_mark.line + 1 + self.offset, field=field)
 
-    def build(self, node: Any, depth: int = 0) -> Any:
+    def build(self, node: Any, path: tuple[str | int, ...] = ()) -> Any:
         import yaml
 
+        depth = len(path)
         self.budget -= 1
         if self.budget < 0:
             raise self.error(
@@ -152,29 +166,32 @@ class _Builder:
         if tag not in _COLLECTIONS:
             raise self.error(node, f"unknown tag {tag.replace(_STANDARD, '!!')!r}: springnet reads plain YAML only")
         if isinstance(node, yaml.SequenceNode):
-            return [self.build(item, depth + 1) for item in node.value]
+            return [self.build(item, (*path, i)) for i, item in enumerate(node.value)]
         out: dict[Any, Any] = {}
         first: dict[Any, int] = {}
         for key_node, value_node in node.value:
             if not isinstance(key_node, yaml.ScalarNode):
                 raise self.error(key_node, "a key must be plain text, not a list or mapping")
-            key = self.build(key_node, depth + 1)
+            key = self.build(key_node, (*path, "?"))
             line = key_node.start_mark.line + 1 + self.offset
             if key in first:
-                raise self.error(key_node, f"duplicate key (first given at line {first[key]})", field=str(key))
+                where = field_name((*path, key_node.value))
+                raise self.error(key_node, f"duplicate key (first given at line {first[key]})", field=where)
             first[key] = line
-            out[key] = self.build(value_node, depth + 1)
+            out[key] = self.build(value_node, (*path, key_node.value))
         return out
 
 
 def _count(root: Any) -> int:
-    """How many distinct nodes a tree has (an alias is the node it names)."""
+    """How many nodes a tree is written with: each alias counts once, not expanded."""
     import yaml
 
     seen: set[int] = set()
     stack = [root]
+    written = 0
     while stack:
         n = stack.pop()
+        written += 1
         if id(n) in seen:
             continue
         seen.add(id(n))
@@ -184,7 +201,7 @@ def _count(root: Any) -> int:
             for k, v in n.value:
                 stack.append(k)
                 stack.append(v)
-    return len(seen)
+    return written
 
 
 def exact_load(text: str, file: str, offset: int = 0) -> tuple[Any, Any]:
@@ -195,6 +212,42 @@ def exact_load(text: str, file: str, offset: int = 0) -> tuple[Any, Any]:
     builder = _Builder(file, offset, MAX_ALIAS_GROWTH * _count(root) + ALIAS_MARGIN)
     with no_gc():
         return builder.build(root), root
+
+
+def _forbidden_character(text: str, file: str, offset: int) -> YAMLSyntaxError | None:
+    match = _FORBIDDEN.search(text)
+    if match is None:
+        return None
+    line_start = text.rfind("\n", 0, match.start()) + 1
+    code = f"U+{ord(match.group()):04X}"
+    return YAMLSyntaxError(
+        f"not valid YAML: character {code} is not allowed (column {match.start() - line_start + 1})",
+        file=file,
+        line=offset + text.count("\n", 0, match.start()) + 1,
+    )
+
+
+def _first_tag(text: str, file: str, offset: int) -> YAMLSyntaxError | None:
+    """An error for the first explicit tag (``!!str``, ``!foo``, ``!!python/…``), if any."""
+    import yaml
+
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)(text)
+    try:
+        while loader.check_token():
+            token = loader.get_token()
+            if isinstance(token, yaml.TagToken):
+                handle, suffix = token.value
+                tag = f"{handle or ''}{suffix}" if handle else f"!<{suffix}>"
+                return YAMLSyntaxError(
+                    f"tag {tag!r} refused: springnet reads plain YAML, without tags",
+                    file=file,
+                    line=token.start_mark.line + 1 + offset,
+                )
+    except yaml.YAMLError:
+        return None  # not well-formed: the parse that follows says where
+    finally:
+        loader.dispose()
+    return None
 
 
 def _fast_loader() -> Callable[[str], Any] | None:
@@ -227,7 +280,7 @@ class Document:
     when the document cannot be read.
     """
 
-    __slots__ = ("_nodes", "data", "error", "file", "offset", "text")
+    __slots__ = ("_nodes", "data", "error", "file", "odd_ints", "offset", "text")
 
     def __init__(self, text: str, file: str, offset: int) -> None:
         self.text = text
@@ -235,22 +288,26 @@ class Document:
         self.offset = offset  # lines in the file before this document
         self.data: Any = None
         self.error: YAMLSyntaxError | None = None
+        self.odd_ints: bool | None = None  # the loader's note: integers whose text str() would not give
         self._nodes: Any = None
 
     def _load(self, fast: Callable[[str], Any] | None) -> None:
         text = self.text
+        self.error = _forbidden_character(text, self.file, self.offset)
         # str's own search first: it is ten times quicker than the regex over a big file.
-        tagged = "!" in text and _MAYBE_TAG.search(text)
-        ended = "..." in text and _DOC_END.search(text)
-        if fast is not None and not tagged and not ended:
+        if self.error is None and "!" in text and _MAYBE_TAG.search(text):
+            self.error = _first_tag(text, self.file, self.offset)
+        if self.error is not None:
+            return
+        if fast is not None:
             try:
                 with no_gc():
-                    self.data = fast(self.text)
+                    self.data = fast(text)
                 return
             except Exception:  # noqa: BLE001 - any complaint: the exact path says what it is
                 pass
         try:
-            self.data, self._nodes = exact_load(self.text, self.file, self.offset)
+            self.data, self._nodes = exact_load(text, self.file, self.offset)
         except YAMLSyntaxError as exc:
             self.error = exc
 
@@ -276,7 +333,7 @@ class Document:
                 node = node.value[part]
             elif isinstance(node, yaml.MappingNode):
                 for k, v in node.value:
-                    if k.value == str(part):
+                    if k.value == part or (not isinstance(part, str) and plain_scalar(k.value) == part):
                         node = k if (key and last) else v
                         break
                 else:
@@ -301,21 +358,28 @@ class Document:
 
 
 def split_documents(text: str) -> Iterator[tuple[str, int]]:
-    """(text, lines before it) of each document, split at the ``---`` lines.
+    """(text, lines before it) of each document, split at ``---`` and ``...`` lines.
 
-    A ``---`` at the start of a line always starts a document: YAML forbids one inside a
-    quoted scalar, and block scalars are indented. Comments and directives before a
-    ``---`` belong to the document it starts.
+    A ``---`` at the start of a line always starts a document and a ``...`` ends one: YAML
+    forbids either inside a quoted scalar, and block scalars are indented. Comments and
+    directives before a ``---`` belong to the document it starts.
     """
     start, line = 0, 0
-    for match in _DOC_START.finditer(text):
-        chunk = text[start : match.start()]
-        if _PREAMBLE.match(chunk):
-            continue  # only comments, directives or blank lines: they lead into this document
+    for match in _MARKER.finditer(text):
+        if match.group() == "---":
+            chunk = text[start : match.start()]
+            if _PREAMBLE.match(chunk):
+                continue  # only comments, directives or blank lines: they lead into this document
+            stop = match.start()
+        else:  # '...': this line ends the document
+            stop = text.find("\n", match.end())
+            stop = len(text) if stop < 0 else stop + 1
+            chunk = text[start:stop]
         yield chunk, line
         line += chunk.count("\n")
-        start = match.start()
-    yield text[start:], line
+        start = stop
+    if start < len(text) or start == 0:
+        yield text[start:], line
 
 
 def iter_documents(text: str, file: str, *, fast: bool = True) -> Iterator[Document]:

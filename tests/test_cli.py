@@ -243,3 +243,18 @@ def test_tables_for_loads_and_influence() -> None:
     out = run("solve", BRIDGE, "--loads", "--formula").stdout
     for text in ("static loads (10 N at the mass", "springs by influence on f", "keq = (k1*k2*k4", "mass → top"):
         assert text in out
+
+
+@pytest.mark.slow
+def test_a_closed_pipe_ends_quietly(tmp_path: Path) -> None:
+    many = tmp_path / "many.yaml"
+    many.write_text("".join(f"---\nmass: 1\nsprings: [[mass, ground, {i}]]\n" for i in range(1, 5001)))
+    done = subprocess.run(
+        ["bash", "-c", f"'{SCRIPT}' solve '{many}' -f ndjson | head -1; echo \"${{PIPESTATUS[0]}}\""],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    first, code = done.stdout.splitlines()
+    assert json.loads(first)["keq"] == 1.0
+    assert code == "141" and done.stderr == ""

@@ -166,7 +166,7 @@ def test_exact_message(text: str, message: str, fast: bool) -> None:
         ("mass: 1\nmass: 2\nsprings:\n" + GOOD, "fig.yaml:2: mass: duplicate key (first given at line 1)"),
         (
             "mass: 1\nsprings:\n  - {between: [mass, ground], k: 1, k: 2}\n",
-            "fig.yaml:3: k: duplicate key (first given at line 3)",
+            "fig.yaml:3: springs[0].k: duplicate key (first given at line 3)",
         ),
         (
             "mass: 1\nsprings: [[mass, ground, 1]\n",
@@ -175,12 +175,35 @@ def test_exact_message(text: str, message: str, fast: bool) -> None:
         ("mass: 1\n  springs: x\n", "fig.yaml:2: not valid YAML: mapping values are not allowed in this context"),
         (
             '!!python/object/apply:os.system ["echo hi"]\n',
-            "fig.yaml:1: unknown tag '!!python/object/apply:os.system': springnet reads plain YAML only",
+            "fig.yaml:1: tag '!!python/object/apply:os.system' refused: springnet reads plain YAML, without tags",
         ),
-        ("mass: !mine 1\nsprings:\n" + GOOD, "fig.yaml:1: unknown tag '!mine': springnet reads plain YAML only"),
+        (
+            "mass: !mine 1\nsprings:\n" + GOOD,
+            "fig.yaml:1: tag '!mine' refused: springnet reads plain YAML, without tags",
+        ),
         (
             "mass: 1\nsprings:\n  - [mass, ground, !!binary aGVsbG8=]\n",
-            "fig.yaml:3: unknown tag '!!binary': springnet reads plain YAML only",
+            "fig.yaml:3: tag '!!binary' refused: springnet reads plain YAML, without tags",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [mass, ground, !!str 5]\n",
+            "fig.yaml:3: tag '!!str' refused: springnet reads plain YAML, without tags",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [mass, ground, 100] # \x00\n  - [mass, ground, 100]\n",
+            "fig.yaml:3: not valid YAML: character U+0000 is not allowed (column 27)",
+        ),
+        (
+            "name: a\x85b\nmass: 1\nsprings: [[mass, ground, 1]]\n",
+            "fig.yaml:1: not valid YAML: character U+0085 is not allowed (column 8)",
+        ),
+        (
+            "name: a\u2028b\nmass: 1\nsprings: [[mass, ground, 1]]\n",
+            "fig.yaml:1: not valid YAML: character U+2028 is not allowed (column 8)",
+        ),
+        (
+            "mass: 1\nsprings: [[mass, ground, 1]]\n---\n\ufeffmass: 1\nsprings: [[mass, ground, 1]]\n",
+            "fig.yaml:4: not valid YAML: character U+FEFF is not allowed (column 1)",
         ),
         ("# nothing but a comment\n", "fig.yaml: no system found: the file holds no YAML document"),
         ("", "fig.yaml: no system found: the file holds no YAML document"),
@@ -258,3 +281,85 @@ def test_modest_aliases_are_fine(fast: bool) -> None:
 def test_deep_nesting_is_refused(depth: int, message: str, fast: bool) -> None:
     text = "mass: 1\nsprings: " + "[" * depth + "]" * depth + "\n"
     assert messages(text, fast) == [message]
+
+
+# Found in review: each of these once gave a traceback, a wrong answer or a wrong place.
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (
+            "name: [a, b]\nmass: 1\nsprings: [[mass, ground, 1]]\n",
+            "fig.yaml:1: name: a system's name must be text, got a list",
+        ),
+        ("name: ''\nmass: 1\nsprings: [[mass, ground, 1]]\n", "fig.yaml:1: name: a system's name must not be empty"),
+        (
+            "mass: 1\nsprings:\n  - {name: '', between: [mass, ground], k: 1}\n",
+            "fig.yaml:3: springs[0].name: a spring's name must not be empty",
+        ),
+        ("mass: 1\n~: 2\nsprings: [[mass, ground, 1]]\n", "fig.yaml:1: a key must be text, got nothing (null)"),
+        (
+            "mass: 1\nsprings: [[mass, ground, 1.7e308], [mass, ground, 1.7e308]]\n",
+            "fig.yaml:1: springs: keq is beyond the range of floating-point numbers (inf): the stiffnesses are too far apart to combine",
+        ),
+        (
+            "mass: 1\nsprings: [[mass, a, 5e-324], [a, ground, 5e-324]]\n",
+            "fig.yaml:1: springs: keq is beyond the range of floating-point numbers (0.0): the stiffnesses are too far apart to combine",
+        ),
+        (
+            "mass: 1\nsprings: [[mass, mass, 1], [a, ground, 1]]\n",
+            "fig.yaml:1: springs: the mass is free: no spring joins node 'mass' to another node (supports: 'ground'); there is no natural frequency",
+        ),
+        (
+            f"mass: 1\nsprings: [[mass, ground, 1{'0' * 5000}]]\n",
+            "fig.yaml:2: springs[0].k: stiffness must be a positive finite number, got 100000000000000000000000000000000000000…",
+        ),
+        (
+            f"mass: 1\nsprings: [[mass, {'7' * 5000}, 1], [{'7' * 5000}, ground, 1], [mass, x, 1]]\nground: [x, '']\n",
+            "fig.yaml:3: ground[1]: a node name must not be empty",
+        ),
+    ],
+)
+def test_exact_message_found_in_review(text: str, message: str, fast: bool) -> None:
+    assert messages(text, fast) == [message]
+
+
+def test_an_overflowing_system_fails_alone(fast: bool) -> None:
+    text = "mass: 1\nsprings: [[mass, ground, 1.7e308], [mass, ground, 1.7e308]]\n---\nmass: 4\nsprings: [[mass, ground, 16]]\n"
+    outcomes = list(solve_text(text, "o.yaml", fast=fast))
+    assert [o.ok for o in outcomes] == [False, True]
+
+
+def test_huge_integer_node_names_are_taken_as_written(fast: bool) -> None:
+    name = "7" * 5000
+    (result,) = solve_text(f"mass: 1\nsprings: [[mass, {name}, 2], [{name}, ground, 2]]\n", fast=fast)
+    assert result.system.springs[0].b == name and result.reduction.keq == 1.0
+
+
+def test_a_directive_after_an_end_marker_starts_the_next_document(fast: bool) -> None:
+    text = "mass: 1\nsprings: [[mass, ground, 1]]\n...\n%YAML 1.2\n---\nmass: 1\nsprings: [[mass, ground, 4]]\n"
+    assert [o.reduction.keq for o in solve_text(text, fast=fast)] == [1.0, 4.0]
+
+
+def test_a_bare_document_after_an_end_marker(fast: bool) -> None:
+    text = "mass: 1\nsprings: [[mass, ground, 1]]\n...\nmass: 1\nsprings: [[mass, ground, 4]]\n"
+    assert [o.reduction.keq for o in solve_text(text, fast=fast)] == [1.0, 4.0]
+
+
+def test_many_aliases_of_one_spring_are_not_a_bomb(fast: bool) -> None:
+    text = "mass: 1\nsprings:\n  - &s [mass, ground, 1]\n" + "  - *s\n" * 3000
+    (result,) = solve_text(text, fast=fast)
+    assert result.reduction.keq == 3001.0
+    (again,) = solve_text("# a comment with a ! in it\n" + text, fast=fast)
+    assert again.reduction.keq == 3001.0
+
+
+def test_integer_node_names_in_a_long_systems_list_stay_linear() -> None:
+    import time
+
+    items = "".join(f"  - {{name: s{i}, mass: 1, springs: [[mass, 1, 1], [1, ground, 2]]}}\n" for i in range(3000))
+    start = time.perf_counter()
+    outcomes = list(solve_text("systems:\n" + items))
+    assert len(outcomes) == 3000 and all(o.ok for o in outcomes)
+    assert time.perf_counter() - start < 10  # was minutes: a regex over the whole file per system

@@ -157,7 +157,7 @@ def test_bridge_is_not_series_parallel_when_asked_for_rules_only() -> None:
     bridge = [("a", "b", 1.0), ("a", "c", 2.0), ("b", "c", 3.0), ("b", "d", 4.0), ("c", "d", 5.0)]
     with pytest.raises(NotSeriesParallelError) as info:
         reduce_system(make(bridge, ground=("d",), mass="a"), method="series-parallel")
-    assert "leave 5 springs (k1, k2, k3, k4, k5) between nodes ground, a, b, c" in str(info.value)
+    assert "leave 5 springs (k1, k2, k3, k4, k5) between nodes ground (d), a, b, c" in str(info.value)
 
 
 def test_bridge_inside_series_parallel_parts() -> None:
@@ -307,3 +307,28 @@ def test_rigid_link_from_mass_to_ground_is_a_clear_error() -> None:
 
     with pytest.raises(RigidBodyError, match=r"joined rigidly to a support \(rigid links: k2\)"):
         reduce_system(make([("mass", "ground", 5.0), ("mass", "ground", math.inf)]))
+
+
+def test_parts_hanging_off_one_node_carry_no_load() -> None:
+    # A complete graph K4 on the mass and another on the ground: neither is series-parallel,
+    # and neither lies on a path from the mass to the ground.
+    springs = [("mass", "ground", 100.0)]
+    for hub, (a, b, c) in (("mass", ("a", "b", "c")), ("ground", ("x", "y", "z"))):
+        springs += [(hub, a, 1.0), (hub, b, 1.0), (hub, c, 1.0), (a, b, 1.0), (b, c, 1.0), (a, c, 1.0)]
+    springs += [("mass", "p", 2.0), ("p", "ground", 2.0)]
+    r = reduce_system(make(springs))
+    assert r.keq == 101.0 and r.method == "series-parallel"
+    assert set(r.unused) == {f"k{i}" for i in range(2, 14)}
+    assert reduce_system(make(springs), method="series-parallel").keq == 101.0
+
+
+def test_main_block_is_the_springs_on_paths_from_mass_to_ground() -> None:
+    from springnet.reduce import main_block
+
+    edges = [("mass", "a"), ("a", "b"), ("b", "mass"), ("a", "ground"), ("b", "c"), ("c", "d"), ("d", "b")]
+    adj: dict = {}
+    for i, (u, v) in enumerate(edges):
+        adj.setdefault(u, {})[v] = i
+        adj.setdefault(v, {})[u] = i
+    assert main_block(adj, "mass", "ground") == {0, 1, 2, 3}
+    assert "ground" not in adj["mass"]  # the virtual spring is taken away again
