@@ -214,7 +214,14 @@ def exact_load(text: str, file: str, offset: int = 0) -> tuple[Any, Any]:
         return builder.build(root), root
 
 
+_ALLOWED_ASCII = bytes([9, 10, 13, *range(32, 127)])
+
+
 def _forbidden_character(text: str, file: str, offset: int) -> YAMLSyntaxError | None:
+    # Most files are ASCII: deleting the allowed bytes and finding nothing left is five
+    # times quicker than the regex.
+    if text.isascii() and not text.encode("ascii").translate(None, _ALLOWED_ASCII):
+        return None
     match = _FORBIDDEN.search(text)
     if match is None:
         return None
@@ -364,6 +371,9 @@ def split_documents(text: str) -> Iterator[tuple[str, int]]:
     forbids either inside a quoted scalar, and block scalars are indented. Comments and
     directives before a ``---`` belong to the document it starts.
     """
+    if "---" not in text and "..." not in text:  # one document: no need for the regex
+        yield text, 0
+        return
     start, line = 0, 0
     for match in _MARKER.finditer(text):
         if match.group() == "---":
