@@ -16,16 +16,22 @@ from typing import Any
 
 from . import yamlio
 from .errors import FieldError, InputError, SpringnetError
-from .model import Failure, Spring, System
+from .model import Failure, Pendulum, Spring, System
 from .perf import no_gc
 from .yamlio import field_name
 
 Path = tuple[str | int, ...]
 
-SYSTEM_KEYS = ("name", "kind", "mass", "ground", "springs", "force")
-SPRING_KEYS = ("name", "between", "k")
 MASS_KEYS = ("value", "at")
-KINDS = ("translational",)
+INERTIA_KEYS = ("inertia_pivot", "inertia_cm", "radius_of_gyration")
+#: Each kind of system and the keys it takes.
+KINDS: dict[str, tuple[str, ...]] = {
+    "translational": ("name", "kind", "mass", "ground", "springs", "dampers", "force", "gravity", "initial"),
+    "torsional": ("name", "kind", "inertia", "ground", "springs", "dampers", "force", "initial"),
+    "pendulum": ("name", "kind", "length", "gravity", "initial"),
+    "compound": ("name", "kind", "mass", "pivot_to_cm", *INERTIA_KEYS, "gravity", "initial"),
+}
+STANDARD_GRAVITY = 9.80665  # m/s²
 #: ``k: rigid`` joins a spring's two nodes into one; it is kept as an infinite stiffness.
 RIGID = "rigid"
 
@@ -161,21 +167,45 @@ def _ground(doc: _Document, data: dict[str, Any]) -> tuple[str, ...]:
     return (_node(doc, ("ground",), value),)
 
 
-_SPRING_KEYSET = frozenset(SPRING_KEYS)
 _LARGEST = 1.7976931348623157e308
 
 
-def _springs(doc: _Document, data: dict[str, Any]) -> tuple[Spring, ...]:
-    if "springs" not in data:
-        raise doc.error((), "springs: missing: list the springs, e.g. 'springs: [[mass, ground, 1000]]'")
-    items = data["springs"]
+@dataclass(frozen=True)
+class _Edges:
+    """How a list of edges is written: springs (k, rigid, shafts) or dampers (c)."""
+
+    key: str  # the system's key: springs or dampers
+    value: str  # the edge's number: k or c
+    what: str  # what the number is, for messages
+    example: str
+    rigid: bool = False
+    shaft: bool = False
+
+    @property
+    def keys(self) -> tuple[str, ...]:
+        return ("name", "between", self.value, *(("shaft",) if self.shaft else ()))
+
+
+SPRINGS = _Edges("springs", "k", "stiffness", "[[mass, ground, 1000]]", rigid=True)
+TORSION_SPRINGS = _Edges("springs", "k", "stiffness", "[[mass, ground, 50]]", rigid=True, shaft=True)
+DAMPERS = _Edges("dampers", "c", "damping coefficient", "[[mass, ground, 12.0]]")
+
+
+def _springs(doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS) -> tuple[Spring, ...]:
+    key, value_key, prefix = edges.key, edges.value, edges.value
+    if key not in data:
+        raise doc.error((), f"{key}: missing: list the {key}, e.g. '{key}: {edges.example}'")
+    items = data[key]
     if not isinstance(items, list):
-        raise doc.error(("springs",), f"must be a list of springs, got {_shown(items)}")
+        raise doc.error((key,), f"must be a list of {key}, got {_shown(items)}")
     if not items:
-        raise doc.error(("springs",), "the list is empty: the mass needs at least one spring")
+        if key == "dampers":
+            return ()
+        raise doc.error((key,), "the list is empty: the mass needs at least one spring")
+    quick = frozenset(("name", "between", value_key))
     springs: list[Spring] = []
     explicit: dict[str, int] = {}  # names given in the file, and where
-    defaulted: list[int] = []  # springs named k1, k2, … by position
+    defaulted: list[int] = []  # edges named k1, k2, … (c1, c2, …) by position
     for i, item in enumerate(items):
         # The common, valid forms are taken in a few checks; anything else goes through
         # _spring, which names exactly what is wrong.
@@ -183,10 +213,10 @@ def _springs(doc: _Document, data: dict[str, Any]) -> tuple[Spring, ...]:
         name: Any = None
         if kind is list and len(item) == 3:
             a, b, k = item
-        elif kind is dict and item.keys() <= _SPRING_KEYSET and type(item.get("between")) is list:
+        elif kind is dict and item.keys() <= quick and type(item.get("between")) is list:
             between = item["between"]
             a, b = between if len(between) == 2 else (None, None)
-            k = item.get("k")
+            k = item.get(value_key)
             name = item.get("name")
         else:
             a = None
@@ -199,13 +229,13 @@ def _springs(doc: _Document, data: dict[str, Any]) -> tuple[Spring, ...]:
             and 0 < k <= _LARGEST
             and (name is None or (type(name) is str and name and name not in explicit))
         ):
-            spring = Spring(name or f"k{i + 1}", a, b, float(k))
+            spring = Spring(name or f"{prefix}{i + 1}", a, b, float(k))
         else:
-            spring = _spring(doc, i, item, explicit)
+            spring = _spring(doc, i, item, explicit, edges)
             name = spring.name if spring.name else None
         if name is None:
             defaulted.append(i)
-            spring = Spring(f"k{i + 1}", spring.a, spring.b, spring.k) if not spring.name else spring
+            spring = Spring(f"{prefix}{i + 1}", spring.a, spring.b, spring.k) if not spring.name else spring
         else:
             explicit[name] = i
         springs.append(spring)
@@ -213,76 +243,264 @@ def _springs(doc: _Document, data: dict[str, Any]) -> tuple[Spring, ...]:
         default = springs[i].name
         if default in explicit:
             raise doc.error(
-                ("springs", i),
-                f"its default name {default!r} is taken by springs[{explicit[default]}]; give this spring a name",
+                (key, i),
+                f"its default name {default!r} is taken by {key}[{explicit[default]}]; give this {key[:-1]} a name",
             )
     return tuple(springs)
 
 
-def _spring(doc: _Document, i: int, item: Any, explicit: dict[str, int]) -> Spring:
-    """One spring, checked field by field; its name is empty when the file gives none."""
-    path: Path = ("springs", i)
+def _spring(doc: _Document, i: int, item: Any, explicit: dict[str, int], edges: _Edges = SPRINGS) -> Spring:
+    """One edge, checked field by field; its name is empty when the file gives none."""
+    key, value_key = edges.key, edges.value
+    path: Path = (key, i)
+    shaft = None
     if isinstance(item, list):
         if len(item) != 3:
-            raise doc.error(path, f"a spring in short form is [end, end, k], got {len(item)} items")
+            raise doc.error(path, f"a {key[:-1]} in short form is [end, end, {value_key}], got {len(item)} items")
         a, b, k, name = item[0], item[1], item[2], None
         ends_path: tuple[Path, Path] = ((*path, 0), (*path, 1))
         k_path: Path = (*path, 2)
     elif isinstance(item, dict):
-        _check_keys(doc, path, item, SPRING_KEYS)
-        for required in ("between", "k"):
-            if required not in item:
-                raise doc.error(path, f"missing {required!r}")
+        _check_keys(doc, path, item, edges.keys)
+        if "between" not in item:
+            raise doc.error(path, "missing 'between'")
+        if edges.shaft and "shaft" in item:
+            if value_key in item:
+                raise doc.error((*path, "shaft"), f"give '{value_key}' or 'shaft', not both")
+            shaft = _shaft(doc, (*path, "shaft"), item["shaft"])
+        elif value_key not in item:
+            raise doc.error(path, f"missing {value_key!r}" + (" (or 'shaft')" if edges.shaft else ""))
         between = item["between"]
         if not isinstance(between, list):
-            raise doc.error((*path, "between"), f"must be a list of the spring's two end nodes, got {_shown(between)}")
+            raise doc.error(
+                (*path, "between"), f"must be a list of the {key[:-1]}'s two end nodes, got {_shown(between)}"
+            )
         if len(between) != 2:
-            raise doc.error((*path, "between"), f"a spring has two ends, got {len(between)}")
-        a, b, k = between[0], between[1], item["k"]
+            raise doc.error((*path, "between"), f"a {key[:-1]} has two ends, got {len(between)}")
+        a, b, k = between[0], between[1], item.get(value_key)
         ends_path = ((*path, "between", 0), (*path, "between", 1))
-        k_path = (*path, "k")
-        name = _node(doc, (*path, "name"), item["name"], "a spring's name") if "name" in item else None
+        k_path = (*path, value_key)
+        what = f"a {key[:-1]}'s name"
+        name = _node(doc, (*path, "name"), item["name"], what) if "name" in item else None
         if name is not None and name in explicit:
-            raise doc.error((*path, "name"), f"spring name {name!r} is already used by springs[{explicit[name]}]")
+            raise doc.error((*path, "name"), f"{key[:-1]} name {name!r} is already used by {key}[{explicit[name]}]")
     else:
-        raise doc.error(path, f"a spring is {{between: [a, b], k: ...}} or [a, b, k], got {_shown(item)}")
-    return Spring(
-        name=name or "",
-        a=_node(doc, ends_path[0], a),
-        b=_node(doc, ends_path[1], b),
-        k=math.inf if k == RIGID else _positive(doc, k_path, k, "stiffness", shown=(*path, "k")),
-    )
+        form = f"{{between: [a, b], {value_key}: ...}} or [a, b, {value_key}]"
+        raise doc.error(path, f"a {key[:-1]} is {form}, got {_shown(item)}")
+    if shaft is not None:
+        value = shaft
+    elif edges.rigid and k == RIGID:
+        value = math.inf
+    else:
+        value = _positive(doc, k_path, k, edges.what, shown=(*path, value_key))
+    return Spring(name=name or "", a=_node(doc, ends_path[0], a), b=_node(doc, ends_path[1], b), k=value)
 
 
-def _system(sub: _Document, data: Any, number: int) -> System:
+def _shaft(doc: _Document, path: Path, value: Any) -> float:
+    """κ = G·Jp / l of a round shaft, Jp = π(d⁴ − d_inner⁴)/32 (N·m/rad)."""
+    if not isinstance(value, dict):
+        raise doc.error(path, f"a shaft is {{G: ..., d: ..., length: ...}}, got {_shown(value)}")
+    _check_keys(doc, path, value, ("G", "d", "length", "d_inner"))
+    for required in ("G", "d", "length"):
+        if required not in value:
+            raise doc.error(path, f"missing {required!r} (shear modulus G in Pa, diameter d and length in m)")
+    g = _positive(doc, (*path, "G"), value["G"], "the shear modulus")
+    d = _positive(doc, (*path, "d"), value["d"], "the diameter")
+    length = _positive(doc, (*path, "length"), value["length"], "the length")
+    inner = 0.0
+    if "d_inner" in value:
+        inner = _positive(doc, (*path, "d_inner"), value["d_inner"], "the inner diameter")
+        if inner >= d:
+            raise doc.error((*path, "d_inner"), f"the inner diameter must be less than d = {d!r}")
+    polar = math.pi * (d**4 - inner**4) / 32.0
+    return _in_range(doc, path, g * polar / length, "the shaft's stiffness")
+
+
+def _in_range(doc: _Document, path: Path, value: float, what: str) -> float:
+    if 0.0 < value < math.inf:
+        return value
+    raise doc.error(path, f"{what} is beyond the range of floating-point numbers ({value!r})")
+
+
+def _finite(doc: _Document, path: Path, value: Any, what: str) -> float:
+    number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if number and -_LARGEST <= value <= _LARGEST:
+        return float(value)
+    got = _clip(doc.text(path, value)) if number else _shown(value)
+    raise doc.error(path, f"{what} must be a finite number, got {got}")
+
+
+def _initial(doc: _Document, data: dict[str, Any]) -> tuple[float, float] | None:
+    if "initial" not in data:
+        return None
+    value = data["initial"]
+    if not isinstance(value, dict) or not value:
+        raise doc.error(("initial",), f"give the initial conditions as {{x0: ..., v0: ...}}, got {_shown(value)}")
+    _check_keys(doc, ("initial",), value, ("x0", "v0"))
+    x0 = _finite(doc, ("initial", "x0"), value.get("x0", 0), "x0")
+    v0 = _finite(doc, ("initial", "v0"), value.get("v0", 0), "v0")
+    return x0, v0
+
+
+def _gravity(doc: _Document, data: dict[str, Any], default: float | None) -> float | None:
+    if "gravity" not in data:
+        return default
+    return _positive(doc, ("gravity",), data["gravity"], "gravity")
+
+
+#: The moment of inertia of each shape about its axis: (fields, J(fields)).
+SHAPES: dict[str, tuple[tuple[str, ...], Any]] = {
+    "disc": (("mass", "radius"), lambda m, r: m * r * r / 2.0),
+    "ring": (("mass", "radius", "inner_radius"), None),  # thin, or thick with an inner radius
+    "rod": (("mass", "length", "about"), None),  # about its centre (default) or its end
+    "sphere": (("mass", "radius", "hollow"), None),  # solid, or a thin shell
+}
+
+
+def _inertia(doc: _Document, data: dict[str, Any]) -> tuple[float, str]:
+    """A rotor's moment of inertia (kg·m²), a number or a shape, and the node it is at."""
+    if "inertia" not in data:
+        raise doc.error(
+            (),
+            "inertia: missing: give the rotor's moment of inertia in kg·m², "
+            "e.g. 'inertia: 0.01' or 'inertia: {disc: {mass: 2.0, radius: 0.1}}'",
+        )
+    value = data["inertia"]
+    if not isinstance(value, dict):
+        return _positive(doc, ("inertia",), value, "inertia"), "mass"
+    _check_keys(doc, ("inertia",), value, ("value", "at", *SHAPES))
+    given = [k for k in ("value", *SHAPES) if k in value]
+    if len(given) != 1:
+        choices = "'value' or one shape (" + ", ".join(SHAPES) + ")"
+        raise doc.error(("inertia",), f"give {choices}" + (f", not {' and '.join(given)}" if given else ""))
+    at = _node(doc, ("inertia", "at"), value["at"]) if "at" in value else "mass"
+    (which,) = given
+    if which == "value":
+        return _positive(doc, ("inertia", "value"), value["value"], "inertia"), at
+    return _shape(doc, ("inertia", which), which, value[which]), at
+
+
+def _shape(doc: _Document, path: Path, shape: str, value: Any) -> float:
+    fields, _ = SHAPES[shape]
+    if not isinstance(value, dict):
+        raise doc.error(path, f"a {shape} is {{{', '.join(f'{f}: ...' for f in fields[:2])}}}, got {_shown(value)}")
+    _check_keys(doc, path, value, fields)
+    for required in fields[:2]:
+        if required not in value:
+            raise doc.error(path, f"missing {required!r}")
+    m = _positive(doc, (*path, "mass"), value["mass"], "mass")
+    size = _positive(doc, (*path, fields[1]), value[fields[1]], fields[1])
+    if shape == "disc":
+        j = m * size * size / 2.0
+    elif shape == "ring":
+        if "inner_radius" in value:
+            inner = _positive(doc, (*path, "inner_radius"), value["inner_radius"], "inner_radius")
+            if inner >= size:
+                raise doc.error((*path, "inner_radius"), f"the inner radius must be less than the radius {size!r}")
+            j = m * (size * size + inner * inner) / 2.0
+        else:
+            j = m * size * size
+    elif shape == "rod":
+        about = value.get("about", "centre")
+        if about not in ("centre", "center", "end"):
+            raise doc.error((*path, "about"), f"a rod turns about its 'centre' or its 'end', got {_shown(about)}")
+        j = m * size * size / (3.0 if about == "end" else 12.0)
+    else:
+        hollow = value.get("hollow", False)
+        if not isinstance(hollow, bool):
+            raise doc.error((*path, "hollow"), f"hollow is true or false, got {_shown(hollow)}")
+        j = m * size * size * (2.0 / 3.0 if hollow else 2.0 / 5.0)
+    return _in_range(doc, path, j, f"the {shape}'s moment of inertia")
+
+
+def _system(sub: _Document, data: Any, number: int) -> System | Pendulum:
     if not isinstance(data, dict):
         raise sub.error((), f"a system is a mapping with mass and springs, got {_shown(data)}")
-    _check_keys(sub, (), data, SYSTEM_KEYS)
     kind = data.get("kind", "translational")
     if kind not in KINDS:
         raise sub.error(("kind",), f"unknown kind {_shown(kind)}; springnet solves: {', '.join(KINDS)}")
-    mass, at = _mass(sub, data)
-    ground = _ground(sub, data)
-    if at in ground:
-        where: Path = ("mass", "at") if isinstance(data["mass"], dict) else ("ground",)
-        raise sub.error(
-            where, f"node {at!r} holds the mass and is also a support: a mass fixed to the ground cannot move"
-        )
-    springs = _springs(sub, data)
-    force = _force(sub, data["force"]) if "force" in data else 1.0
+    if kind == "torsional" and "mass" in data and "inertia" not in data:
+        raise sub.error(("mass",), "a torsional system has 'inertia' (kg·m²), not 'mass'", key=True)
+    _check_keys(sub, (), data, KINDS[kind])
     given = data.get("name")
     name = _node(sub, ("name",), given, "a system's name") if given is not None else f"{_stem(sub.file)}#{number}"
+    where = {
+        "source": f"{sub.file}#{number}",
+        "file": sub.file,
+        "line": sub.line() if not sub.prefix else None,
+        "locate": sub.line if sub.prefix else None,  # a second parse: only if an error needs it
+    }
+    if kind in ("pendulum", "compound"):
+        return _pendulum(sub, data, name, kind, where)
+    if kind == "torsional":
+        mass, at = _inertia(sub, data)
+        at_path: Path = ("inertia", "at")
+        spring_kind = TORSION_SPRINGS
+    else:
+        mass, at = _mass(sub, data)
+        at_path = ("mass", "at")
+        spring_kind = SPRINGS
+    ground = _ground(sub, data)
+    if at in ground:
+        place = at_path if isinstance(data.get(at_path[0]), dict) else ("ground",)
+        raise sub.error(
+            place, f"node {at!r} holds the mass and is also a support: a mass fixed to the ground cannot move"
+        )
+    springs = _springs(sub, data, spring_kind)
+    dampers = _springs(sub, data, DAMPERS) if "dampers" in data else ()
+    force = _force(sub, data["force"]) if "force" in data else 1.0
     return System(
         name=name,
         mass=mass,
         springs=springs,
         mass_node=at,
         ground=ground,
-        source=f"{sub.file}#{number}",
-        file=sub.file,
         force=force,
-        line=sub.line() if not sub.prefix else None,
-        locate=sub.line if sub.prefix else None,  # a second parse: only if an error needs it
+        kind=kind,
+        dampers=dampers,
+        initial=_initial(sub, data),
+        gravity=_gravity(sub, data, None),
+        **where,
+    )
+
+
+def _pendulum(sub: _Document, data: dict[str, Any], name: str, kind: str, where: dict[str, Any]) -> Pendulum:
+    gravity = _gravity(sub, data, STANDARD_GRAVITY)
+    assert gravity is not None
+    initial = _initial(sub, data)
+    if kind == "pendulum":
+        if "length" not in data:
+            raise sub.error((), "length: missing: give the pendulum's length in m, e.g. 'length: 1.0'")
+        length = _positive(sub, ("length",), data["length"], "length")
+        return Pendulum(name=name, kind=kind, gravity=gravity, length=length, initial=initial, **where)
+    for required, example in (("mass", "mass: 3.0"), ("pivot_to_cm", "pivot_to_cm: 0.25")):
+        if required not in data:
+            raise sub.error((), f"{required}: missing: e.g. '{required}: {example.split(': ')[1]}'")
+    mass = _positive(sub, ("mass",), data["mass"], "mass")
+    r = _positive(sub, ("pivot_to_cm",), data["pivot_to_cm"], "pivot_to_cm")
+    given = [k for k in INERTIA_KEYS if k in data]
+    if len(given) != 1:
+        options = ", ".join(INERTIA_KEYS)
+        raise sub.error(
+            (given[1],) if len(given) > 1 else (),
+            f"give one of {options}" + (f", not {' and '.join(given)}" if len(given) > 1 else ""),
+        )
+    (which,) = given
+    value = _positive(sub, (which,), data[which], which.replace("_", " "))
+    if which == "inertia_pivot":
+        j = value
+    elif which == "inertia_cm":
+        j = value + mass * r * r  # the parallel-axis theorem
+    else:
+        j = mass * value * value  # the radius of gyration about the pivot
+    if j < mass * r * r * (1.0 - 1e-12):
+        raise sub.error(
+            (which,),
+            f"the inertia about the pivot, {j!r} kg·m², is less than m·r² = {mass * r * r!r}: "
+            "no body has that (J about the pivot = J about the centre of mass + m·r²)",
+        )
+    return Pendulum(
+        name=name, kind=kind, gravity=gravity, mass=mass, pivot_to_cm=r, inertia_pivot=j, initial=initial, **where
     )
 
 
@@ -291,7 +509,7 @@ def _stem(file: str) -> str:
     return base.rsplit(".", 1)[0] if "." in base.lstrip(".") else base
 
 
-def iter_systems(text: str, file: str = "<input>", *, fast: bool = True) -> Iterator[System | Failure]:
+def iter_systems(text: str, file: str = "<input>", *, fast: bool = True) -> Iterator[System | Pendulum | Failure]:
     """Each system in ``text``, or a :class:`Failure` for each one that cannot be read.
 
     A file holds one system per YAML document (documents separated by ``---``), or a
@@ -329,7 +547,7 @@ def iter_systems(text: str, file: str = "<input>", *, fast: bool = True) -> Iter
         yield Failure(None, file, InputError(f"no system found: the file holds {what}", file=file))
 
 
-def _one(doc: _Document, data: Any, number: int) -> System | Failure:
+def _one(doc: _Document, data: Any, number: int) -> System | Pendulum | Failure:
     try:
         with no_gc():
             return _system(doc, data, number)
@@ -338,7 +556,7 @@ def _one(doc: _Document, data: Any, number: int) -> System | Failure:
         return Failure(name=name if isinstance(name, str) else None, source=f"{doc.file}#{number}", error=exc)
 
 
-def load(text: str, file: str = "<input>", *, fast: bool = True) -> list[System]:
+def load(text: str, file: str = "<input>", *, fast: bool = True) -> list[System | Pendulum]:
     """Every system in ``text``; raises the first input error instead of reporting it."""
     systems = []
     for item in iter_systems(text, file, fast=fast):

@@ -24,9 +24,13 @@ class Spring(NamedTuple):
 
 @dataclass(frozen=True, slots=True)
 class System:
-    """One mass on a network of springs, as the input describes it.
+    """One inertia on a network of springs, as the input describes it.
 
-    ``ground`` lists the fixed supports; all of them are one fixed node. ``source`` is
+    ``kind`` is ``translational`` (a mass in kg on springs in N/m) or ``torsional`` (a
+    rotor's moment of inertia in kg·m² on torsional springs in N·m/rad): ``mass`` holds the
+    inertia either way, at node ``mass_node``. ``ground`` lists the fixed supports; all of
+    them are one fixed node. ``dampers`` (N·s/m, or N·m·s/rad) are edges like the springs.
+    ``initial`` is (x0, v0), ``gravity`` (m/s²) gives the static deflection. ``source`` is
     ``file#n`` (the n-th system in the file), ``line`` the line where the system starts;
     where finding that line costs a second parse, ``locate`` finds it on demand instead.
     """
@@ -39,8 +43,48 @@ class System:
     source: str = "<input>#1"
     file: str | None = None
     line: int | None = None
-    force: float = 1.0  # N: the static force at the mass for --loads
+    force: float = 1.0  # N (N·m when torsional): the static load at the mass for --loads
+    kind: str = "translational"
+    dampers: tuple[Spring, ...] = ()
+    initial: tuple[float, float] | None = None
+    gravity: float | None = None
     locate: Callable[[], int | None] | None = field(default=None, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Pendulum:
+    """A simple pendulum (``kind: pendulum``) or a physical one (``kind: compound``).
+
+    Both swing under gravity: ω = √(m·g·r / J) about the pivot, which for a point mass on
+    a string of length l (r = l, J = m·l²) is √(g/l). ``mass``, ``pivot_to_cm`` (r) and
+    ``inertia_pivot`` (J) are those of the compound pendulum; a simple one has ``length``.
+    ``initial`` is (θ0 in rad, θ'0 in rad/s).
+    """
+
+    name: str
+    kind: str
+    gravity: float
+    length: float | None = None
+    mass: float | None = None
+    pivot_to_cm: float | None = None
+    inertia_pivot: float | None = None
+    initial: tuple[float, float] | None = None
+    source: str = "<input>#1"
+    file: str | None = None
+    line: int | None = None
+    locate: Callable[[], int | None] | None = field(default=None, compare=False, repr=False)
+
+    @property
+    def restoring(self) -> float:
+        """The restoring coefficient: m·g·r (N·m/rad); g for a simple pendulum (per unit m·l)."""
+        if self.kind == "pendulum":
+            return self.gravity
+        return self.mass * self.gravity * self.pivot_to_cm  # type: ignore[operator]
+
+    @property
+    def inertia(self) -> float:
+        """The inertia matching :attr:`restoring`: J about the pivot; l for a simple pendulum."""
+        return self.length if self.kind == "pendulum" else self.inertia_pivot  # type: ignore[return-value]
 
 
 class Step(NamedTuple):
@@ -91,15 +135,86 @@ class Oscillation:
 
 
 @dataclass(frozen=True, slots=True)
-class Result:
-    """A solved system; ``loads`` and ``formula`` when they were asked for."""
+class Damping:
+    """Viscous damping c (the dampers reduced to one at the mass) and what it does.
 
-    system: System
-    reduction: Reduction
+    With γ = c/m and ω₀² = k/m: ζ = c / (2√(k·m)), β = γ/2; underdamped when ζ < 1, with
+    ω_d = √(ω₀² − β²). ``steps`` and ``unused`` tell how the dampers were reduced.
+    """
+
+    c: float
+    ratio: float  # ζ
+    critical: float  # c_c = 2√(k·m)
+    regime: str  # underdamped, critically damped or overdamped
+    decay_rate: float  # β = c / 2m (1/s)
+    quality_factor: float  # Q = 1 / 2ζ
+    damped_omega: float | None = None
+    damped_frequency: float | None = None
+    damped_period: float | None = None
+    log_decrement: float | None = None
+    steps: tuple[Step, ...] = ()
+    unused: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict[str, Any]:
+        out: dict[str, Any] = {
+            "damping": self.c,
+            "damping_ratio": self.ratio,
+            "critical_damping": self.critical,
+            "regime": self.regime,
+            "decay_rate": self.decay_rate,
+        }
+        if self.damped_omega is not None:
+            out["damped_omega"] = self.damped_omega
+            out["damped_frequency"] = self.damped_frequency
+            out["damped_period"] = self.damped_period
+            out["log_decrement"] = self.log_decrement
+        out["quality_factor"] = self.quality_factor
+        return out
+
+
+@dataclass(frozen=True, slots=True)
+class Motion:
+    """Free motion from x(0) = x0, x'(0) = v0, in closed form.
+
+    Undamped: x = A cos(ω₀t − φ); underdamped: x = A e^(−βt) cos(ω_d t − φ); critically
+    damped: x = (C1 + C2 t) e^(−βt); overdamped: x = C1 e^(s1 t) + C2 e^(s2 t).
+    """
+
+    x0: float
+    v0: float
+    regime: str  # undamped, or the damping regime
+    omega: float  # ω₀
+    decay_rate: float = 0.0  # β
+    damped_omega: float | None = None  # ω_d when underdamped
+    amplitude: float | None = None
+    phase: float | None = None
+    constants: dict[str, float] | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        if self.constants is not None:
+            return {"constants": dict(self.constants)}
+        return {"amplitude": self.amplitude, "phase": self.phase}
+
+
+@dataclass(frozen=True, slots=True)
+class Result:
+    """A solved system; ``loads`` and ``formula`` when they were asked for.
+
+    ``reduction`` is ``None`` for a pendulum (no network to reduce); ``damping`` is set when
+    the system has dampers, ``motion`` when it has initial conditions, and ``extra`` holds
+    the figures of its kind (static deflection, centre of percussion, …) in output order.
+    """
+
+    system: Any  # System or Pendulum
+    reduction: Reduction | None
     oscillation: Oscillation
     loads: Any = None  # springnet.loads.Loads
     formula: Any = None  # springnet.formula.Formula
     sensitivity_only: bool = False  # report the sensitivities without each spring's loads
+    damping: Damping | None = None
+    motion: Motion | None = None
+    extra: dict[str, Any] = field(default_factory=dict)
+    notes: tuple[str, ...] = ()
     ok: bool = field(default=True, init=False)
 
     @property
@@ -110,18 +225,39 @@ class Result:
     def source(self) -> str:
         return self.system.source
 
+    @property
+    def kind(self) -> str:
+        return str(self.system.kind)
+
     def to_dict(self, *, steps: bool = True) -> dict[str, Any]:
         """The result object of the JSON formats (SI units, plain numbers)."""
-        out: dict[str, Any] = {
-            "name": self.system.name,
-            "source": self.system.source,
-            "keq": self.reduction.keq,
-            "mass": self.system.mass,
-            "omega": self.oscillation.omega,
-            "frequency": self.oscillation.frequency,
-            "period": self.oscillation.period,
-            "method": self.reduction.method,
-        }
+        system = self.system
+        out: dict[str, Any] = {"name": system.name, "source": system.source}
+        if self.kind != "translational":
+            out["kind"] = self.kind
+        if self.reduction is not None:
+            out["keq"] = self.reduction.keq
+            out["inertia" if self.kind == "torsional" else "mass"] = system.mass
+        elif self.kind == "pendulum":
+            out["length"] = system.length
+            out["gravity"] = system.gravity
+        else:
+            out["mass"] = system.mass
+            out["pivot_to_cm"] = system.pivot_to_cm
+            out["gravity"] = system.gravity
+        out["omega"] = self.oscillation.omega
+        out["frequency"] = self.oscillation.frequency
+        out["period"] = self.oscillation.period
+        out.update(self.extra)
+        if self.damping is not None:
+            out.update(self.damping.to_dict())
+        if self.motion is not None:
+            out.update(self.motion.to_dict())
+        if self.notes:
+            out["notes"] = list(self.notes)
+        if self.reduction is None:
+            return out
+        out["method"] = self.reduction.method
         if steps:
             out["steps"] = [s.to_dict() for s in self.reduction.steps]
         out["unused"] = list(self.reduction.unused)

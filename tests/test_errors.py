@@ -126,8 +126,12 @@ def messages(text: str, fast: bool = True, file: str = "fig.yaml") -> list[str]:
         ),
         ("mass: 1\nground: []\nsprings:\n" + GOOD, "fig.yaml:2: ground: give at least one support node"),
         (
+            "mass: 1\nkind: magnetic\nsprings:\n" + GOOD,
+            "fig.yaml:2: kind: unknown kind 'magnetic'; springnet solves: translational, torsional, pendulum, compound",
+        ),
+        (
             "mass: 1\nkind: torsional\nsprings:\n" + GOOD,
-            "fig.yaml:2: kind: unknown kind 'torsional'; springnet solves: translational",
+            "fig.yaml:1: mass: a torsional system has 'inertia' (kg·m²), not 'mass'",
         ),
         (
             "mass: 1\nsprings:\n  - {name: a, between: [mass, ground], k: 1}\n  - {name: a, between: [mass, ground], k: 1}\n",
