@@ -22,20 +22,23 @@ from .errors import (
     YAMLSyntaxError,
 )
 from .loader import iter_systems, load
-from .model import Failure, Oscillation, Outcome, Reduction, Result, Spring, Step, System
+from .model import Damping, Failure, Motion, Oscillation, Outcome, Pendulum, Reduction, Result, Spring, Step, System
 from .pipeline import solve_system, solve_text
 from .reduce import parallel, reduce_system, series
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "Damping",
     "FieldError",
     "Failure",
     "FreeBodyError",
     "InputError",
     "NotSeriesParallelError",
+    "Motion",
     "Oscillation",
     "Outcome",
+    "Pendulum",
     "Reduction",
     "Result",
     "RigidBodyError",

@@ -18,7 +18,7 @@ import typer
 from . import __version__
 from .errors import SourceError, SpringnetError
 from .loader import iter_systems
-from .model import Failure, Outcome, System
+from .model import Failure, Outcome, Pendulum, System
 from .pipeline import Options, solve_text
 from .render import DEFAULT_MAX_STEPS, render
 
@@ -126,7 +126,7 @@ def _each_file(files: list[str], job: Callable[[str, str], Iterable[T]]) -> Iter
         yield from job(text, name)
 
 
-def _report(outcomes: Iterable[Outcome | System]) -> int:
+def _report(outcomes: Iterable[Outcome | System | Pendulum]) -> int:
     """Pass over ``outcomes``, telling stderr of each failure; the exit code."""
     code = EXIT_OK
     for outcome in outcomes:
@@ -201,10 +201,13 @@ def check(files: Files = None) -> None:
     Example: springnet check examples/*.yaml
     """
 
-    def checked() -> Iterator[System | Failure]:
+    def checked() -> Iterator[System | Pendulum | Failure]:
         for outcome in _each_file(_sources(files), iter_systems):
             if isinstance(outcome, System):
-                typer.echo(f"ok {outcome.source} {outcome.name}: {len(outcome.springs)} springs")
+                dampers = f", {len(outcome.dampers)} dampers" if outcome.dampers else ""
+                typer.echo(f"ok {outcome.source} {outcome.name}: {len(outcome.springs)} springs{dampers}")
+            elif isinstance(outcome, Pendulum):
+                typer.echo(f"ok {outcome.source} {outcome.name}: {outcome.kind} pendulum")
             yield outcome
 
     raise typer.Exit(_report(checked()))

@@ -424,7 +424,7 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum:
     _check_keys(sub, (), data, KINDS[kind])
     given = data.get("name")
     name = _node(sub, ("name",), given, "a system's name") if given is not None else f"{_stem(sub.file)}#{number}"
-    where = {
+    where: dict[str, Any] = {
         "source": f"{sub.file}#{number}",
         "file": sub.file,
         "line": sub.line() if not sub.prefix else None,

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
-from .dynamics import natural
-from .errors import SpringnetError, UnsolvableError
+from .dynamics import damping, free_motion, natural, pendulum_amplitude, period_at_amplitude
+from .errors import FreeBodyError, SpringnetError, UnsolvableError
 from .loader import iter_systems
-from .model import Failure, Outcome, Result, System
+from .model import Damping, Failure, Oscillation, Outcome, Pendulum, Result, System
 from .reduce import reduce_system
 
 
@@ -23,9 +23,12 @@ class Options:
     formula: bool = False  # keq as a formula in the springs' names
 
 
-def solve_system(system: System, options: Options | None = None) -> Result:
-    """Reduce the network and find the natural frequency; raises a ``SpringnetError``."""
+def solve_system(system: System | Pendulum, options: Options | None = None) -> Result:
+    """Reduce the network and find the natural frequency (and, where the input has them,
+    the damping, the static deflection and the free motion); raises a ``SpringnetError``."""
     options = options or Options()
+    if isinstance(system, Pendulum):
+        return _pendulum(system)
     reduction = reduce_system(system, options.method)
     if not 0.0 < reduction.keq < math.inf:
         raise UnsolvableError(
@@ -35,10 +38,17 @@ def solve_system(system: System, options: Options | None = None) -> Result:
             line=system.line,
             field="springs",
         )
-    try:
-        oscillation = natural(reduction.keq, system.mass)
-    except UnsolvableError as exc:
-        raise UnsolvableError(exc.message, file=system.file, line=system.line, field="mass") from None
+    oscillation = _natural(system, reduction.keq, system.mass, "mass" if system.kind == "translational" else "inertia")
+    extra: dict[str, float] = {}
+    notes: list[str] = []
+    if system.gravity is not None:
+        delta = system.mass * system.gravity / reduction.keq
+        extra["static_deflection"] = delta
+        notes.append(f"under gravity the mass settles {delta:.6g} m lower; ω = √(g/δ)")
+    damped = _damping(system, reduction.keq) if system.dampers else None
+    motion = None
+    if system.initial is not None:
+        motion = free_motion(oscillation.omega, *system.initial, damped)
     loads = formula = None
     if options.loads or options.sensitivity:
         from .loads import static_loads
@@ -55,7 +65,82 @@ def solve_system(system: System, options: Options | None = None) -> Result:
         loads=loads,
         formula=formula,
         sensitivity_only=options.sensitivity and not options.loads,
+        damping=damped,
+        motion=motion,
+        extra=extra,
+        notes=tuple(notes),
     )
+
+
+def _natural(system: System | Pendulum, restoring: float, inertia: float, field: str) -> Oscillation:
+    try:
+        return natural(restoring, inertia)
+    except UnsolvableError as exc:
+        raise UnsolvableError(exc.message, file=system.file, line=system.line, field=field) from None
+
+
+def _damping(system: System, keq: float) -> Damping:
+    """The dampers reduced, by the springs' own rules, to one at the mass, and what it does.
+
+    The damper network must join the mass to the supports on its own: a damper that meets
+    a spring at a node with no mass puts the two in series, which is not a system of one
+    degree of freedom.
+    """
+    supports = set(system.ground)
+    fixed = supports | {system.mass_node}
+    spring_at: dict[str, str] = {}
+    for s in system.springs:
+        for n in (s.a, s.b):
+            spring_at.setdefault(n, s.name)
+    for d in system.dampers:
+        for n in (d.a, d.b):
+            if n not in fixed and n in spring_at:
+                raise UnsolvableError(
+                    f"damper {d.name} and spring {spring_at[n]} meet at node {n!r}, which has no mass: a spring "
+                    "and a damper in series are not a single-degree-of-freedom system",
+                    file=system.file,
+                    line=system.line,
+                    field="dampers",
+                )
+    network = replace(system, springs=system.dampers, dampers=())
+    try:
+        reduced = reduce_system(network)
+    except FreeBodyError:
+        raise UnsolvableError(
+            "the dampers do not join the mass to a support on their own: give each damper's path "
+            "from the mass to the ground",
+            file=system.file,
+            line=system.line,
+            field="dampers",
+        ) from None
+    found = damping(keq, system.mass, reduced.keq)
+    return replace(found, steps=reduced.steps, unused=reduced.unused)
+
+
+def _pendulum(p: Pendulum) -> Result:
+    """A simple or compound pendulum: ω = √(m·g·r / J), and its exact period at amplitude."""
+    oscillation = _natural(p, p.restoring, p.inertia, "gravity")
+    extra: dict[str, float] = {}
+    notes: list[str] = []
+    if p.kind == "compound":
+        assert p.mass is not None and p.pivot_to_cm is not None and p.inertia_pivot is not None
+        extra["inertia_pivot"] = p.inertia_pivot
+        extra["center_of_percussion"] = p.inertia_pivot / (p.mass * p.pivot_to_cm)
+        extra["radius_of_gyration"] = math.sqrt(p.inertia_pivot / p.mass)
+    motion = None
+    if p.initial is not None:
+        try:
+            theta = pendulum_amplitude(oscillation.omega, *p.initial)
+        except UnsolvableError as exc:
+            raise UnsolvableError(exc.message, file=p.file, line=p.line, field="initial") from None
+        extra["amplitude_angle"] = theta
+        extra["period_at_amplitude"] = period_at_amplitude(oscillation.omega, theta)
+        notes.append(
+            f"period is the small-angle approximation; at the amplitude the motion reaches, "
+            f"{math.degrees(theta):.4g}°, the exact period is {extra['period_at_amplitude']:.6g} s"
+        )
+        motion = free_motion(oscillation.omega, *p.initial)
+    return Result(system=p, reduction=None, oscillation=oscillation, motion=motion, extra=extra, notes=tuple(notes))
 
 
 def solve_text(

@@ -8,7 +8,7 @@ the shortest text that reads back as the same number); only the table rounds.
 from __future__ import annotations
 
 import csv
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from typing import IO, Any
 
 import orjson
@@ -63,29 +63,166 @@ def _num(x: float) -> str:
     return f"{x:.6g}"
 
 
-SUMMARY = ("name", "keq (N/m)", "mass (kg)", "ω (rad/s)", "f (Hz)", "T (s)", "source")
-STEPS = ("#", "rule", "springs", "result", "k (N/m)")
-_LEFT = {"name", "source", "rule", "springs", "result"}
+#: Units of stiffness, deflection, force and energy by kind of network.
+UNITS = {
+    "translational": {"k": "N/m", "x": "m", "F": "N", "E": "J"},
+    "torsional": {"k": "N·m/rad", "x": "rad", "F": "N·m", "E": "J"},
+}
+
+
+def _steps_headers(r: Result) -> tuple[str, ...]:
+    return ("#", "rule", "springs", "result", f"k ({UNITS[r.kind]['k']})")
+
+
+_LEFT = {"name", "source", "rule", "springs", "result", "regime", "motion"}
 #: On a terminal, the steps of at most this many systems are drawn (rich takes a few
 #: milliseconds a table); plain text has no such limit.
 TERMINAL_STEP_TABLES = 20
 
+Column = tuple[str, Callable[[Result], str | None]]
 
-def _summary_row(r: Result) -> list[str]:
-    o = r.oscillation
-    return [
-        r.name,
-        _num(r.reduction.keq),
-        _num(r.system.mass),
-        _num(o.omega),
-        _num(o.frequency),
-        _num(o.period),
-        r.source,
-    ]
+
+def _o(attr: str) -> Callable[[Result], str]:
+    return lambda r: _num(getattr(r.oscillation, attr))
+
+
+def _x(key: str) -> Callable[[Result], str | None]:
+    return lambda r: _num(r.extra[key]) if key in r.extra else None
+
+
+_TAIL: list[Column] = [("ω (rad/s)", _o("omega")), ("f (Hz)", _o("frequency")), ("T (s)", _o("period"))]
+#: The summary table of each kind: its columns (a column no system fills is left out).
+SUMMARIES: dict[str, tuple[str, list[Column]]] = {
+    "translational": (
+        "mass on springs",
+        [
+            ("name", lambda r: r.name),
+            ("keq (N/m)", lambda r: _num(r.reduction.keq)),  # type: ignore[union-attr]
+            ("mass (kg)", lambda r: _num(r.system.mass)),
+            *_TAIL,
+            ("δ static (m)", _x("static_deflection")),
+            ("source", lambda r: r.source),
+        ],
+    ),
+    "torsional": (
+        "rotor on torsional springs",
+        [
+            ("name", lambda r: r.name),
+            ("κ (N·m/rad)", lambda r: _num(r.reduction.keq)),  # type: ignore[union-attr]
+            ("J (kg·m²)", lambda r: _num(r.system.mass)),
+            *_TAIL,
+            ("source", lambda r: r.source),
+        ],
+    ),
+    "pendulum": (
+        "simple pendulum",
+        [
+            ("name", lambda r: r.name),
+            ("l (m)", lambda r: _num(r.system.length)),
+            ("g (m/s²)", lambda r: _num(r.system.gravity)),
+            *_TAIL,
+            ("θ₀ (rad)", _x("amplitude_angle")),
+            ("T at θ₀ (s)", _x("period_at_amplitude")),
+            ("source", lambda r: r.source),
+        ],
+    ),
+    "compound": (
+        "compound pendulum",
+        [
+            ("name", lambda r: r.name),
+            ("m (kg)", lambda r: _num(r.system.mass)),
+            ("r (m)", lambda r: _num(r.system.pivot_to_cm)),
+            ("J pivot (kg·m²)", _x("inertia_pivot")),
+            ("l cp (m)", _x("center_of_percussion")),
+            ("k gyr (m)", _x("radius_of_gyration")),
+            *_TAIL,
+            ("θ₀ (rad)", _x("amplitude_angle")),
+            ("T at θ₀ (s)", _x("period_at_amplitude")),
+            ("source", lambda r: r.source),
+        ],
+    ),
+}
+
+
+def _d(attr: str) -> Callable[[Result], str | None]:
+    def cell(r: Result) -> str | None:
+        value = getattr(r.damping, attr)
+        return None if value is None else value if isinstance(value, str) else _num(value)
+
+    return cell
+
+
+DAMPING: list[Column] = [
+    ("name", lambda r: r.name),
+    ("c", _d("c")),
+    ("ζ", _d("ratio")),
+    ("regime", _d("regime")),
+    ("c crit", _d("critical")),
+    ("β (1/s)", _d("decay_rate")),
+    ("ω_d (rad/s)", _d("damped_omega")),
+    ("f_d (Hz)", _d("damped_frequency")),
+    ("T_d (s)", _d("damped_period")),
+    ("log dec", _d("log_decrement")),
+    ("Q", _d("quality_factor")),
+]
+
+
+def _motion(r: Result) -> str:
+    m = r.motion
+    assert m is not None
+    if m.regime == "undamped":
+        return f"x = {_num(m.amplitude)}·cos({_num(m.omega)}·t − {_num(m.phase)})"  # type: ignore[arg-type]
+    if m.regime == "underdamped":
+        return (
+            f"x = {_num(m.amplitude)}·e^(−{_num(m.decay_rate)}·t)·"  # type: ignore[arg-type]
+            f"cos({_num(m.damped_omega)}·t − {_num(m.phase)})"  # type: ignore[arg-type]
+        )
+    c = m.constants
+    assert c is not None
+    if m.regime == "critically damped":
+        return f"x = ({_num(c['C1'])} + {_num(c['C2'])}·t)·e^(−{_num(m.decay_rate)}·t)"
+    second = f"{'−' if c['C2'] < 0 else '+'} {_num(abs(c['C2']))}"
+    return f"x = {_num(c['C1'])}·e^(−{_num(-c['s1'])}·t) {second}·e^(−{_num(-c['s2'])}·t)"
+
+
+MOTION: list[Column] = [
+    ("name", lambda r: r.name),
+    ("x0", lambda r: _num(r.motion.x0)),  # type: ignore[union-attr]
+    ("v0", lambda r: _num(r.motion.v0)),  # type: ignore[union-attr]
+    ("motion", _motion),
+]
+
+Section = tuple[str | None, tuple[str, ...], list[list[str]]]
+
+
+def _section(title: str | None, columns: list[Column], results: list[Result]) -> Section:
+    cells = [[cell(r) for _, cell in columns] for r in results]
+    keep = [i for i in range(len(columns)) if any(row[i] is not None for row in cells)]
+    headers = tuple(columns[i][0] for i in keep)
+    return title, headers, [["" if row[i] is None else str(row[i]) for i in keep] for row in cells]
+
+
+def _summaries(results: list[Result]) -> list[Section]:
+    """The summary of each kind present, then damping and motion where systems have them."""
+    sections = []
+    kinds = dict.fromkeys(r.kind for r in results)
+    for kind in kinds:
+        title, columns = SUMMARIES[kind]
+        group = [r for r in results if r.kind == kind]
+        sections.append(_section(title if len(kinds) > 1 else None, columns, group))
+    damped = [r for r in results if r.damping is not None]
+    if damped:
+        sections.append(_section("damping", DAMPING, damped))
+    moving = [r for r in results if r.motion is not None]
+    if moving:
+        sections.append(_section("free motion from x0, v0", MOTION, moving))
+    return sections
 
 
 def _step_rows(r: Result, max_steps: int | None) -> tuple[list[list[str]], list[str]]:
     """The rows of a system's steps table, and the notes printed under it."""
+    if r.reduction is None:
+        return [], list(r.notes)
     steps = r.reduction.steps
     shown = steps if max_steps is None else steps[:max_steps]
     rows = [
@@ -102,16 +239,26 @@ def _step_rows(r: Result, max_steps: int | None) -> tuple[list[list[str]], list[
     if len(shown) < len(steps):
         notes.append(f"… {len(steps) - len(shown)} more steps (--all-steps shows them; --format json lists them)")
     if not steps:
-        notes.append(f"one spring joins the mass to the ground: keq = {_num(r.reduction.keq)} N/m")
+        notes.append(f"one spring joins the mass to the ground: keq = {_num(r.reduction.keq)} {UNITS[r.kind]['k']}")
     if r.reduction.unused:
         notes.append(f"unused (carry no load): {', '.join(r.reduction.unused)}")
     if r.formula is not None:
         notes.append(f"keq = {r.formula.text}" if r.formula.text else str(r.formula.note))
-    return rows, notes
+    if r.damping is not None and r.damping.steps:
+        rules = "; ".join(f"{s.rule} {', '.join(s.springs)} → {s.result or '(dropped)'}" for s in r.damping.steps)
+        notes.append(f"dampers: {rules}; c = {_num(r.damping.c)}")
+    return rows, [*notes, *r.notes]
 
 
-LOADS = ("spring", "between", "k (N/m)", "deflection (m)", "force (N)", "energy (J)", "share")
-SENSITIVITY = ("rank", "spring", "∂f/∂k (Hz per N/m)", "share of energy")
+def _loads_headers(r: Result) -> tuple[str, ...]:
+    u = UNITS[r.kind]
+    return ("spring", "between", f"k ({u['k']})", f"deflection ({u['x']})", f"force ({u['F']})", "energy (J)", "share")
+
+
+def _sensitivity_headers(r: Result) -> tuple[str, ...]:
+    return ("rank", "spring", f"∂f/∂k (Hz per {UNITS[r.kind]['k']})", "share of energy")
+
+
 _LEFT.update({"spring", "between"})
 
 
@@ -143,11 +290,11 @@ def _extra_tables(r: Result) -> list[tuple[str, tuple[str, ...], list[list[str]]
         return []
     tables: list[tuple[str, tuple[str, ...], list[list[str]]]] = []
     if not r.sensitivity_only:
-        force = f"{_num(r.loads.force)} N at the mass; it moves {_num(r.loads.displacement)} m"
-        tables.append((f"{r.name}: static loads ({force})", LOADS, _load_rows(r)))
-    tables.append(
-        (f"{r.name}: springs by influence on f (stiffen the first to raise f most)", SENSITIVITY, _sensitivity_rows(r))
-    )
+        u = UNITS[r.kind]
+        force = f"{_num(r.loads.force)} {u['F']} at the mass; it moves {_num(r.loads.displacement)} {u['x']}"
+        tables.append((f"{r.name}: static loads ({force})", _loads_headers(r), _load_rows(r)))
+    title = f"{r.name}: springs by influence on f (stiffen the first to raise f most)"
+    tables.append((title, _sensitivity_headers(r), _sensitivity_rows(r)))
     return tables
 
 
@@ -187,12 +334,19 @@ def write_table(
     if terminal:
         _rich_tables(out, results, max_steps)
         return
-    _plain(out, SUMMARY, [_summary_row(r) for r in results])
+    for i, (title, headers, rows) in enumerate(_summaries(results)):
+        if i:
+            out.write("\n")
+        if title:
+            out.write(f"{title}\n")
+        _plain(out, headers, rows)
     for r in results:
         rows, notes = _step_rows(r, max_steps)
-        out.write(f"\n{r.name}: reduction to keq\n")
+        if not rows and not notes:
+            continue
+        out.write(f"\n{r.name}: reduction to keq\n" if rows else f"\n{r.name}\n")
         if rows:
-            _plain(out, STEPS, rows)
+            _plain(out, _steps_headers(r), rows)
         for note in notes:
             out.write(f"  {note}\n")
         for title, headers, extra in _extra_tables(r):
@@ -216,11 +370,14 @@ def _rich_tables(out: IO[str], results: list[Result], max_steps: int | None) -> 
             t.add_row(*row)
         return t
 
-    console.print(table("springnet", SUMMARY, [_summary_row(r) for r in results]))
+    for title, headers, rows in _summaries(results):
+        console.print(table(title or "springnet", headers, rows))
     for r in results[:TERMINAL_STEP_TABLES]:
         rows, notes = _step_rows(r, max_steps)
+        if not rows and not notes:
+            continue
         if rows:
-            console.print(table(f"{r.name}: reduction to keq", STEPS, rows))
+            console.print(table(f"{r.name}: reduction to keq", _steps_headers(r), rows))
         else:
             console.print(f"[bold]{r.name}[/bold]")
         for note in notes:

@@ -10,7 +10,7 @@ import pytest
 from conftest import nodal_keq
 from typer.testing import CliRunner
 
-from springnet import load
+from springnet import Pendulum, load
 from springnet.cli import app
 
 EXAMPLES = sorted((Path(__file__).resolve().parent.parent / "examples").glob("*.yaml"))
@@ -28,6 +28,13 @@ def test_example_solves_and_matches_a_nodal_solve(path: Path) -> None:
     systems = load(path.read_text(), str(path))
     assert [o["name"] for o in objects] == [s.name for s in systems]
     for obj, system in zip(objects, systems, strict=True):
+        if isinstance(system, Pendulum):  # Table 2.2: ω = √(g/l), or √(m·g·r/J) about the pivot
+            if system.kind == "pendulum":
+                assert obj["omega"] == pytest.approx(math.sqrt(system.gravity / system.length), rel=1e-15)
+            else:
+                restoring = system.mass * system.gravity * system.pivot_to_cm
+                assert obj["omega"] == pytest.approx(math.sqrt(restoring / system.inertia_pivot), rel=1e-15)
+            continue
         # A rigid link is, to the oracle, a spring 10^8 times stiffer than the stiffest.
         stiffest = max(s.k for s in system.springs if math.isfinite(s.k))
         springs = [(s.a, s.b, s.k if math.isfinite(s.k) else 1e8 * stiffest) for s in system.springs]
