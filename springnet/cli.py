@@ -11,7 +11,7 @@ import os
 import sys
 from collections.abc import Callable, Iterable, Iterator
 from enum import Enum
-from typing import Annotated, TypeVar
+from typing import Annotated, Any, TypeVar
 
 import typer
 
@@ -20,7 +20,8 @@ from .errors import SourceError, SpringnetError
 from .loader import iter_systems
 from .model import Failure, Outcome, Pendulum, System
 from .pipeline import Options, solve_text
-from .render import DEFAULT_MAX_STEPS, render
+from .pipeline import response as trajectory
+from .render import DEFAULT_MAX_STEPS, render, write_response
 
 app = typer.Typer(
     name="springnet",
@@ -183,6 +184,11 @@ def solve(
         terminal=sys.stdout.isatty(),
         max_steps=None if all_steps else DEFAULT_MAX_STEPS,
     )
+    _exit(written)
+
+
+def _exit(written: Iterable[Any]) -> None:
+    """Pass over the outputs as they are written, then exit with the code they call for."""
     try:
         code = _report(written)
     except BrokenPipeError:
@@ -190,6 +196,43 @@ def solve(
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         code = EXIT_BROKEN_PIPE
     raise typer.Exit(code)
+
+
+@app.command()
+def response(
+    files: Files = None,
+    duration: Annotated[
+        float | None,
+        typer.Option("--duration", min=0.0, help="How long to follow the motion, in s. Default: five natural periods."),
+    ] = None,
+    points: Annotated[int, typer.Option("--points", min=2, help="How many samples, evenly spaced from t = 0.")] = 500,
+    fmt: Annotated[
+        Format, typer.Option("--format", "-f", help="csv (name,t,x,v,a), json, ndjson, or table.")
+    ] = Format.csv,
+) -> None:
+    """Sample each system's free motion from its initial conditions: t, x, v and a.
+
+    The motion is the closed-form solution from `initial: {x0, v0}` (an angle and an angular
+    speed for rotors and pendulums; a pendulum's is the small-angle motion), undamped or in
+    any damping regime. Exit code 1 when any system failed or has no initial conditions.
+
+    Example: springnet response examples/damped.yaml --duration 1 --points 200 --format csv
+    """
+
+    def trajectories(text: str, name: str) -> Iterator[Any]:
+        for outcome in solve_text(text, name):
+            if isinstance(outcome, Failure):
+                yield outcome
+                continue
+            try:
+                yield trajectory(outcome, duration, points)
+            except SpringnetError as exc:
+                yield Failure(outcome.name, outcome.source, exc)
+
+    written = write_response(
+        _each_file(_sources(files), trajectories), sys.stdout, fmt.value, terminal=sys.stdout.isatty()
+    )
+    _exit(written)
 
 
 @app.command()

@@ -5,9 +5,10 @@ from __future__ import annotations
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass, replace
+from typing import Any
 
-from .dynamics import damping, free_motion, natural, pendulum_amplitude, period_at_amplitude
-from .errors import FreeBodyError, SpringnetError, UnsolvableError
+from .dynamics import damping, free_motion, natural, pendulum_amplitude, period_at_amplitude, sample
+from .errors import FreeBodyError, InputError, SpringnetError, UnsolvableError
 from .loader import iter_systems
 from .model import Damping, Failure, Oscillation, Outcome, Pendulum, Result, System
 from .reduce import reduce_system
@@ -160,3 +161,45 @@ def solve_text(
             if exc.line is None and item.locate is not None:
                 exc.line = item.locate()
             yield Failure(name=item.name, source=item.source, error=exc)
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A system's free motion sampled in time: t (s), x, v and a (NumPy arrays)."""
+
+    name: str
+    source: str
+    kind: str
+    t: Any
+    x: Any
+    v: Any
+    a: Any
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"name": self.name, "source": self.source, "t": self.t, "x": self.x, "v": self.v, "a": self.a}
+
+
+#: Without --duration, a response runs this many natural periods.
+DEFAULT_PERIODS = 5
+
+
+def response(result: Result, duration: float | None = None, points: int = 500) -> Trajectory:
+    """x(t), v(t), a(t) of a solved system from its initial conditions, in closed form.
+
+    ``duration`` defaults to five natural periods. A pendulum follows its small-angle
+    (linear) motion. Raises :class:`InputError` for a system without initial conditions.
+    """
+    import numpy as np
+
+    system = result.system
+    if result.motion is None:
+        raise InputError(
+            "no initial conditions to start the motion from: give 'initial: {x0: ..., v0: ...}'",
+            file=system.file,
+            line=system.line,
+            field="initial",
+        )
+    span = DEFAULT_PERIODS * result.oscillation.period if duration is None else duration
+    t = np.linspace(0.0, span, points)
+    x, v, a = sample(result.motion, t)
+    return Trajectory(system.name, system.source, result.kind, t, x, v, a)

@@ -60,7 +60,7 @@ def write_csv(outcomes: Iterable[Outcome], out: IO[str]) -> Iterator[Outcome]:
 
 
 def _num(x: float) -> str:
-    return f"{x:.6g}"
+    return f"{x + 0.0:.6g}"  # + 0.0: no "-0" for a negative zero
 
 
 #: Units of stiffness, deflection, force and energy by kind of network.
@@ -391,6 +391,77 @@ def _rich_tables(out: IO[str], results: list[Result], max_steps: int | None) -> 
 
 
 WRITERS = {"json": write_json, "ndjson": write_ndjson, "csv": write_csv}
+
+RESPONSE_COLUMNS = ("name", "t", "x", "v", "a")
+
+
+def _json_bytes(obj: dict[str, Any]) -> str:
+    return orjson.dumps(obj, option=orjson.OPT_SERIALIZE_NUMPY).decode()
+
+
+def write_response(items: Iterable[Any], out: IO[str], fmt: str, *, terminal: bool = False) -> Iterator[Any]:
+    """Trajectories (or failures, passed on untouched) as CSV, JSON, NDJSON or tables.
+
+    CSV has the columns ``name,t,x,v,a``, one row a sample; JSON a list of
+    ``{name, source, t, x, v, a}`` with arrays; the table, a table of samples per system.
+    """
+    from .model import Failure
+
+    if fmt == "csv":
+        writer = csv.writer(out, lineterminator="\n")
+        writer.writerow(RESPONSE_COLUMNS)
+    elif fmt == "json":
+        out.write("[")
+    first = True
+    for item in items:
+        if isinstance(item, Failure):
+            if fmt in ("json", "ndjson"):
+                text = _dumps(item.to_dict())
+                out.write(text + "\n" if fmt == "ndjson" else ("\n  " if first else ",\n  ") + text)
+                first = False
+            yield item
+            continue
+        if fmt == "csv":
+            name = item.name
+            writer.writerows(
+                (name, t, x, v, a)
+                for t, x, v, a in zip(item.t.tolist(), item.x.tolist(), item.v.tolist(), item.a.tolist(), strict=True)
+            )
+        elif fmt == "ndjson":
+            out.write(_json_bytes(item.to_dict()) + "\n")
+        elif fmt == "json":
+            out.write(("\n  " if first else ",\n  ") + _json_bytes(item.to_dict()))
+        else:
+            _response_table(out, item, terminal)
+        first = False
+        out.flush()
+        yield item
+    if fmt == "json":
+        out.write("]\n" if first else "\n]\n")
+    out.flush()
+
+
+def _response_table(out: IO[str], item: Any, terminal: bool) -> None:
+    unit = "rad" if item.kind != "translational" else "m"
+    headers = ("t (s)", f"x ({unit})", f"v ({unit}/s)", f"a ({unit}/s²)")
+    rows = [
+        [_num(c) for c in row]
+        for row in zip(item.t.tolist(), item.x.tolist(), item.v.tolist(), item.a.tolist(), strict=True)
+    ]
+    title = f"{item.name}: free motion ({item.source})"
+    if terminal:
+        from rich import box
+        from rich.console import Console
+        from rich.table import Table
+
+        table = Table(*headers, box=box.SIMPLE_HEAD, title=title, header_style="bold cyan")
+        for row in rows:
+            table.add_row(*row)
+        Console(file=out, force_terminal=True).print(table)
+        return
+    out.write(f"{title}\n")
+    _plain(out, headers, rows)
+    out.write("\n")
 
 
 def render(
