@@ -258,3 +258,47 @@ def test_a_closed_pipe_ends_quietly(tmp_path: Path) -> None:
     first, code = done.stdout.splitlines()
     assert json.loads(first)["keq"] == 1.0
     assert code == "141" and done.stderr == ""
+
+
+DAMPED = str(ROOT / "examples" / "damped.yaml")
+
+
+def test_response_csv_json_and_exit_codes() -> None:
+    result = run("response", DAMPED, "--duration", "1", "--points", "11")
+    assert result.exit_code == 0, result.stderr
+    rows = list(csv.DictReader(io.StringIO(result.stdout)))
+    assert list(rows[0]) == ["name", "t", "x", "v", "a"]
+    assert len(rows) == 33 and rows[0]["name"] == "underdamped" and float(rows[10]["t"]) == 1.0
+    assert float(rows[0]["x"]) == 0.01 and float(rows[0]["v"]) == 0.0
+    (first, *_) = json.loads(run("response", DAMPED, "--points", "5", "-f", "json").stdout)
+    assert set(first) == {"name", "source", "t", "x", "v", "a"} and len(first["x"]) == 5
+    assert first["t"][-1] == pytest.approx(5 * 2 * 3.141592653589793 / 20)  # five natural periods
+    lines = run("response", DAMPED, "--points", "3", "-f", "ndjson").stdout.splitlines()
+    assert [json.loads(line)["name"] for line in lines] == ["underdamped", "critically-damped", "overdamped"]
+    table = run("response", DAMPED, "--points", "3", "-f", "table").stdout
+    assert "underdamped: free motion" in table and "x (m)" in table
+
+
+def test_response_without_initial_conditions_fails_that_system() -> None:
+    result = run("response", FIG, DAMPED, "--points", "2")
+    assert result.exit_code == 1
+    assert result.stderr.endswith(
+        "fig-2-8.yaml:3: initial: no initial conditions to start the motion from: give 'initial: {x0: ..., v0: ...}'\n"
+    )
+    assert len(result.stdout.splitlines()) == 1 + 3 * 2
+    assert run("response", DAMPED, "--points", "1").exit_code == 2  # a usage error
+
+
+def test_kinds_in_the_json_and_the_table() -> None:
+    objects = json.loads(
+        run(
+            "solve", str(ROOT / "examples" / "pendulum.yaml"), str(ROOT / "examples" / "torsional.yaml"), "-f", "json"
+        ).stdout
+    )
+    assert [o["kind"] for o in objects] == ["pendulum", "compound", "torsional", "torsional"]
+    assert {"period_at_amplitude", "amplitude", "phase", "length", "gravity"} <= set(objects[0])
+    assert {"inertia_pivot", "center_of_percussion", "radius_of_gyration"} <= set(objects[1])
+    assert objects[3]["regime"] == "underdamped" and "inertia" in objects[3]
+    table = run("solve", DAMPED).stdout
+    for text in ("damping", "critically damped", "overdamped", "free motion from x0, v0", "δ static (m)"):
+        assert text in table
