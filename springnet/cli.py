@@ -42,6 +42,11 @@ class Method(str, Enum):
     nodal = "nodal"
 
 
+class UnitSystem(str, Enum):
+    si = "si"
+    us = "us"
+
+
 class Format(str, Enum):
     table = "table"
     json = "json"
@@ -164,6 +169,16 @@ def solve(
             "series-parallel: the rules alone; nodal: nodal analysis of the whole network.",
         ),
     ] = Method.auto,
+    units: Annotated[
+        UnitSystem, typer.Option("--units", help="Output units: si, or us (lbf/in, lb, in, lbf, …).")
+    ] = UnitSystem.si,
+    stiffness_unit: Annotated[str | None, typer.Option("--stiffness-unit", help="e.g. kN/m.")] = None,
+    mass_unit: Annotated[str | None, typer.Option("--mass-unit", help="e.g. g, lb.")] = None,
+    length_unit: Annotated[str | None, typer.Option("--length-unit", help="e.g. mm.")] = None,
+    frequency_unit: Annotated[str | None, typer.Option("--frequency-unit", help="e.g. rpm, kHz.")] = None,
+    omega_unit: Annotated[str | None, typer.Option("--omega-unit", help="e.g. rpm, deg/s.")] = None,
+    period_unit: Annotated[str | None, typer.Option("--period-unit", help="e.g. ms.")] = None,
+    force_unit: Annotated[str | None, typer.Option("--force-unit", help="e.g. kN, lbf.")] = None,
 ) -> None:
     """Reduce each system's springs to keq and report ω, f and T.
 
@@ -174,6 +189,18 @@ def solve(
 
     Example: springnet solve examples/bridge.yaml --loads --formula
     """
+    chosen = _output_units(
+        units,
+        {
+            "stiffness": stiffness_unit,
+            "mass": mass_unit,
+            "length": length_unit,
+            "frequency": frequency_unit,
+            "angular velocity": omega_unit,
+            "time": period_unit,
+            "force": force_unit,
+        },
+    )
     sources = _sources(files)
     options = Options(method=method.value, loads=loads, sensitivity=sensitivity, formula=formula)
     outcomes = _each_file(sources, lambda text, name: solve_text(text, name, options))
@@ -183,8 +210,23 @@ def solve(
         fmt.value,
         terminal=sys.stdout.isatty(),
         max_steps=None if all_steps else DEFAULT_MAX_STEPS,
+        units=chosen,
     )
     _exit(written)
+
+
+def _output_units(system: UnitSystem, overrides: dict[str, str | None]) -> Any:
+    """The output units asked for, or ``None`` for plain SI (pint is not even imported)."""
+    given = {dimension: unit for dimension, unit in overrides.items() if unit}
+    if system is UnitSystem.si and not given:
+        return None
+    from .units import OutputUnits, UnitError
+
+    try:
+        return OutputUnits(system.value, given)
+    except UnitError as exc:
+        typer.echo(f"springnet: a unit option: {exc}", err=True)
+        raise typer.Exit(EXIT_USAGE) from None
 
 
 def _exit(written: Iterable[Any]) -> None:

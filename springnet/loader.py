@@ -108,7 +108,13 @@ def _check_keys(doc: _Document, path: Path, mapping: dict[str, Any], allowed: tu
             raise doc.error((*path, str(key)), f"unknown key{suggestion}", key=True)
 
 
-def _positive(doc: _Document, path: Path, value: Any, what: str, shown: Path | None = None) -> float:
+def _positive(
+    doc: _Document, path: Path, value: Any, what: str, shown: Path | None = None, dimension: str | None = None
+) -> float:
+    """A positive finite number: SI, or text with a unit of ``dimension`` (``"2 kN/m"``)."""
+    written = value
+    if isinstance(value, str) and dimension is not None:
+        value = _with_unit(doc, path, value, dimension, shown)
     number = isinstance(value, (int, float)) and not isinstance(value, bool)
     if number:
         try:
@@ -117,11 +123,30 @@ def _positive(doc: _Document, path: Path, value: Any, what: str, shown: Path | N
             x = math.inf
         if x > 0.0 and math.isfinite(x):
             return x
-    got = _clip(doc.text(path, value)) if number else _shown(value)  # a number as written: 1e400, not .inf
+    if isinstance(written, str) and dimension is not None:
+        got = repr(_clip(written))
+    else:
+        got = _clip(doc.text(path, value)) if number else _shown(value)  # a number as written: 1e400, not .inf
     hint = ""
     if what == "stiffness" and isinstance(value, str):
         hint = "; did you mean 'rigid'?" if difflib.get_close_matches(value, [RIGID]) else " (or 'rigid')"
     raise doc.error(path, f"{what} must be a positive finite number, got {got}{hint}", shown=shown)
+
+
+def _with_unit(doc: _Document, path: Path, text: str, dimension: str, shown: Path | None = None) -> Any:
+    """``text`` as a number in SI; pint reads it (imported only now that a unit is used)."""
+    from .units import UnitError, to_si
+
+    if _PLAIN_WORD.match(text):
+        return text  # a word such as 'stiff' or 'rigd': the caller says what is wrong with it
+    try:
+        return to_si(text, dimension)
+    except UnitError as exc:
+        raise doc.error(path, str(exc), shown=shown) from None
+
+
+# Text that cannot be a quantity (no digit): left to the caller's own message.
+_PLAIN_WORD = re.compile(r"[^0-9]*\Z")
 
 
 def _node(doc: _Document, path: Path, value: Any, what: str = "a node name") -> str:
@@ -135,8 +160,10 @@ def _node(doc: _Document, path: Path, value: Any, what: str = "a node name") -> 
     return doc.text(path, value)
 
 
-def _force(doc: _Document, value: Any) -> float:
+def _force(doc: _Document, value: Any, dimension: str = "force") -> float:
     """The static force at the mass (N): any finite number but zero; its sign is its direction."""
+    if isinstance(value, str):
+        value = _with_unit(doc, ("force",), value, dimension)
     number = isinstance(value, (int, float)) and not isinstance(value, bool)
     if number and value != 0 and -_LARGEST <= value <= _LARGEST:  # NaN fails this too
         return float(value)
@@ -152,10 +179,10 @@ def _mass(doc: _Document, data: dict[str, Any]) -> tuple[float, str]:
         _check_keys(doc, ("mass",), value, MASS_KEYS)
         if "value" not in value:
             raise doc.error(("mass",), "missing 'value': the mass in kg, e.g. {value: 2.0, at: cart}")
-        m = _positive(doc, ("mass", "value"), value["value"], "mass")
+        m = _positive(doc, ("mass", "value"), value["value"], "mass", dimension="mass")
         at = _node(doc, ("mass", "at"), value["at"]) if "at" in value else "mass"
         return m, at
-    return _positive(doc, ("mass",), value, "mass"), "mass"
+    return _positive(doc, ("mass",), value, "mass", dimension="mass"), "mass"
 
 
 def _ground(doc: _Document, data: dict[str, Any]) -> tuple[str, ...]:
@@ -178,6 +205,7 @@ class _Edges:
     value: str  # the edge's number: k or c
     what: str  # what the number is, for messages
     example: str
+    dimension: str  # of the number, for a value with a unit
     rigid: bool = False
     shaft: bool = False
 
@@ -186,9 +214,14 @@ class _Edges:
         return ("name", "between", self.value, *(("shaft",) if self.shaft else ()))
 
 
-SPRINGS = _Edges("springs", "k", "stiffness", "[[mass, ground, 1000]]", rigid=True)
-TORSION_SPRINGS = _Edges("springs", "k", "stiffness", "[[mass, ground, 50]]", rigid=True, shaft=True)
-DAMPERS = _Edges("dampers", "c", "damping coefficient", "[[mass, ground, 12.0]]")
+SPRINGS = _Edges("springs", "k", "stiffness", "[[mass, ground, 1000]]", "stiffness", rigid=True)
+TORSION_SPRINGS = _Edges(
+    "springs", "k", "stiffness", "[[mass, ground, 50]]", "torsional stiffness", rigid=True, shaft=True
+)
+DAMPERS = _Edges("dampers", "c", "damping coefficient", "[[mass, ground, 12.0]]", "damping coefficient")
+TORSION_DAMPERS = _Edges(
+    "dampers", "c", "damping coefficient", "[[mass, ground, 0.5]]", "torsional damping coefficient"
+)
 
 
 def _springs(doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS) -> tuple[Spring, ...]:
@@ -292,7 +325,7 @@ def _spring(doc: _Document, i: int, item: Any, explicit: dict[str, int], edges: 
     elif edges.rigid and k == RIGID:
         value = math.inf
     else:
-        value = _positive(doc, k_path, k, edges.what, shown=(*path, value_key))
+        value = _positive(doc, k_path, k, edges.what, shown=(*path, value_key), dimension=edges.dimension)
     return Spring(name=name or "", a=_node(doc, ends_path[0], a), b=_node(doc, ends_path[1], b), k=value)
 
 
@@ -304,12 +337,12 @@ def _shaft(doc: _Document, path: Path, value: Any) -> float:
     for required in ("G", "d", "length"):
         if required not in value:
             raise doc.error(path, f"missing {required!r} (shear modulus G in Pa, diameter d and length in m)")
-    g = _positive(doc, (*path, "G"), value["G"], "the shear modulus")
-    d = _positive(doc, (*path, "d"), value["d"], "the diameter")
-    length = _positive(doc, (*path, "length"), value["length"], "the length")
+    g = _positive(doc, (*path, "G"), value["G"], "the shear modulus", dimension="pressure")
+    d = _positive(doc, (*path, "d"), value["d"], "the diameter", dimension="length")
+    length = _positive(doc, (*path, "length"), value["length"], "the length", dimension="length")
     inner = 0.0
     if "d_inner" in value:
-        inner = _positive(doc, (*path, "d_inner"), value["d_inner"], "the inner diameter")
+        inner = _positive(doc, (*path, "d_inner"), value["d_inner"], "the inner diameter", dimension="length")
         if inner >= d:
             raise doc.error((*path, "d_inner"), f"the inner diameter must be less than d = {d!r}")
     polar = math.pi * (d**4 - inner**4) / 32.0
@@ -322,7 +355,9 @@ def _in_range(doc: _Document, path: Path, value: float, what: str) -> float:
     raise doc.error(path, f"{what} is beyond the range of floating-point numbers ({value!r})")
 
 
-def _finite(doc: _Document, path: Path, value: Any, what: str) -> float:
+def _finite(doc: _Document, path: Path, value: Any, what: str, dimension: str | None = None) -> float:
+    if isinstance(value, str) and dimension is not None:
+        value = _with_unit(doc, path, value, dimension)
     number = isinstance(value, (int, float)) and not isinstance(value, bool)
     if number and -_LARGEST <= value <= _LARGEST:
         return float(value)
@@ -330,22 +365,22 @@ def _finite(doc: _Document, path: Path, value: Any, what: str) -> float:
     raise doc.error(path, f"{what} must be a finite number, got {got}")
 
 
-def _initial(doc: _Document, data: dict[str, Any]) -> tuple[float, float] | None:
+def _initial(doc: _Document, data: dict[str, Any], rotational: bool = False) -> tuple[float, float] | None:
     if "initial" not in data:
         return None
     value = data["initial"]
     if not isinstance(value, dict) or not value:
         raise doc.error(("initial",), f"give the initial conditions as {{x0: ..., v0: ...}}, got {_shown(value)}")
     _check_keys(doc, ("initial",), value, ("x0", "v0"))
-    x0 = _finite(doc, ("initial", "x0"), value.get("x0", 0), "x0")
-    v0 = _finite(doc, ("initial", "v0"), value.get("v0", 0), "v0")
+    x0 = _finite(doc, ("initial", "x0"), value.get("x0", 0), "x0", "angle" if rotational else "length")
+    v0 = _finite(doc, ("initial", "v0"), value.get("v0", 0), "v0", "angular velocity" if rotational else "velocity")
     return x0, v0
 
 
 def _gravity(doc: _Document, data: dict[str, Any], default: float | None) -> float | None:
     if "gravity" not in data:
         return default
-    return _positive(doc, ("gravity",), data["gravity"], "gravity")
+    return _positive(doc, ("gravity",), data["gravity"], "gravity", dimension="acceleration")
 
 
 #: The moment of inertia of each shape about its axis: (fields, J(fields)).
@@ -367,7 +402,7 @@ def _inertia(doc: _Document, data: dict[str, Any]) -> tuple[float, str]:
         )
     value = data["inertia"]
     if not isinstance(value, dict):
-        return _positive(doc, ("inertia",), value, "inertia"), "mass"
+        return _positive(doc, ("inertia",), value, "inertia", dimension="moment of inertia"), "mass"
     _check_keys(doc, ("inertia",), value, ("value", "at", *SHAPES))
     given = [k for k in ("value", *SHAPES) if k in value]
     if len(given) != 1:
@@ -376,7 +411,7 @@ def _inertia(doc: _Document, data: dict[str, Any]) -> tuple[float, str]:
     at = _node(doc, ("inertia", "at"), value["at"]) if "at" in value else "mass"
     (which,) = given
     if which == "value":
-        return _positive(doc, ("inertia", "value"), value["value"], "inertia"), at
+        return _positive(doc, ("inertia", "value"), value["value"], "inertia", dimension="moment of inertia"), at
     return _shape(doc, ("inertia", which), which, value[which]), at
 
 
@@ -388,13 +423,13 @@ def _shape(doc: _Document, path: Path, shape: str, value: Any) -> float:
     for required in fields[:2]:
         if required not in value:
             raise doc.error(path, f"missing {required!r}")
-    m = _positive(doc, (*path, "mass"), value["mass"], "mass")
-    size = _positive(doc, (*path, fields[1]), value[fields[1]], fields[1])
+    m = _positive(doc, (*path, "mass"), value["mass"], "mass", dimension="mass")
+    size = _positive(doc, (*path, fields[1]), value[fields[1]], fields[1], dimension="length")
     if shape == "disc":
         j = m * size * size / 2.0
     elif shape == "ring":
         if "inner_radius" in value:
-            inner = _positive(doc, (*path, "inner_radius"), value["inner_radius"], "inner_radius")
+            inner = _positive(doc, (*path, "inner_radius"), value["inner_radius"], "inner_radius", dimension="length")
             if inner >= size:
                 raise doc.error((*path, "inner_radius"), f"the inner radius must be less than the radius {size!r}")
             j = m * (size * size + inner * inner) / 2.0
@@ -447,8 +482,9 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum:
             place, f"node {at!r} holds the mass and is also a support: a mass fixed to the ground cannot move"
         )
     springs = _springs(sub, data, spring_kind)
-    dampers = _springs(sub, data, DAMPERS) if "dampers" in data else ()
-    force = _force(sub, data["force"]) if "force" in data else 1.0
+    torsional = kind == "torsional"
+    dampers = _springs(sub, data, TORSION_DAMPERS if torsional else DAMPERS) if "dampers" in data else ()
+    force = _force(sub, data["force"], "torque" if torsional else "force") if "force" in data else 1.0
     return System(
         name=name,
         mass=mass,
@@ -458,7 +494,7 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum:
         force=force,
         kind=kind,
         dampers=dampers,
-        initial=_initial(sub, data),
+        initial=_initial(sub, data, rotational=torsional),
         gravity=_gravity(sub, data, None),
         **where,
     )
@@ -467,17 +503,17 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum:
 def _pendulum(sub: _Document, data: dict[str, Any], name: str, kind: str, where: dict[str, Any]) -> Pendulum:
     gravity = _gravity(sub, data, STANDARD_GRAVITY)
     assert gravity is not None
-    initial = _initial(sub, data)
+    initial = _initial(sub, data, rotational=True)
     if kind == "pendulum":
         if "length" not in data:
             raise sub.error((), "length: missing: give the pendulum's length in m, e.g. 'length: 1.0'")
-        length = _positive(sub, ("length",), data["length"], "length")
+        length = _positive(sub, ("length",), data["length"], "length", dimension="length")
         return Pendulum(name=name, kind=kind, gravity=gravity, length=length, initial=initial, **where)
     for required, example in (("mass", "mass: 3.0"), ("pivot_to_cm", "pivot_to_cm: 0.25")):
         if required not in data:
             raise sub.error((), f"{required}: missing: e.g. '{required}: {example.split(': ')[1]}'")
-    mass = _positive(sub, ("mass",), data["mass"], "mass")
-    r = _positive(sub, ("pivot_to_cm",), data["pivot_to_cm"], "pivot_to_cm")
+    mass = _positive(sub, ("mass",), data["mass"], "mass", dimension="mass")
+    r = _positive(sub, ("pivot_to_cm",), data["pivot_to_cm"], "pivot_to_cm", dimension="length")
     given = [k for k in INERTIA_KEYS if k in data]
     if len(given) != 1:
         options = ", ".join(INERTIA_KEYS)
@@ -486,7 +522,8 @@ def _pendulum(sub: _Document, data: dict[str, Any], name: str, kind: str, where:
             f"give one of {options}" + (f", not {' and '.join(given)}" if len(given) > 1 else ""),
         )
     (which,) = given
-    value = _positive(sub, (which,), data[which], which.replace("_", " "))
+    dimension = "length" if which == "radius_of_gyration" else "moment of inertia"
+    value = _positive(sub, (which,), data[which], which.replace("_", " "), dimension=dimension)
     if which == "inertia_pivot":
         j = value
     elif which == "inertia_cm":

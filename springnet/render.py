@@ -27,33 +27,44 @@ def _dumps(obj: dict[str, Any]) -> str:
     return orjson.dumps(obj).decode()
 
 
-def write_ndjson(outcomes: Iterable[Outcome], out: IO[str]) -> Iterator[Outcome]:
+def _object(outcome: Outcome, units: Any, *, steps: bool = True) -> dict[str, Any]:
+    obj = outcome.to_dict(steps=steps)
+    if units is None or units.plain or not isinstance(outcome, Result):
+        return obj
+    return units.convert(obj, outcome.kind)  # type: ignore[no-any-return]
+
+
+def write_ndjson(outcomes: Iterable[Outcome], out: IO[str], units: Any = None) -> Iterator[Outcome]:
     """One JSON object a line, flushed as each system is solved."""
     for outcome in outcomes:
-        out.write(_dumps(outcome.to_dict()) + "\n")
+        out.write(_dumps(_object(outcome, units)) + "\n")
         out.flush()
         yield outcome
 
 
-def write_json(outcomes: Iterable[Outcome], out: IO[str]) -> Iterator[Outcome]:
+def write_json(outcomes: Iterable[Outcome], out: IO[str], units: Any = None) -> Iterator[Outcome]:
     """One JSON array of result objects, written element by element."""
     first = True
     out.write("[")
     for outcome in outcomes:
         out.write("\n  " if first else ",\n  ")
-        out.write(_dumps(outcome.to_dict()))
+        out.write(_dumps(_object(outcome, units)))
         first = False
         yield outcome
     out.write("\n]\n" if not first else "]\n")
     out.flush()
 
 
-def write_csv(outcomes: Iterable[Outcome], out: IO[str]) -> Iterator[Outcome]:
-    """A header, then one row a system; a failed system has only name, source and error."""
+def write_csv(outcomes: Iterable[Outcome], out: IO[str], units: Any = None) -> Iterator[Outcome]:
+    """A header, then one row a system; a failed system has only name, source and error.
+
+    With output units, each numeric column's header carries its unit: ``keq[lbf/in]``.
+    """
     writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(CSV_COLUMNS)
+    plain = units is None or units.plain
+    writer.writerow(CSV_COLUMNS if plain else [units.csv_header(c) for c in CSV_COLUMNS])
     for outcome in outcomes:
-        row = outcome.to_dict(steps=False)
+        row = _object(outcome, units, steps=False)
         writer.writerow(["" if row.get(c) is None else row[c] for c in CSV_COLUMNS])
         yield outcome
     out.flush()
@@ -70,8 +81,16 @@ UNITS = {
 }
 
 
-def _steps_headers(r: Result) -> tuple[str, ...]:
-    return ("#", "rule", "springs", "result", f"k ({UNITS[r.kind]['k']})")
+def _stiffness(r: Result, units: Any) -> tuple[str, float]:
+    """The unit a system's stiffnesses are shown in, and the factor from SI to it."""
+    if units is None:
+        return UNITS[r.kind]["k"], 1.0
+    dimension = "torsional stiffness" if r.kind == "torsional" else "stiffness"
+    return unit_label(units.unit(dimension)), units.factor(dimension)
+
+
+def _steps_headers(r: Result, units: Any = None) -> tuple[str, ...]:
+    return ("#", "rule", "springs", "result", f"k ({_stiffness(r, units)[0]})")
 
 
 _LEFT = {"name", "source", "rule", "springs", "result", "regime", "motion"}
@@ -79,91 +98,103 @@ _LEFT = {"name", "source", "rule", "springs", "result", "regime", "motion"}
 #: milliseconds a table); plain text has no such limit.
 TERMINAL_STEP_TABLES = 20
 
-Column = tuple[str, Callable[[Result], str | None]]
+# A column: its label, the dimension of its numbers (None for text), and its cell.
+Column = tuple[str, str | None, Callable[[Result], Any]]
 
 
-def _o(attr: str) -> Callable[[Result], str]:
-    return lambda r: _num(getattr(r.oscillation, attr))
+def _o(attr: str) -> Callable[[Result], float]:
+    return lambda r: getattr(r.oscillation, attr)
 
 
-def _x(key: str) -> Callable[[Result], str | None]:
-    return lambda r: _num(r.extra[key]) if key in r.extra else None
+def _x(key: str) -> Callable[[Result], float | None]:
+    return lambda r: r.extra.get(key)
 
 
-_TAIL: list[Column] = [("ω (rad/s)", _o("omega")), ("f (Hz)", _o("frequency")), ("T (s)", _o("period"))]
+def _system(attr: str) -> Callable[[Result], Any]:
+    return lambda r: getattr(r.system, attr)
+
+
+def _keq(r: Result) -> float:
+    assert r.reduction is not None
+    return r.reduction.keq
+
+
+_NAME: Column = ("name", None, lambda r: r.name)
+_SOURCE: Column = ("source", None, lambda r: r.source)
+_TAIL: list[Column] = [
+    ("ω", "angular velocity", _o("omega")),
+    ("f", "frequency", _o("frequency")),
+    ("T", "time", _o("period")),
+]
+_SWING: list[Column] = [("θ₀", "angle", _x("amplitude_angle")), ("T at θ₀", "time", _x("period_at_amplitude"))]
 #: The summary table of each kind: its columns (a column no system fills is left out).
 SUMMARIES: dict[str, tuple[str, list[Column]]] = {
     "translational": (
         "mass on springs",
         [
-            ("name", lambda r: r.name),
-            ("keq (N/m)", lambda r: _num(r.reduction.keq)),  # type: ignore[union-attr]
-            ("mass (kg)", lambda r: _num(r.system.mass)),
+            _NAME,
+            ("keq", "stiffness", _keq),
+            ("mass", "mass", _system("mass")),
             *_TAIL,
-            ("δ static (m)", _x("static_deflection")),
-            ("source", lambda r: r.source),
+            ("δ static", "length", _x("static_deflection")),
+            _SOURCE,
         ],
     ),
     "torsional": (
         "rotor on torsional springs",
-        [
-            ("name", lambda r: r.name),
-            ("κ (N·m/rad)", lambda r: _num(r.reduction.keq)),  # type: ignore[union-attr]
-            ("J (kg·m²)", lambda r: _num(r.system.mass)),
-            *_TAIL,
-            ("source", lambda r: r.source),
-        ],
+        [_NAME, ("κ", "torsional stiffness", _keq), ("J", "moment of inertia", _system("mass")), *_TAIL, _SOURCE],
     ),
     "pendulum": (
         "simple pendulum",
         [
-            ("name", lambda r: r.name),
-            ("l (m)", lambda r: _num(r.system.length)),
-            ("g (m/s²)", lambda r: _num(r.system.gravity)),
+            _NAME,
+            ("l", "length", _system("length")),
+            ("g", "acceleration", _system("gravity")),
             *_TAIL,
-            ("θ₀ (rad)", _x("amplitude_angle")),
-            ("T at θ₀ (s)", _x("period_at_amplitude")),
-            ("source", lambda r: r.source),
+            *_SWING,
+            _SOURCE,
         ],
     ),
     "compound": (
         "compound pendulum",
         [
-            ("name", lambda r: r.name),
-            ("m (kg)", lambda r: _num(r.system.mass)),
-            ("r (m)", lambda r: _num(r.system.pivot_to_cm)),
-            ("J pivot (kg·m²)", _x("inertia_pivot")),
-            ("l cp (m)", _x("center_of_percussion")),
-            ("k gyr (m)", _x("radius_of_gyration")),
+            _NAME,
+            ("m", "mass", _system("mass")),
+            ("r", "length", _system("pivot_to_cm")),
+            ("J pivot", "moment of inertia", _x("inertia_pivot")),
+            ("l cp", "length", _x("center_of_percussion")),
+            ("k gyr", "length", _x("radius_of_gyration")),
             *_TAIL,
-            ("θ₀ (rad)", _x("amplitude_angle")),
-            ("T at θ₀ (s)", _x("period_at_amplitude")),
-            ("source", lambda r: r.source),
+            *_SWING,
+            _SOURCE,
         ],
     ),
 }
 
 
-def _d(attr: str) -> Callable[[Result], str | None]:
-    def cell(r: Result) -> str | None:
-        value = getattr(r.damping, attr)
-        return None if value is None else value if isinstance(value, str) else _num(value)
+def _d(attr: str) -> Callable[[Result], Any]:
+    return lambda r: getattr(r.damping, attr)
 
-    return cell
+
+def _damping_columns(kind: str) -> list[Column]:
+    c = "torsional damping coefficient" if kind == "torsional" else "damping coefficient"
+    return [
+        _NAME,
+        ("c", c, _d("c")),
+        ("ζ", None, _d("ratio")),
+        ("regime", None, _d("regime")),
+        ("c crit", c, _d("critical")),
+        *DAMPING,
+    ]
 
 
 DAMPING: list[Column] = [
-    ("name", lambda r: r.name),
-    ("c", _d("c")),
-    ("ζ", _d("ratio")),
-    ("regime", _d("regime")),
-    ("c crit", _d("critical")),
-    ("β (1/s)", _d("decay_rate")),
-    ("ω_d (rad/s)", _d("damped_omega")),
-    ("f_d (Hz)", _d("damped_frequency")),
-    ("T_d (s)", _d("damped_period")),
-    ("log dec", _d("log_decrement")),
-    ("Q", _d("quality_factor")),
+    ("β (1/s)", None, _d("decay_rate")),
+    ("ω_d", "angular velocity", _d("damped_omega")),
+    ("f_d", "frequency", _d("damped_frequency")),
+    ("T_d", "time", _d("damped_period")),
+    ("log dec", None, _d("log_decrement")),
+    ("Q", None, _d("quality_factor")),
 ]
 
 
@@ -186,43 +217,76 @@ def _motion(r: Result) -> str:
 
 
 MOTION: list[Column] = [
-    ("name", lambda r: r.name),
-    ("x0", lambda r: _num(r.motion.x0)),  # type: ignore[union-attr]
-    ("v0", lambda r: _num(r.motion.v0)),  # type: ignore[union-attr]
-    ("motion", _motion),
+    _NAME,
+    ("x0", None, lambda r: r.motion.x0),  # type: ignore[union-attr]
+    ("v0", None, lambda r: r.motion.v0),  # type: ignore[union-attr]
+    ("motion (SI)", None, _motion),
 ]
 
 Section = tuple[str | None, tuple[str, ...], list[list[str]]]
 
 
-def _section(title: str | None, columns: list[Column], results: list[Result]) -> Section:
-    cells = [[cell(r) for _, cell in columns] for r in results]
+def unit_label(unit: str) -> str:
+    """A unit as a header writes it: ``N*m/rad`` → ``N·m/rad``, ``kg*m**2`` → ``kg·m²``."""
+    return unit.replace("**2", "²").replace("**3", "³").replace("*", "·")
+
+
+def _section(title: str | None, columns: list[Column], results: list[Result], units: Any = None) -> Section:
+    if units is None:
+        from .units import DIMENSIONS
+
+        si = {name: d.si for name, d in DIMENSIONS.items()}
+    headers_all: list[str] = []
+    factors: list[float | None] = []
+    for label, dimension, _ in columns:
+        if dimension is None:
+            headers_all.append(label)
+            factors.append(None)
+            continue
+        unit = units.unit(dimension) if units is not None else si[dimension]
+        headers_all.append(f"{label} ({unit_label(unit)})")
+        factors.append(units.factor(dimension) if units is not None else 1.0)
+    cells = []
+    for r in results:
+        row: list[str | None] = []
+        for (_, _dimension, cell), factor in zip(columns, factors, strict=True):
+            value = cell(r)
+            if value is None:
+                row.append(None)
+            elif isinstance(value, float | int) and not isinstance(value, bool):
+                row.append(_num(value * (factor or 1.0)))
+            else:
+                row.append(str(value))
+        cells.append(row)
     keep = [i for i in range(len(columns)) if any(row[i] is not None for row in cells)]
-    headers = tuple(columns[i][0] for i in keep)
+    headers = tuple(headers_all[i] for i in keep)
     return title, headers, [["" if row[i] is None else str(row[i]) for i in keep] for row in cells]
 
 
-def _summaries(results: list[Result]) -> list[Section]:
+def _summaries(results: list[Result], units: Any = None) -> list[Section]:
     """The summary of each kind present, then damping and motion where systems have them."""
     sections = []
     kinds = dict.fromkeys(r.kind for r in results)
     for kind in kinds:
         title, columns = SUMMARIES[kind]
         group = [r for r in results if r.kind == kind]
-        sections.append(_section(title if len(kinds) > 1 else None, columns, group))
-    damped = [r for r in results if r.damping is not None]
-    if damped:
-        sections.append(_section("damping", DAMPING, damped))
+        sections.append(_section(title if len(kinds) > 1 else None, columns, group, units))
+    for kind in kinds:
+        damped = [r for r in results if r.damping is not None and r.kind == kind]
+        if damped:
+            title = "damping" if kind != "torsional" else "damping (rotors)"
+            sections.append(_section(title, _damping_columns(kind), damped, units))
     moving = [r for r in results if r.motion is not None]
     if moving:
-        sections.append(_section("free motion from x0, v0", MOTION, moving))
+        sections.append(_section("free motion from x0, v0", MOTION, moving, units))
     return sections
 
 
-def _step_rows(r: Result, max_steps: int | None) -> tuple[list[list[str]], list[str]]:
+def _step_rows(r: Result, max_steps: int | None, units: Any = None) -> tuple[list[list[str]], list[str]]:
     """The rows of a system's steps table, and the notes printed under it."""
     if r.reduction is None:
         return [], list(r.notes)
+    unit, factor = _stiffness(r, units)
     steps = r.reduction.steps
     shown = steps if max_steps is None else steps[:max_steps]
     rows = [
@@ -231,7 +295,7 @@ def _step_rows(r: Result, max_steps: int | None) -> tuple[list[list[str]], list[
             s.rule,
             ", ".join(s.springs),
             s.result if s.result is not None else ("(joined)" if s.rule == "rigid" else "(dropped)"),
-            "rigid" if s.k is None else _num(s.k),
+            "rigid" if s.k is None else _num(s.k * factor),
         ]
         for i, s in enumerate(shown, 1)
     ]
@@ -239,7 +303,7 @@ def _step_rows(r: Result, max_steps: int | None) -> tuple[list[list[str]], list[
     if len(shown) < len(steps):
         notes.append(f"… {len(steps) - len(shown)} more steps (--all-steps shows them; --format json lists them)")
     if not steps:
-        notes.append(f"one spring joins the mass to the ground: keq = {_num(r.reduction.keq)} {UNITS[r.kind]['k']}")
+        notes.append(f"one spring joins the mass to the ground: keq = {_num(r.reduction.keq * factor)} {unit}")
     if r.reduction.unused:
         notes.append(f"unused (carry no load): {', '.join(r.reduction.unused)}")
     if r.formula is not None:
@@ -317,6 +381,7 @@ def write_table(
     *,
     terminal: bool,
     max_steps: int | None = DEFAULT_MAX_STEPS,
+    units: Any = None,
 ) -> Iterator[Outcome]:
     """A table of the solved systems, then each one's reduction steps.
 
@@ -332,21 +397,21 @@ def write_table(
     if not results:
         return
     if terminal:
-        _rich_tables(out, results, max_steps)
+        _rich_tables(out, results, max_steps, units)
         return
-    for i, (title, headers, rows) in enumerate(_summaries(results)):
+    for i, (title, headers, rows) in enumerate(_summaries(results, units)):
         if i:
             out.write("\n")
         if title:
             out.write(f"{title}\n")
         _plain(out, headers, rows)
     for r in results:
-        rows, notes = _step_rows(r, max_steps)
+        rows, notes = _step_rows(r, max_steps, units)
         if not rows and not notes:
             continue
         out.write(f"\n{r.name}: reduction to keq\n" if rows else f"\n{r.name}\n")
         if rows:
-            _plain(out, _steps_headers(r), rows)
+            _plain(out, _steps_headers(r, units), rows)
         for note in notes:
             out.write(f"  {note}\n")
         for title, headers, extra in _extra_tables(r):
@@ -355,7 +420,7 @@ def write_table(
     out.flush()
 
 
-def _rich_tables(out: IO[str], results: list[Result], max_steps: int | None) -> None:
+def _rich_tables(out: IO[str], results: list[Result], max_steps: int | None, units: Any = None) -> None:
     from rich import box
     from rich.console import Console
     from rich.table import Table
@@ -370,14 +435,14 @@ def _rich_tables(out: IO[str], results: list[Result], max_steps: int | None) -> 
             t.add_row(*row)
         return t
 
-    for title, headers, rows in _summaries(results):
+    for title, headers, rows in _summaries(results, units):
         console.print(table(title or "springnet", headers, rows))
     for r in results[:TERMINAL_STEP_TABLES]:
-        rows, notes = _step_rows(r, max_steps)
+        rows, notes = _step_rows(r, max_steps, units)
         if not rows and not notes:
             continue
         if rows:
-            console.print(table(f"{r.name}: reduction to keq", _steps_headers(r), rows))
+            console.print(table(f"{r.name}: reduction to keq", _steps_headers(r, units), rows))
         else:
             console.print(f"[bold]{r.name}[/bold]")
         for note in notes:
@@ -471,8 +536,13 @@ def render(
     *,
     terminal: bool = False,
     max_steps: int | None = DEFAULT_MAX_STEPS,
+    units: Any = None,
 ) -> Iterator[Outcome]:
-    """Write ``outcomes`` to ``out`` in format ``fmt``, passing each one on as it is written."""
+    """Write ``outcomes`` to ``out`` in format ``fmt``, passing each one on as it is written.
+
+    ``units`` (a :class:`springnet.units.OutputUnits`) converts what is written; without
+    it, everything is in SI.
+    """
     if fmt == "table":
-        return write_table(outcomes, out, terminal=terminal, max_steps=max_steps)
-    return WRITERS[fmt](outcomes, out)
+        return write_table(outcomes, out, terminal=terminal, max_steps=max_steps, units=units)
+    return WRITERS[fmt](outcomes, out, units)

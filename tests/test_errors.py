@@ -63,7 +63,7 @@ def messages(text: str, fast: bool = True, file: str = "fig.yaml") -> list[str]:
         ),
         (
             "mass: 1\nsprings:\n  - [mass, ground, '100']\n",
-            "fig.yaml:3: springs[0].k: stiffness must be a positive finite number, got '100' (or 'rigid')",
+            "fig.yaml:3: springs[0].k: expected a stiffness (force/length), got a plain number ('100')",
         ),
         (
             "mass: 1\nsprings:\n  - [mass, ground, ]\n",
