@@ -31,7 +31,7 @@ def _object(outcome: Outcome, units: Any, *, steps: bool = True) -> dict[str, An
     obj = outcome.to_dict(steps=steps)
     if units is None or units.plain or not isinstance(outcome, Result):
         return obj
-    return units.convert(obj, outcome.kind)  # type: ignore[no-any-return]
+    return units.convert(obj, outcome.kind)
 
 
 def write_ndjson(outcomes: Iterable[Outcome], out: IO[str], units: Any = None) -> Iterator[Outcome]:
