@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../springnet/schema.json
 # Several systems in one file: one YAML document each, separated by '---'.
 name: single-spring
 mass: 0.5

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../springnet/schema.json
 # A bridge: no spring is in series or in parallel with another, so the rules alone
 # cannot reduce it; springnet solves it by nodal analysis.
 #        top

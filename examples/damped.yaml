@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../springnet/schema.json
 # A 1 kg mass on a 400 N/m spring (ω₀ = 20 rad/s), hung under gravity, with three dampers:
 # c = 8 (ζ = 0.2, underdamped), c = 40 (ζ = 1, critically damped) and c = 100 (overdamped).
 # Pulled down 10 mm and let go.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../springnet/schema.json
 # A network of springs above and below the mass (a classic textbook exercise):
 # k1 and k2 in series, that pair in parallel with k3 above the mass; k4 and k5 below it.
 name: fig-2-8

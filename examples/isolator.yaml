@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../springnet/schema.json
 # A 120 kg compressor on four rubber mounts, each mount two pads stacked in series.
 # Stacking halves a mount's stiffness; four mounts side by side add up.
 name: compressor-on-mounts

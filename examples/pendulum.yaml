@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../springnet/schema.json
 # A simple pendulum: ω = √(g/l) for small swings. Released from 60°, it swings with a
 # longer period than the small-angle one: springnet gives the exact period too.
 name: one-metre-pendulum

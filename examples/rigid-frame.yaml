@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../springnet/schema.json
 # A rigid frame: the two mounting points of a motor are one body (k: rigid),
 # each sitting on its own isolator, with a stay spring from the mass.
 name: motor-on-frame

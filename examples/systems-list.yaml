@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../springnet/schema.json
 # Several systems in one document: a top-level 'systems:' list.
 # Springs that carry no load (a dead end, a detached pair) are reported as unused.
 systems:

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../springnet/schema.json
 # A torsional pendulum: a steel disc on a shaft clamped at its top (Table 2.2: ω = √(κ/J)).
 # The shaft's stiffness is κ = G·Jp/l with Jp = π·d⁴/32; the disc's inertia is J = m·r²/2.
 name: disc-on-shaft

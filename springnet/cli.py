@@ -278,6 +278,21 @@ def response(
 
 
 @app.command()
+def schema() -> None:
+    """Print the JSON Schema of springnet's input format, for editors and validators.
+
+    A YAML language server validates and completes a file that starts with
+    `# yaml-language-server: $schema=<path or URL of this schema>`; the package ships it
+    as `springnet/schema.json`, which the files in `examples/` point at.
+
+    Example: springnet schema > springnet.schema.json
+    """
+    from .schema import text
+
+    sys.stdout.write(text())
+
+
+@app.command()
 def check(files: Files = None) -> None:
     """Check each system's input without solving it; one line per system on stdout.
 

@@ -283,7 +283,7 @@ def test_response_without_initial_conditions_fails_that_system() -> None:
     result = run("response", FIG, DAMPED, "--points", "2")
     assert result.exit_code == 1
     assert result.stderr.endswith(
-        "fig-2-8.yaml:3: initial: no initial conditions to start the motion from: give 'initial: {x0: ..., v0: ...}'\n"
+        "fig-2-8.yaml:4: initial: no initial conditions to start the motion from: give 'initial: {x0: ..., v0: ...}'\n"
     )
     assert len(result.stdout.splitlines()) == 1 + 3 * 2
     assert run("response", DAMPED, "--points", "1").exit_code == 2  # a usage error

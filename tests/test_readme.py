@@ -58,9 +58,9 @@ def test_the_error_examples_are_what_springnet_says() -> None:
     (block,) = blocks("text")
     shown = block.strip().splitlines()
     fig = (ROOT / "examples" / "fig-2-8.yaml").read_text().splitlines()
-    # Two lines of comments fewer, so that springs[3] sits on line 9 as in the README.
-    negative = "\n".join(fig[1:9] + ["  - {name: k4, between: [mass, floor], k: -5}"]) + "\n"
-    typo = "\n".join(fig[1:9] + ["  - {name: k4, betwen: [mass, floor], k: 300}"]) + "\n"
+    # The schema line and one comment fewer, so that springs[3] sits on line 9 as in the README.
+    negative = "\n".join(fig[2:10] + ["  - {name: k4, between: [mass, floor], k: -5}"]) + "\n"
+    typo = "\n".join(fig[2:10] + ["  - {name: k4, betwen: [mass, floor], k: 300}"]) + "\n"
     duplicate = "mass: 1\nmass: 2\nsprings: [[mass, ground, 1]]\n"
     said = [str(next(iter(solve_text(text, "fig.yaml"))).error) for text in (negative, typo, duplicate)]
     assert said == shown

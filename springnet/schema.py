@@ -1,0 +1,243 @@
+"""A JSON Schema of springnet's input, for editors with a YAML language server.
+
+``springnet schema`` prints it; the package ships the same text as ``schema.json`` (a test
+keeps the two equal), and the files in ``examples/`` point at it in their first line:
+``# yaml-language-server: $schema=../springnet/schema.json``. springnet's own checks are
+stricter (duplicate names, the mass on a support, …); the schema is for completion and
+for catching mistakes as they are typed.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+# A number and a unit, as pint reads it: "2 kN/m", "500 g", "3000 rpm", "0.01 kg·m²".
+QUANTITY_PATTERN = r"^\s*[-+]?(\d[\d_]*(\.\d*)?|\.\d+)([eE][-+]?\d+)?\s*[^\s\d].*$"
+
+
+def _quantity(description: str, example: str) -> dict[str, Any]:
+    return {
+        "description": f"{description}: a number in SI, or a number and a unit such as {example!r}",
+        "oneOf": [
+            {"type": "number", "exclusiveMinimum": 0},
+            {"type": "string", "pattern": QUANTITY_PATTERN},
+        ],
+    }
+
+
+def _signed(description: str, example: str) -> dict[str, Any]:
+    return {
+        "description": f"{description}: a number in SI, or a number and a unit such as {example!r}",
+        "oneOf": [{"type": "number"}, {"type": "string", "pattern": QUANTITY_PATTERN}],
+    }
+
+
+NODE = {"description": "a node's name (a number is taken as its text)", "type": ["string", "number"]}
+
+
+def _edges(value: str, what: str, example: str, *, rigid: bool = False, shaft: bool = False) -> dict[str, Any]:
+    number = _quantity(what, example)
+    if rigid:
+        number = {
+            "description": f"{what}, or 'rigid' to join the two nodes into one",
+            "oneOf": [*number["oneOf"], {"const": "rigid"}],
+        }
+    long_form: dict[str, Any] = {
+        "type": "object",
+        "properties": {
+            "name": {
+                "description": f"its name (default: {value}1, {value}2, … by position)",
+                "type": ["string", "number"],
+            },
+            "between": {
+                "description": "its two end nodes",
+                "type": "array",
+                "items": NODE,
+                "minItems": 2,
+                "maxItems": 2,
+            },
+            value: number,
+        },
+        "required": ["between"],
+        "additionalProperties": False,
+    }
+    if shaft:
+        long_form["properties"]["shaft"] = {
+            "description": "a round shaft: κ = G·Jp/l, Jp = π(d⁴ − d_inner⁴)/32",
+            "type": "object",
+            "properties": {
+                "G": _quantity("shear modulus", "80 GPa"),
+                "d": _quantity("outer diameter", "10 mm"),
+                "d_inner": _quantity("inner diameter of a hollow shaft", "6 mm"),
+                "length": _quantity("length", "0.5 m"),
+            },
+            "required": ["G", "d", "length"],
+            "additionalProperties": False,
+        }
+        long_form["oneOf"] = [{"required": [value]}, {"required": ["shaft"]}]
+    else:
+        long_form["required"] = ["between", value]
+    return {
+        "type": "array",
+        "items": {
+            "oneOf": [
+                long_form,
+                {
+                    "description": f"the short form [end, end, {value}]",
+                    "type": "array",
+                    "prefixItems": [NODE, NODE, number],
+                    "minItems": 3,
+                    "maxItems": 3,
+                },
+            ]
+        },
+    }
+
+
+def _at(value: dict[str, Any]) -> dict[str, Any]:
+    return {
+        "oneOf": [
+            value,
+            {
+                "type": "object",
+                "properties": {"value": value, "at": NODE},
+                "required": ["value"],
+                "additionalProperties": False,
+            },
+        ]
+    }
+
+
+def _shape(fields: dict[str, Any]) -> dict[str, Any]:
+    required = [k for k in fields if k in ("mass", "radius", "length")]
+    return {"type": "object", "properties": fields, "required": required, "additionalProperties": False}
+
+
+MASS = _quantity("mass", "500 g")
+LENGTH = _quantity("length", "10 mm")
+INERTIA_SHAPES = {
+    "disc": _shape({"mass": MASS, "radius": LENGTH}),
+    "ring": _shape({"mass": MASS, "radius": LENGTH, "inner_radius": LENGTH}),
+    "rod": _shape({"mass": MASS, "length": LENGTH, "about": {"enum": ["centre", "center", "end"]}}),
+    "sphere": _shape({"mass": MASS, "radius": LENGTH, "hollow": {"type": "boolean"}}),
+}
+INERTIA = {
+    "description": "the rotor's moment of inertia (kg·m²): a number, {value, at}, or a shape with 'at' beside it",
+    "oneOf": [
+        _quantity("moment of inertia", "0.01 kg*m^2"),
+        {
+            "type": "object",
+            "properties": {"value": _quantity("moment of inertia", "0.01 kg*m^2"), "at": NODE, **INERTIA_SHAPES},
+            "minProperties": 1,
+            "additionalProperties": False,
+        },
+    ],
+}
+
+
+def _initial(rotational: bool) -> dict[str, Any]:
+    x, v = ("angle", "angular speed") if rotational else ("displacement", "speed")
+    return {
+        "description": "the initial conditions of the free motion",
+        "type": "object",
+        "properties": {
+            "x0": _signed(f"initial {x}", "10 deg" if rotational else "10 mm"),
+            "v0": _signed(f"initial {v}", "30 rpm" if rotational else "0.5 m/s"),
+        },
+        "minProperties": 1,
+        "additionalProperties": False,
+    }
+
+
+GROUND = {
+    "description": "the fixed supports (all one fixed node); default [ground]",
+    "oneOf": [NODE, {"type": "array", "items": NODE, "minItems": 1}],
+}
+NAME = {"description": "the system's name", "type": ["string", "number"]}
+GRAVITY = _quantity("gravity", "32.174 ft/s^2")
+
+
+def _system(kind: str, properties: dict[str, Any], required: list[str]) -> dict[str, Any]:
+    kind_schema: dict[str, Any] = {"const": kind}
+    if kind == "translational":
+        kind_schema["description"] = "translational (the default), torsional, pendulum or compound"
+    else:
+        required = ["kind", *required]
+    return {
+        "title": f"a {kind} system",
+        "type": "object",
+        "properties": {"name": NAME, "kind": kind_schema, **properties},
+        "required": required,
+        "additionalProperties": False,
+    }
+
+
+def build() -> dict[str, Any]:
+    """The schema of one YAML document: a system of any kind, or ``systems: [...]``."""
+    translational = _system(
+        "translational",
+        {
+            "mass": {"description": "the mass (kg) at node 'mass', or {value, at}", **_at(MASS)},
+            "ground": GROUND,
+            "springs": _edges("k", "stiffness", "2 kN/m", rigid=True),
+            "dampers": _edges("c", "damping coefficient", "12 N*s/m"),
+            "force": _signed("the static force at the mass for --loads", "10 N"),
+            "gravity": GRAVITY,
+            "initial": _initial(False),
+        },
+        ["mass", "springs"],
+    )
+    torsional = _system(
+        "torsional",
+        {
+            "inertia": INERTIA,
+            "ground": GROUND,
+            "springs": _edges("k", "torsional stiffness", "50 N*m/rad", rigid=True, shaft=True),
+            "dampers": _edges("c", "torsional damping coefficient", "0.5 N*m*s/rad"),
+            "force": _signed("the static torque at the rotor for --loads", "2 N*m"),
+            "initial": _initial(True),
+        },
+        ["inertia", "springs"],
+    )
+    pendulum = _system(
+        "pendulum",
+        {"length": _quantity("length", "1 m"), "gravity": GRAVITY, "initial": _initial(True)},
+        ["length"],
+    )
+    compound = _system(
+        "compound",
+        {
+            "mass": MASS,
+            "pivot_to_cm": _quantity("distance from the pivot to the centre of mass", "25 cm"),
+            "inertia_pivot": _quantity("moment of inertia about the pivot", "1 kg*m^2"),
+            "inertia_cm": _quantity("moment of inertia about the centre of mass", "0.25 kg*m^2"),
+            "radius_of_gyration": _quantity("radius of gyration about the pivot", "0.58 m"),
+            "gravity": GRAVITY,
+            "initial": _initial(True),
+        },
+        ["mass", "pivot_to_cm"],
+    )
+    compound["oneOf"] = [{"required": [k]} for k in ("inertia_pivot", "inertia_cm", "radius_of_gyration")]
+    systems = [translational, torsional, pendulum, compound]
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": "https://springnet.invalid/schema.json",
+        "title": "springnet system",
+        "description": "One YAML document of a springnet file: a system, or a list of them under 'systems'.",
+        "oneOf": [
+            *systems,
+            {
+                "title": "several systems",
+                "type": "object",
+                "properties": {"systems": {"type": "array", "items": {"oneOf": systems}}},
+                "required": ["systems"],
+                "additionalProperties": False,
+            },
+        ],
+    }
+
+
+def text() -> str:
+    """The schema as the JSON text ``springnet schema`` prints and the package ships."""
+    return json.dumps(build(), indent=2, ensure_ascii=False) + "\n"
