@@ -55,8 +55,10 @@ def test_python_example_runs(capsys: pytest.CaptureFixture[str], monkeypatch: py
 
 
 def test_the_error_examples_are_what_springnet_says() -> None:
-    (block,) = blocks("text")
+    block, units_block = blocks("text")
     shown = block.strip().splitlines()
+    wrong_unit = "mass: 1\nsprings:\n  - [mass, ground, '5 kg']\n"
+    assert [str(next(iter(solve_text(wrong_unit, "fig.yaml"))).error)] == units_block.strip().splitlines()
     fig = (ROOT / "examples" / "fig-2-8.yaml").read_text().splitlines()
     # The schema line and one comment fewer, so that springs[3] sits on line 9 as in the README.
     negative = "\n".join(fig[2:10] + ["  - {name: k4, between: [mass, floor], k: -5}"]) + "\n"
