@@ -55,7 +55,7 @@ def test_python_example_runs(capsys: pytest.CaptureFixture[str], monkeypatch: py
 
 
 def test_the_error_examples_are_what_springnet_says() -> None:
-    block, units_block = blocks("text")
+    units_block, block = sorted(blocks("text"), key=lambda b: "expected a" not in b)
     shown = block.strip().splitlines()
     wrong_unit = "mass: 1\nsprings:\n  - [mass, ground, '5 kg']\n"
     assert [str(next(iter(solve_text(wrong_unit, "fig.yaml"))).error)] == units_block.strip().splitlines()
