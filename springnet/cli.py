@@ -9,9 +9,11 @@ from __future__ import annotations
 
 import os
 import sys
+import tempfile
 from collections.abc import Callable, Iterable, Iterator
+from contextlib import contextmanager, suppress
 from enum import Enum
-from typing import Annotated, Any, TypeVar
+from typing import IO, Annotated, Any, TypeVar
 
 import typer
 
@@ -81,6 +83,49 @@ Files = Annotated[
         show_default=False,
     ),
 ]
+
+
+Output = Annotated[
+    str | None,
+    typer.Option(
+        "--output",
+        "-o",
+        help="Write to this file instead of standard output: atomically (a temporary file renamed "
+        "into place, so never half-written), and never over one of the inputs.",
+        show_default=False,
+    ),
+]
+
+
+@contextmanager
+def _destination(output: str | None, inputs: list[str]) -> Iterator[IO[str]]:
+    """Standard output, or a temporary file beside ``output`` renamed onto it at the end."""
+    if output is None:
+        yield sys.stdout
+        return
+    target = os.path.realpath(output)
+    for path in inputs:
+        if path != STDIN and os.path.exists(path) and os.path.realpath(path) == target:
+            typer.echo(f"springnet: --output {output} is one of the inputs: refusing to write over it", err=True)
+            raise typer.Exit(EXIT_USAGE)
+    folder = os.path.dirname(target) or "."
+    try:
+        handle, temporary = tempfile.mkstemp(prefix=".springnet-", suffix=".tmp", dir=folder)
+    except OSError as exc:
+        typer.echo(f"springnet: cannot write {output}: {exc.strerror or exc}", err=True)
+        raise typer.Exit(EXIT_FAILED) from None
+    done = False
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8", newline="") as stream:
+            yield stream
+            stream.flush()
+            os.fsync(stream.fileno())
+        os.replace(temporary, target)
+        done = True
+    finally:
+        if not done:
+            with suppress(OSError):
+                os.unlink(temporary)
 
 
 def _read(path: str) -> tuple[str, str]:
@@ -179,6 +224,7 @@ def solve(
     omega_unit: Annotated[str | None, typer.Option("--omega-unit", help="e.g. rpm, deg/s.")] = None,
     period_unit: Annotated[str | None, typer.Option("--period-unit", help="e.g. ms.")] = None,
     force_unit: Annotated[str | None, typer.Option("--force-unit", help="e.g. kN, lbf.")] = None,
+    output: Output = None,
 ) -> None:
     """Reduce each system's springs to keq and report ω, f and T.
 
@@ -204,15 +250,17 @@ def solve(
     sources = _sources(files)
     options = Options(method=method.value, loads=loads, sensitivity=sensitivity, formula=formula)
     outcomes = _each_file(sources, lambda text, name: solve_text(text, name, options))
-    written = render(
-        outcomes,
-        sys.stdout,
-        fmt.value,
-        terminal=sys.stdout.isatty(),
-        max_steps=None if all_steps else DEFAULT_MAX_STEPS,
-        units=chosen,
-    )
-    _exit(written)
+    with _destination(output, sources) as out:
+        written = render(
+            outcomes,
+            out,
+            fmt.value,
+            terminal=out.isatty(),
+            max_steps=None if all_steps else DEFAULT_MAX_STEPS,
+            units=chosen,
+        )
+        code = _report_quietly(written)
+    raise typer.Exit(code)
 
 
 def _output_units(system: UnitSystem, overrides: dict[str, str | None]) -> Any:
@@ -229,15 +277,14 @@ def _output_units(system: UnitSystem, overrides: dict[str, str | None]) -> Any:
         raise typer.Exit(EXIT_USAGE) from None
 
 
-def _exit(written: Iterable[Any]) -> None:
-    """Pass over the outputs as they are written, then exit with the code they call for."""
+def _report_quietly(written: Iterable[Any]) -> int:
+    """Pass over the outputs as they are written; the exit code they call for."""
     try:
-        code = _report(written)
+        return _report(written)
     except BrokenPipeError:
         # The reader has gone (`| head -1`): stop quietly, as tools killed by SIGPIPE do.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        code = EXIT_BROKEN_PIPE
-    raise typer.Exit(code)
+        return EXIT_BROKEN_PIPE
 
 
 @app.command()
@@ -251,6 +298,7 @@ def response(
     fmt: Annotated[
         Format, typer.Option("--format", "-f", help="csv (name,t,x,v,a), json, ndjson, or table.")
     ] = Format.csv,
+    output: Output = None,
 ) -> None:
     """Sample each system's free motion from its initial conditions: t, x, v and a.
 
@@ -271,10 +319,11 @@ def response(
             except SpringnetError as exc:
                 yield Failure(outcome.name, outcome.source, exc)
 
-    written = write_response(
-        _each_file(_sources(files), trajectories), sys.stdout, fmt.value, terminal=sys.stdout.isatty()
-    )
-    _exit(written)
+    sources = _sources(files)
+    with _destination(output, sources) as out:
+        written = write_response(_each_file(sources, trajectories), out, fmt.value, terminal=out.isatty())
+        code = _report_quietly(written)
+    raise typer.Exit(code)
 
 
 @app.command()

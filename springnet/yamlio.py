@@ -392,12 +392,34 @@ def split_documents(text: str) -> Iterator[tuple[str, int]]:
         yield text[start:], line
 
 
+# Two JSON objects on lines of their own: NDJSON (pretty JSON puts a comma between them).
+_NDJSON = re.compile(r"\}[ \t]*\r?\n[ \t\r\n]*\{")
+
+
+def is_ndjson(text: str, file: str) -> bool:
+    """Whether ``text`` is NDJSON (one JSON object a line): by its name, or by its look."""
+    if file.endswith((".ndjson", ".jsonl")):
+        return True
+    return text.lstrip().startswith("{") and _NDJSON.search(text) is not None
+
+
+def split_lines(text: str) -> Iterator[tuple[str, int]]:
+    """(line, lines before it) of each non-blank line: the documents of NDJSON."""
+    for number, line in enumerate(text.splitlines()):
+        if line.strip():
+            yield line, number
+
+
 def iter_documents(text: str, file: str, *, fast: bool = True) -> Iterator[Document]:
-    """Each document of ``text``, read, one at a time (``fast=False``: PyYAML alone)."""
+    """Each document of ``text``, read, one at a time (``fast=False``: PyYAML alone).
+
+    JSON is YAML, and is read as such (duplicate keys are errors there too); NDJSON is
+    read a line at a time, each line a document.
+    """
     loader = fast_loader() if fast else None
     if text.startswith("\ufeff"):  # a byte order mark; yaml-rs would keep it in the first key
         text = text[1:]
-    for chunk, offset in split_documents(text):
+    for chunk, offset in split_lines(text) if is_ndjson(text, file) else split_documents(text):
         doc = Document(chunk, file, offset)
         doc._load(loader)
         yield doc
