@@ -452,7 +452,7 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum:
     if not isinstance(data, dict):
         raise sub.error((), f"a system is a mapping with mass and springs, got {_shown(data)}")
     kind = data.get("kind", "translational")
-    if kind not in KINDS:
+    if not isinstance(kind, str) or kind not in KINDS:
         raise sub.error(("kind",), f"unknown kind {_shown(kind)}; springnet solves: {', '.join(KINDS)}")
     if kind == "torsional" and "mass" in data and "inertia" not in data:
         raise sub.error(("mass",), "a torsional system has 'inertia' (kg·m²), not 'mass'", key=True)
