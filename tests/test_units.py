@@ -164,3 +164,24 @@ def test_output_units_in_json_and_csv(monkeypatch: pytest.MonkeyPatch) -> None:
     assert "keq (lbf/in)" in table and "k (lbf/in)" in table
     bad = runner.invoke(app, ["solve", FIG, "--stiffness-unit", "kg"])
     assert bad.exit_code == 2 and "expected a stiffness (force/length), got mass" in bad.stderr
+
+
+def test_every_unit_in_the_readme_list_parses() -> None:
+    import re
+    from pathlib import Path
+
+    from springnet.units import DIMENSIONS, UnitError
+
+    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    section = readme[readme.index("Accepted units include") : readme.index("and any other unit")]
+    listed = re.findall(r"`([^`]+)`", section)
+    assert len(listed) >= 25
+    for unit in listed:
+        fits = []
+        for name in DIMENSIONS:
+            try:
+                to_si(f"1 {unit}", name)
+                fits.append(name)
+            except UnitError:
+                pass
+        assert fits, unit
