@@ -7,6 +7,7 @@ gone (``| head -1``).
 
 from __future__ import annotations
 
+import math
 import os
 import sys
 import tempfile
@@ -309,6 +310,10 @@ def response(
     Example: springnet response examples/damped.yaml --duration 1 --points 200 --format csv
     """
 
+    if duration is not None and not math.isfinite(duration):
+        typer.echo(f"springnet: --duration must be a finite number of seconds, got {duration}", err=True)
+        raise typer.Exit(EXIT_USAGE)
+
     def trajectories(text: str, name: str) -> Iterator[Any]:
         for outcome in solve_text(text, name):
             if isinstance(outcome, Failure):
@@ -356,7 +361,8 @@ def check(files: Files = None) -> None:
                 dampers = f", {len(outcome.dampers)} dampers" if outcome.dampers else ""
                 typer.echo(f"ok {outcome.source} {outcome.name}: {len(outcome.springs)} springs{dampers}")
             elif isinstance(outcome, Pendulum):
-                typer.echo(f"ok {outcome.source} {outcome.name}: {outcome.kind} pendulum")
+                what = "simple pendulum" if outcome.kind == "pendulum" else "compound pendulum"
+                typer.echo(f"ok {outcome.source} {outcome.name}: {what}")
             yield outcome
 
     raise typer.Exit(_report(checked()))

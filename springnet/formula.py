@@ -40,15 +40,20 @@ def keq_formula(system: System, reduction: Reduction) -> Formula:
         )
     symbols = {s.name: sympy.Symbol(s.name, positive=True) for s in system.springs}
     exprs: dict[str, Any] = dict(symbols)
+    # Springs in series, flattened: a chain of n is one 1/(1/k1 + … + 1/kn), not n nested
+    # k·k/(k + k), which would write each name 2^depth times.
+    chains: dict[str, list[Any]] = {}
     for step in reduction.steps:
         if step.result is None:  # rigid links and dead ends add nothing to keq
+            continue
+        if step.rule == "series":
+            members = [m for name in step.springs for m in chains.get(name, [exprs[name]])]
+            chains[step.result] = members
+            exprs[step.result] = _series(members)
             continue
         parts = [exprs[name] for name in step.springs]
         if step.rule == "parallel":
             exprs[step.result] = sympy.Add(*parts)
-        elif step.rule == "series":
-            a, b = parts
-            exprs[step.result] = a * b / (a + b)
         elif step.rule == "nodal":
             if len(reduction.core) > MAX_CORE_SPRINGS:
                 return Formula(
@@ -59,6 +64,16 @@ def keq_formula(system: System, reduction: Reduction) -> Formula:
             exprs[step.result] = _core(reduction.core, system.mass_node, exprs)
     final = exprs[reduction.spring]
     return Formula(text=to_text(final), expression=final)
+
+
+def _series(members: list[Any]) -> Any:
+    """k1·k2/(k1 + k2) for two springs, as textbooks write it; 1/(1/k1 + … + 1/kn) beyond."""
+    import sympy
+
+    if len(members) == 2 and all(m.is_Symbol for m in members):
+        a, b = members
+        return a * b / (a + b)
+    return 1 / sympy.Add(*(1 / m for m in members))
 
 
 def _core(core: tuple[tuple[str, Any, Any, float], ...], mass: Any, exprs: dict[str, Any]) -> Any:

@@ -294,6 +294,8 @@ def _spring(doc: _Document, i: int, item: Any, explicit: dict[str, int], edges: 
         ends_path: tuple[Path, Path] = ((*path, 0), (*path, 1))
         k_path: Path = (*path, 2)
     elif isinstance(item, dict):
+        if "shaft" in item and not edges.shaft:
+            raise doc.error((*path, "shaft"), "a shaft is a torsional spring: it needs 'kind: torsional'", key=True)
         _check_keys(doc, path, item, edges.keys)
         if "between" not in item:
             raise doc.error(path, "missing 'between'")
@@ -345,7 +347,7 @@ def _shaft(doc: _Document, path: Path, value: Any) -> float:
         inner = _positive(doc, (*path, "d_inner"), value["d_inner"], "the inner diameter", dimension="length")
         if inner >= d:
             raise doc.error((*path, "d_inner"), f"the inner diameter must be less than d = {d!r}")
-    polar = math.pi * (d**4 - inner**4) / 32.0
+    polar = math.pi * (d * d * d * d - inner * inner * inner * inner) / 32.0  # ** would raise on overflow
     return _in_range(doc, path, g * polar / length, "the shaft's stiffness")
 
 
@@ -504,6 +506,8 @@ def _pendulum(sub: _Document, data: dict[str, Any], name: str, kind: str, where:
     gravity = _gravity(sub, data, STANDARD_GRAVITY)
     assert gravity is not None
     initial = _initial(sub, data, rotational=True)
+    if initial is not None and abs(initial[0]) > math.pi:
+        raise sub.error(("initial", "x0"), f"a pendulum's starting angle is within ±π rad (±180°), got {initial[0]!r}")
     if kind == "pendulum":
         if "length" not in data:
             raise sub.error((), "length: missing: give the pendulum's length in m, e.g. 'length: 1.0'")
@@ -590,7 +594,9 @@ def _one(doc: _Document, data: Any, number: int) -> System | Pendulum | Failure:
             return _system(doc, data, number)
     except SpringnetError as exc:
         name = data.get("name") if isinstance(data, dict) else None
-        return Failure(name=name if isinstance(name, str) else None, source=f"{doc.file}#{number}", error=exc)
+        if not isinstance(name, str) or not name:
+            name = f"{_stem(doc.file)}#{number}"  # as the system would have been named
+        return Failure(name=name, source=f"{doc.file}#{number}", error=exc)
 
 
 def load(text: str, file: str = "<input>", *, fast: bool = True) -> list[System | Pendulum]:

@@ -16,9 +16,9 @@ from collections.abc import Hashable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-#: Iterative refinement with the residual in extended precision (``numpy.longdouble``,
-#: 64-bit mantissa on x86): the LU alone leaves relative errors of cond(K)·1e-16, up to
-#: 1e-11 on a chain of stiffnesses 10^4 apart; two rounds bring them to about 1e-16.
+#: Rounds of iterative refinement. The LU alone leaves relative errors of cond(K)·1e-16
+#: (1e-11 on a chain of stiffnesses 10^4 apart, 1e-6 on stiff parts beside soft ones);
+#: a residual taken spring by spring, in long double, brings them to about 1e-16.
 REFINEMENTS = 3
 
 
@@ -76,16 +76,22 @@ def solve(
     rows = np.concatenate([iu[fu], iv[fv], iu[both], iv[both]])
     cols = np.concatenate([iu[fu], iv[fv], iv[both], iu[both]])
     data = np.concatenate([k[fu], k[fv], -k[both], -k[both]])
-    # Duplicates (the diagonal's terms) are summed as the matrix is built: in long double
-    # for the residual, and in double for the factorisation.
-    exact = coo_matrix((data.astype(np.longdouble), (rows, cols)), shape=(n, n)).tocsr()
-    stiffness = exact.astype(np.float64).tocsc()
+    # Duplicates (the diagonal's terms) are summed as the matrix is built.
+    stiffness = coo_matrix((data, (rows, cols)), shape=(n, n)).tocsc()
     rhs = np.zeros(n, dtype=np.longdouble)
     rhs[0] = force
     lu = splu(stiffness, permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
     x = lu.solve(rhs.astype(np.float64)).astype(np.longdouble)
+    # The residual spring by spring, k·(x_a − x_b): the difference of two nearly equal
+    # displacements is exact, where K·x would cancel large terms and lose what matters.
+    ku = k.astype(np.longdouble)
     for _ in range(REFINEMENTS):
-        residual = rhs - exact @ x
+        xa = np.where(fu, x[np.maximum(iu, 0)], 0)
+        xb = np.where(fv, x[np.maximum(iv, 0)], 0)
+        flow = ku * (xa - xb)
+        residual = rhs.copy()
+        np.subtract.at(residual, iu[fu], flow[fu])
+        np.add.at(residual, iv[fv], flow[fv])
         x += lu.solve(residual.astype(np.float64))
     return NodalSolution(nodes=tuple(index), x=x.astype(np.float64), mass_index=0)
 

@@ -10,8 +10,8 @@ from typing import Any
 from .dynamics import damping, free_motion, natural, pendulum_amplitude, period_at_amplitude, sample
 from .errors import FreeBodyError, InputError, SpringnetError, UnsolvableError
 from .loader import iter_systems
-from .model import Damping, Failure, Oscillation, Outcome, Pendulum, Result, System
-from .reduce import reduce_system
+from .model import Damping, Failure, Oscillation, Outcome, Pendulum, Reduction, Result, System
+from .reduce import GROUND, node_map, reduce_system
 
 
 @dataclass(frozen=True)
@@ -46,7 +46,7 @@ def solve_system(system: System | Pendulum, options: Options | None = None) -> R
         delta = system.mass * system.gravity / reduction.keq
         extra["static_deflection"] = delta
         notes.append(f"under gravity the mass settles {delta:.6g} m lower; ω = √(g/δ)")
-    damped = _damping(system, reduction.keq) if system.dampers else None
+    damped = _damping(system, reduction) if system.dampers else None
     motion = None
     if system.initial is not None:
         motion = free_motion(oscillation.omega, *system.initial, damped)
@@ -80,30 +80,37 @@ def _natural(system: System | Pendulum, restoring: float, inertia: float, field:
         raise UnsolvableError(exc.message, file=system.file, line=system.line, field=field) from None
 
 
-def _damping(system: System, keq: float) -> Damping:
+def _damping(system: System, reduction: Reduction) -> Damping:
     """The dampers reduced, by the springs' own rules, to one at the mass, and what it does.
 
     The damper network must join the mass to the supports on its own: a damper that meets
-    a spring at a node with no mass puts the two in series, which is not a system of one
-    degree of freedom.
+    a loaded spring at a node with no mass puts the two in series, which is not a system of
+    one degree of freedom. Nodes joined by rigid links are one node for the dampers too.
     """
-    supports = set(system.ground)
-    fixed = supports | {system.mass_node}
-    spring_at: dict[str, str] = {}
+    where = node_map(system)
+    mass = where(system.mass_node)
+    spring_at: dict[Any, str] = {}
     for s in system.springs:
-        for n in (s.a, s.b):
-            spring_at.setdefault(n, s.name)
+        # Even a spring that carries no static load counts: with a damper it is a
+        # spring-and-damper in series, which moves.
+        if math.isfinite(s.k):
+            for n in (where(s.a), where(s.b)):
+                spring_at.setdefault(n, s.name)
+    dampers = []
     for d in system.dampers:
-        for n in (d.a, d.b):
-            if n not in fixed and n in spring_at:
+        a, b = where(d.a), where(d.b)
+        for n in (a, b):
+            if n is not GROUND and n != mass and n in spring_at:
                 raise UnsolvableError(
-                    f"damper {d.name} and spring {spring_at[n]} meet at node {n!r}, which has no mass: a spring "
-                    "and a damper in series are not a single-degree-of-freedom system",
+                    f"damper {d.name} and spring {spring_at[n]} meet at node {_node_name(n)!r}, which has no mass: "
+                    "a spring and a damper in series are not a single-degree-of-freedom system",
                     file=system.file,
                     line=system.line,
                     field="dampers",
                 )
-    network = replace(system, springs=system.dampers, dampers=())
+        fixed = system.ground[0]  # every node a rigid link joined is named after one of its own
+        dampers.append(d._replace(a=fixed if a is GROUND else str(a), b=fixed if b is GROUND else str(b)))
+    network = replace(system, springs=tuple(dampers), dampers=(), mass_node=str(mass))
     try:
         reduced = reduce_system(network)
     except FreeBodyError:
@@ -114,8 +121,12 @@ def _damping(system: System, keq: float) -> Damping:
             line=system.line,
             field="dampers",
         ) from None
-    found = damping(keq, system.mass, reduced.keq)
+    found = damping(reduction.keq, system.mass, reduced.keq)
     return replace(found, steps=reduced.steps, unused=reduced.unused)
+
+
+def _node_name(node: Any) -> str:
+    return "ground" if node is GROUND else str(node)
 
 
 def _pendulum(p: Pendulum) -> Result:

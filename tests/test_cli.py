@@ -302,3 +302,15 @@ def test_kinds_in_the_json_and_the_table() -> None:
     table = run("solve", DAMPED).stdout
     for text in ("damping", "critically damped", "overdamped", "free motion from x0, v0", "δ static (m)"):
         assert text in table
+
+
+def test_response_duration_must_be_finite() -> None:
+    for bad in ("nan", "inf"):
+        result = run("response", DAMPED, "--duration", bad)
+        assert result.exit_code == 2 and "--duration must be a finite number" in result.stderr
+
+
+def test_check_names_the_kind_of_pendulum() -> None:
+    out = run("check", str(ROOT / "examples" / "pendulum.yaml")).stdout.splitlines()
+    assert out[0].endswith("one-metre-pendulum: simple pendulum")
+    assert out[1].endswith("rod-pivoted-at-its-end: compound pendulum")

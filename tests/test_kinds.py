@@ -391,3 +391,87 @@ def test_any_damped_system_starts_from_its_initial_conditions(
 def test_library_types() -> None:
     systems = load("kind: pendulum\nlength: 1\n---\nmass: 1\nsprings: [[ground, mass, 1]]\n")
     assert isinstance(systems[0], Pendulum) and isinstance(systems[1], System)
+
+
+# Found in review of the kinds and networks.
+
+
+def test_formula_of_a_long_chain_stays_short_and_quick() -> None:
+    import time
+
+    from springnet.pipeline import Options
+
+    n = 200
+    nodes = ["ground", *(f"n{i}" for i in range(1, n)), "mass"]
+    springs = "".join(f"  - [{a}, {b}, {i + 1}]\n" for i, (a, b) in enumerate(zip(nodes, nodes[1:], strict=False)))
+    start = time.perf_counter()
+    (r,) = solve_text("mass: 1\nsprings:\n" + springs, options=Options(formula=True))
+    assert time.perf_counter() - start < 10
+    assert len(r.formula.text) < 20 * n
+    assert r.formula.text.startswith("1/(1/k") and r.formula.text.count("/k") == n
+    import sympy
+
+    value = float(r.formula.expression.xreplace({sympy.Symbol(f"k{i}", positive=True): i for i in range(1, n + 1)}))
+    assert value == pytest.approx(r.reduction.keq, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        (
+            "kind: [pendulum]\nlength: 1\n",
+            "k.yaml:1: kind: unknown kind a list; springnet solves: translational, torsional, pendulum, compound",
+        ),
+        (
+            "kind: torsional\ninertia: 1\nsprings:\n  - {between: [mass, ground], shaft: {G: 1e300, d: 1e100, length: 1e-300}}\n",
+            "k.yaml:4: springs[0].shaft: the shaft's stiffness is beyond the range of floating-point numbers (inf)",
+        ),
+        (
+            "kind: pendulum\nlength: 1\ninitial: {x0: 7.0}\n",
+            "k.yaml:3: initial.x0: a pendulum's starting angle is within ±π rad (±180°), got 7.0",
+        ),
+        (
+            "mass: 1\nsprings:\n  - {between: [mass, ground], shaft: {G: 8e10, d: 0.01, length: 1}}\n",
+            "k.yaml:3: springs[0].shaft: a shaft is a torsional spring: it needs 'kind: torsional'",
+        ),
+        (
+            "mass: 1\nsprings: [[mass, ground, 400], [mass, tip, 5]]\ndampers: [[tip, ground, 3]]\n",
+            "k.yaml:1: dampers: damper c1 and spring k2 meet at node 'tip', which has no mass: a spring and a damper in "
+            "series are not a single-degree-of-freedom system",
+        ),
+    ],
+)
+def test_review_messages(text: str, expected: str) -> None:
+    assert message(text) == expected
+
+
+def test_dampers_see_rigid_links() -> None:
+    r = one(
+        "mass: {value: 2, at: cart}\nsprings: [{name: plate, between: [cart, plate], k: rigid}, [plate, ground, 800]]\n"
+        "dampers: [[plate, ground, 4]]\n"
+    )
+    assert r.damping.ratio == pytest.approx(4 / (2 * math.sqrt(800 * 2)), rel=1e-15)
+    r = one(
+        "mass: 1\nsprings: [[mass, ground, 400], {name: r, between: [g2, ground], k: rigid}]\ndampers: [[mass, g2, 8]]\n"
+    )
+    assert r.damping.c == 8.0
+
+
+def test_stiff_parts_beside_soft_ones_are_solved_exactly() -> None:
+    from fractions import Fraction
+
+    from test_reduce import bridge_keq
+
+    ks = (1e10, 1e10, 1e10, 1.0, 3.0)
+    r = one(
+        "mass: 1\nsprings: [[mass, top, 1e10], [mass, bottom, 1e10], [top, bottom, 1e10], [top, ground, 1], "
+        "[bottom, ground, 3]]\n"
+    )
+    exact = bridge_keq(*(Fraction(k) for k in ks))
+    assert r.reduction.method == "nodal"
+    assert abs(Fraction(r.reduction.keq) - exact) / exact < 1e-15
+
+
+def test_a_failed_system_keeps_its_default_name() -> None:
+    (failure,) = solve_text("mass: -1\nsprings: [[mass, ground, 1]]\n", "dir/mount.yaml")
+    assert failure.name == "mount#1"
