@@ -21,7 +21,7 @@ import typer
 from . import __version__
 from .errors import SourceError, SpringnetError
 from .loader import iter_systems
-from .model import Failure, Outcome, Pendulum, System
+from .model import Failure, Outcome, Pendulum, Result, System
 from .pipeline import Options, solve_text
 from .pipeline import response as trajectory
 from .render import DEFAULT_MAX_STEPS, render, write_response
@@ -329,6 +329,210 @@ def response(
         written = write_response(_each_file(sources, trajectories), out, fmt.value, terminal=out.isatty())
         code = _report_quietly(written)
     raise typer.Exit(code)
+
+
+def _solved(files: list[str] | None) -> tuple[list[Result], int]:
+    """Every system solved, failures told on stderr: (results, exit code so far)."""
+    results: list[Result] = []
+    code = EXIT_OK
+    for outcome in _each_file(_sources(files), solve_text):
+        if isinstance(outcome, Failure):
+            typer.echo(str(outcome.error), err=True)
+            code = EXIT_FAILED
+        else:
+            results.append(outcome)
+    return results, code
+
+
+PictureOutput = Annotated[str, typer.Option("--output", "-o", help="The picture: .svg, .png or .pdf.")]
+
+
+def _picture(path: str) -> None:
+    if not path.lower().endswith((".svg", ".png", ".pdf")):
+        typer.echo(f"springnet: --output {path}: a picture is .svg, .png or .pdf", err=True)
+        raise typer.Exit(EXIT_USAGE)
+
+
+@app.command()
+def draw(
+    files: Files = None,
+    output: PictureOutput = "network.svg",
+    steps: Annotated[bool, typer.Option("--steps", help="Draw the (first) system's reduction stage by stage.")] = False,
+) -> None:
+    """Draw each network: supports as ground, the mass as a block, each spring with its k.
+
+    Example: springnet draw examples/fig-2-8.yaml -o fig-2-8.svg --steps
+    """
+    from .draw import draw as draw_networks
+
+    _picture(output)
+    results, code = _solved(files)
+    try:
+        draw_networks(results, output, steps=steps)
+    except ValueError as exc:
+        typer.echo(f"springnet: {exc}", err=True)
+        raise typer.Exit(EXIT_FAILED) from None
+    raise typer.Exit(code)
+
+
+@app.command()
+def plot(
+    files: Files = None,
+    output: PictureOutput = "response.png",
+    each: Annotated[
+        bool, typer.Option("--each", help="One picture per system: NAME is added to the file's name.")
+    ] = False,
+    duration: Annotated[
+        float | None, typer.Option("--duration", min=0.0, help="Seconds; default five periods.")
+    ] = None,
+    points: Annotated[int, typer.Option("--points", min=2)] = 1000,
+) -> None:
+    """Plot x(t) from the initial conditions, with the decaying envelope when underdamped.
+
+    Example: springnet plot examples/damped.yaml -o damped.png
+    """
+    from .draw import plot_motion
+
+    _picture(output)
+    results, code = _solved(files)
+    moving = [r for r in results if r.motion is not None]
+    for r in results:
+        if r.motion is None:
+            typer.echo(f"{r.source}: {r.name}: no initial conditions: not plotted", err=True)
+            code = EXIT_FAILED
+    if not moving:
+        raise typer.Exit(EXIT_FAILED)
+    tracks = [trajectory(r, duration, points) for r in moving]
+    if each:
+        stem, dot, suffix = output.rpartition(".")
+        for track, r in zip(tracks, moving, strict=True):
+            safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in r.name)
+            plot_motion([track], [r], f"{stem}-{safe}.{suffix}")
+    else:
+        plot_motion(tracks, moving, output)
+    raise typer.Exit(code)
+
+
+@app.command()
+def sweep(
+    files: Files = None,
+    vary_spec: Annotated[
+        str,
+        typer.Option(
+            "--vary",
+            help="PARAMETER=start:stop:step, the stop included: a spring's or damper's "
+            "name, mass, inertia, length, gravity, ….",
+        ),
+    ] = "",
+    fmt: Annotated[Format, typer.Option("--format", "-f", help="table, csv, json or ndjson.")] = Format.table,
+    picture: Annotated[str | None, typer.Option("--output", "-o", help="Also plot f (and ζ) to this picture.")] = None,
+) -> None:
+    """Solve each system across a range of one parameter: keq, f and ζ against it.
+
+    CSV columns: name, the parameter, keq, frequency, damping_ratio, error.
+
+    Example: springnet sweep examples/fig-2-8.yaml --vary k3=100:2000:50 --format csv
+    """
+    from .design import Range
+    from .design import sweep as run_sweep
+
+    parameter, _, spec = vary_spec.partition("=")
+    try:
+        values = Range.parse(spec).values()
+    except SpringnetError as exc:
+        typer.echo(f"springnet: --vary: {exc.message}", err=True)
+        raise typer.Exit(EXIT_USAGE) from None
+    if picture is not None:
+        _picture(picture)
+    results, code = _solved(files)
+    table: list[dict[str, Any]] = []
+    for r in results:
+        try:
+            points = list(_progress(run_sweep(r.system, parameter, values), len(values), f"{r.name}: {parameter}"))
+        except SpringnetError as exc:
+            typer.echo(str(exc), err=True)
+            code = EXIT_FAILED
+            continue
+        rows = [{"name": r.name, **p.row(parameter)} for p in points]
+        table.extend(rows)
+        if picture is not None:
+            from .draw import plot_sweep
+
+            stem, _, suffix = picture.rpartition(".")
+            safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in r.name)
+            plot_sweep(r.name, parameter, rows, picture if len(results) == 1 else f"{stem}-{safe}.{suffix}")
+    _write_rows(table, ["name", parameter, "keq", "frequency", "damping_ratio", "error"], fmt)
+    raise typer.Exit(code)
+
+
+@app.command()
+def design(
+    files: Files = None,
+    vary_name: Annotated[str, typer.Option("--vary", help="The parameter to find: a spring's name, mass, ….")] = "",
+    target: Annotated[
+        str | None, typer.Option("--target", help="The natural frequency to reach: '12 Hz', '720 rpm'.")
+    ] = None,
+    target_ratio: Annotated[float | None, typer.Option("--target-ratio", help="The damping ratio ζ to reach.")] = None,
+    fmt: Annotated[Format, typer.Option("--format", "-f", help="table, csv, json or ndjson.")] = Format.table,
+) -> None:
+    """Find the value of one parameter that gives a target frequency or damping ratio.
+
+    A bracketing root-finder over the parameter's physical range, to full precision; a
+    target out of reach says what range can be reached. JSON: name, parameter, value,
+    target, achieved, quantity.
+
+    Example: springnet design examples/fig-2-8.yaml --target "5 Hz" --vary k3
+    """
+    from .design import design as find
+
+    if (target is None) == (target_ratio is None):
+        typer.echo("springnet: give --target (a frequency) or --target-ratio (a damping ratio)", err=True)
+        raise typer.Exit(EXIT_USAGE)
+    if target is not None:
+        try:
+            from .units import UnitError, to_si
+
+            goal = float(target) if _is_number(target) else to_si(target, "frequency")
+        except UnitError as exc:
+            typer.echo(f"springnet: --target: {exc}", err=True)
+            raise typer.Exit(EXIT_USAGE) from None
+        quantity = "frequency"
+    else:
+        goal, quantity = float(target_ratio), "damping_ratio"  # type: ignore[arg-type]
+    results, code = _solved(files)
+    rows = []
+    for r in _progress(results, len(results), "design"):
+        try:
+            rows.append(find(r.system, vary_name, goal, quantity).to_dict())
+        except SpringnetError as exc:
+            typer.echo(f"{r.source}: {r.name}: {exc.message}", err=True)
+            code = EXIT_FAILED
+    _write_rows(rows, ["name", "parameter", "value", "target", "achieved", "quantity"], fmt)
+    raise typer.Exit(code)
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _progress(items: Iterable[Any], total: int, label: str) -> Iterator[Any]:
+    """``items``, with a progress bar on stderr when it is a terminal and the work is long."""
+    if total < 50 or not sys.stderr.isatty():
+        yield from items
+        return
+    from rich.progress import track
+
+    yield from track(items, total=total, description=label, console=None, transient=True)
+
+
+def _write_rows(rows: list[dict[str, Any]], columns: list[str], fmt: Format) -> None:
+    from .render import write_rows
+
+    write_rows(rows, columns, sys.stdout, fmt.value, terminal=sys.stdout.isatty())
 
 
 @app.command()

@@ -546,3 +546,35 @@ def render(
     if fmt == "table":
         return write_table(outcomes, out, terminal=terminal, max_steps=max_steps, units=units)
     return WRITERS[fmt](outcomes, out, units)
+
+
+def write_rows(
+    rows: list[dict[str, Any]], columns: list[str], out: IO[str], fmt: str, *, terminal: bool = False
+) -> None:
+    """Plain records (a sweep, a design) as a table, CSV, JSON or NDJSON."""
+    if fmt == "csv":
+        writer = csv.writer(out, lineterminator="\n")
+        writer.writerow(columns)
+        writer.writerows([["" if row.get(c) is None else row[c] for c in columns] for row in rows])
+    elif fmt == "json":
+        out.write("[" + ",".join("\n  " + _dumps(row) for row in rows) + ("\n]\n" if rows else "]\n"))
+    elif fmt == "ndjson":
+        out.writelines(_dumps(row) + "\n" for row in rows)
+    else:
+        shown = [c for c in columns if any(row.get(c) is not None for row in rows)]
+        cells = [
+            [_num(v) if isinstance(v, float) else ("" if v is None else str(v)) for v in (row.get(c) for c in shown)]
+            for row in rows
+        ]
+        if terminal:
+            from rich import box
+            from rich.console import Console
+            from rich.table import Table
+
+            table = Table(*shown, box=box.SIMPLE_HEAD, header_style="bold cyan")
+            for row in cells:
+                table.add_row(*row)
+            Console(file=out, force_terminal=True).print(table)
+        elif cells:
+            _plain(out, tuple(shown), cells)
+    out.flush()

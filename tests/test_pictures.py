@@ -1,0 +1,121 @@
+"""Pictures, sweeps and design: files of the right format, sweeps equal to single solves,
+designs that meet their targets when substituted back."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from springnet import load, solve_system
+from springnet.cli import app
+from springnet.design import Range, design, vary
+
+ROOT = Path(__file__).resolve().parent.parent
+FIG = str(ROOT / "examples" / "fig-2-8.yaml")
+DAMPED = str(ROOT / "examples" / "damped.yaml")
+SIGNATURES = {".png": b"\x89PNG\r\n\x1a\n", ".pdf": b"%PDF", ".svg": b"<?xml"}
+runner = CliRunner()
+
+
+@pytest.mark.parametrize("suffix", [".svg", ".png", ".pdf"])
+def test_draw_writes_the_requested_format(tmp_path: Path, suffix: str) -> None:
+    out = tmp_path / f"net{suffix}"
+    result = runner.invoke(app, ["draw", FIG, str(ROOT / "examples" / "bridge.yaml"), "-o", str(out)])
+    assert result.exit_code == 0, result.stderr
+    data = out.read_bytes()
+    assert data.startswith(SIGNATURES[suffix]) and len(data) > 5000
+    if suffix == ".svg":
+        assert b"<svg" in data
+
+
+def test_draw_steps_and_refusals(tmp_path: Path) -> None:
+    out = tmp_path / "steps.png"
+    assert runner.invoke(app, ["draw", FIG, "--steps", "-o", str(out)]).exit_code == 0
+    assert out.read_bytes().startswith(SIGNATURES[".png"])
+    bad = runner.invoke(app, ["draw", FIG, "-o", str(tmp_path / "net.txt")])
+    assert bad.exit_code == 2 and "a picture is .svg, .png or .pdf" in bad.stderr
+    big = tmp_path / "big.yaml"
+    nodes = ["mass", *(f"n{i}" for i in range(500)), "ground"]
+    big.write_text(
+        "mass: 1\nsprings:\n" + "".join(f"  - [{a}, {b}, 1]\n" for a, b in zip(nodes, nodes[1:], strict=False))
+    )
+    refused = runner.invoke(app, ["draw", str(big), "-o", str(tmp_path / "big.svg")])
+    assert refused.exit_code == 1 and "too many to draw" in refused.stderr
+
+
+def test_plot_one_figure_or_one_per_system(tmp_path: Path) -> None:
+    out = tmp_path / "motion.png"
+    assert runner.invoke(app, ["plot", DAMPED, "-o", str(out)]).exit_code == 0
+    assert out.read_bytes().startswith(SIGNATURES[".png"])
+    assert runner.invoke(app, ["plot", DAMPED, "-o", str(tmp_path / "each.svg"), "--each"]).exit_code == 0
+    assert sorted(p.name for p in tmp_path.glob("each-*.svg")) == [
+        "each-critically-damped.svg",
+        "each-overdamped.svg",
+        "each-underdamped.svg",
+    ]
+    assert runner.invoke(app, ["plot", FIG, "-o", str(tmp_path / "none.png")]).exit_code == 1  # no initial conditions
+
+
+def test_range_includes_its_stop() -> None:
+    assert Range.parse("100:2000:50").values()[-1] == 2000.0
+    assert len(Range.parse("100:2000:50").values()) == 39
+    assert Range.parse("0.1:0.3:0.1").values() == pytest.approx([0.1, 0.2, 0.3])
+
+
+def test_sweep_values_equal_single_solves(tmp_path: Path) -> None:
+    picture = tmp_path / "sweep.png"
+    result = runner.invoke(app, ["sweep", FIG, "--vary", "k3=100:2000:50", "-f", "csv", "-o", str(picture)])
+    assert result.exit_code == 0, result.stderr
+    rows = list(csv.DictReader(io.StringIO(result.stdout)))
+    assert list(rows[0]) == ["name", "k3", "keq", "frequency", "damping_ratio", "error"]
+    assert len(rows) == 39 and float(rows[-1]["k3"]) == 2000.0
+    (system,) = load(Path(FIG).read_text())
+    for row in rows[::7]:
+        single = solve_system(vary(system, "k3", float(row["k3"])))
+        assert float(row["keq"]) == single.reduction.keq
+        assert float(row["frequency"]) == single.oscillation.frequency
+    assert picture.read_bytes().startswith(SIGNATURES[".png"])
+
+
+def test_sweep_damping_and_unknown_parameters() -> None:
+    result = runner.invoke(app, ["sweep", DAMPED, "--vary", "c1=10:30:10", "-f", "json"])
+    rows = json.loads(result.stdout)
+    first = [r for r in rows if r["name"] == "underdamped"]
+    assert [r["damping_ratio"] for r in first] == pytest.approx([10 / 40, 20 / 40, 30 / 40])
+    assert result.exit_code == 1  # the other systems have no damper c1
+    assert "has no parameter 'c1' to vary; it has: mass, gravity, k1, dashpot" in result.stderr
+    assert runner.invoke(app, ["sweep", FIG, "--vary", "k3=5:1"]).exit_code == 2
+
+
+@pytest.mark.parametrize(("parameter", "target"), [("k3", 5.0), ("mass", 3.0), ("k1", 4.7), ("k5", 6.0)])
+def test_design_meets_a_target_frequency(parameter: str, target: float) -> None:
+    (system,) = load(Path(FIG).read_text())
+    found = design(system, parameter, target)
+    check = solve_system(vary(system, parameter, found.value))
+    assert check.oscillation.frequency == pytest.approx(target, rel=1e-9)
+    assert found.achieved == pytest.approx(target, rel=1e-9)
+
+
+def test_design_by_hand_and_damping_ratio() -> None:
+    (system,) = load(Path(FIG).read_text())
+    k3 = design(system, "k3", 5.0).value
+    assert k3 == pytest.approx(2.0 * (2 * math.pi * 5.0) ** 2 - 1100.0, rel=1e-12)  # keq = m ω² = 500 + k3 + 600
+    (underdamped, *_) = load(Path(DAMPED).read_text())
+    c = design(underdamped, "c1", 0.7, "damping_ratio").value
+    assert c == pytest.approx(0.7 * 2 * math.sqrt(400 * 1.0), rel=1e-12)
+
+
+def test_design_out_of_reach_and_json() -> None:
+    out = runner.invoke(app, ["design", FIG, "--target", "1 Hz", "--vary", "k3"])
+    assert out.exit_code == 1
+    assert "the target 1 Hz cannot be reached by varying k3: over its physical range it gives 3.73" in out.stderr
+    (row,) = json.loads(runner.invoke(app, ["design", FIG, "--target", "300 rpm", "--vary", "k3", "-f", "json"]).stdout)
+    assert set(row) == {"name", "parameter", "value", "target", "achieved", "quantity"}
+    assert row["target"] == pytest.approx(5.0) and row["achieved"] == pytest.approx(5.0, rel=1e-9)
+    assert runner.invoke(app, ["design", FIG, "--vary", "k3"]).exit_code == 2
