@@ -372,7 +372,12 @@ def draw(
     except ValueError as exc:
         typer.echo(f"springnet: {exc}", err=True)
         raise typer.Exit(EXIT_FAILED) from None
+    _wrote(output)
     raise typer.Exit(code)
+
+
+def _wrote(path: str) -> None:
+    typer.echo(f"wrote {path} ({os.path.getsize(path):,} bytes)")
 
 
 @app.command()
@@ -408,8 +413,10 @@ def plot(
         for track, r in zip(tracks, moving, strict=True):
             safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in r.name)
             plot_motion([track], [r], f"{stem}-{safe}.{suffix}")
+            _wrote(f"{stem}-{safe}.{suffix}")
     else:
         plot_motion(tracks, moving, output)
+        _wrote(output)
     raise typer.Exit(code)
 
 
@@ -426,6 +433,7 @@ def sweep(
     ] = "",
     fmt: Annotated[Format, typer.Option("--format", "-f", help="table, csv, json or ndjson.")] = Format.table,
     picture: Annotated[str | None, typer.Option("--output", "-o", help="Also plot f (and ζ) to this picture.")] = None,
+    only: Annotated[str | None, typer.Option("--system", help="Only the system of this name.")] = None,
 ) -> None:
     """Solve each system across a range of one parameter: keq, f and ζ against it.
 
@@ -444,7 +452,7 @@ def sweep(
         raise typer.Exit(EXIT_USAGE) from None
     if picture is not None:
         _picture(picture)
-    results, code = _solved(files)
+    results, code = _chosen(*_solved(files), only)
     table: list[dict[str, Any]] = []
     for r in results:
         try:
@@ -460,7 +468,9 @@ def sweep(
 
             stem, _, suffix = picture.rpartition(".")
             safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in r.name)
-            plot_sweep(r.name, parameter, rows, picture if len(results) == 1 else f"{stem}-{safe}.{suffix}")
+            drawn = picture if len(results) == 1 else f"{stem}-{safe}.{suffix}"
+            plot_sweep(r.name, parameter, rows, drawn)
+            typer.echo(f"wrote {drawn}", err=True)
     _write_rows(table, ["name", parameter, "keq", "frequency", "damping_ratio", "error"], fmt)
     raise typer.Exit(code)
 
@@ -474,6 +484,7 @@ def design(
     ] = None,
     target_ratio: Annotated[float | None, typer.Option("--target-ratio", help="The damping ratio ζ to reach.")] = None,
     fmt: Annotated[Format, typer.Option("--format", "-f", help="table, csv, json or ndjson.")] = Format.table,
+    only: Annotated[str | None, typer.Option("--system", help="Only the system of this name.")] = None,
 ) -> None:
     """Find the value of one parameter that gives a target frequency or damping ratio.
 
@@ -499,7 +510,7 @@ def design(
         quantity = "frequency"
     else:
         goal, quantity = float(target_ratio), "damping_ratio"  # type: ignore[arg-type]
-    results, code = _solved(files)
+    results, code = _chosen(*_solved(files), only)
     rows = []
     for r in _progress(results, len(results), "design"):
         try:
@@ -509,6 +520,18 @@ def design(
             code = EXIT_FAILED
     _write_rows(rows, ["name", "parameter", "value", "target", "achieved", "quantity"], fmt)
     raise typer.Exit(code)
+
+
+def _chosen(results: list[Result], code: int, name: str | None) -> tuple[list[Result], int]:
+    """The results of the system named ``name`` (all of them without a name)."""
+    if name is None:
+        return results, code
+    chosen = [r for r in results if r.name == name]
+    if not chosen:
+        names = ", ".join(r.name for r in results)
+        typer.echo(f"springnet: --system {name}: no system of that name (there are: {names})", err=True)
+        raise typer.Exit(EXIT_USAGE)
+    return chosen, code
 
 
 def _is_number(text: str) -> bool:

@@ -35,12 +35,15 @@ def test_the_two_first_commands_are_what_ci_runs() -> None:
 
 @pytest.mark.slow
 @pytest.mark.parametrize("command", console_commands())
-def test_console_command_runs(command: str) -> None:
+def test_console_command_runs(command: str, tmp_path: Path) -> None:
     if "jq" in command.split() and shutil.which("jq") is None:
         pytest.skip("jq is not installed here")
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
+    # In a folder of its own beside a copy of the examples: pictures must not land in the checkout.
+    shutil.copytree(ROOT / "examples", tmp_path / "examples")
+    shutil.copytree(ROOT / "springnet", tmp_path / "springnet", ignore=shutil.ignore_patterns("__pycache__"))
     done = subprocess.run(
-        ["bash", "-o", "pipefail", "-c", command], cwd=ROOT, env=env, capture_output=True, text=True, timeout=120
+        ["bash", "-o", "pipefail", "-c", command], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120
     )
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip(), "the command printed nothing"
