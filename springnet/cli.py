@@ -544,7 +544,7 @@ def _is_number(text: str) -> bool:
 
 def _progress(items: Iterable[Any], total: int, label: str) -> Iterator[Any]:
     """``items``, with a progress bar on stderr when it is a terminal and the work is long."""
-    if total < 50 or not sys.stderr.isatty():
+    if total < 50 or not (sys.stderr.isatty() and sys.stdout.isatty()):  # none when piped
         yield from items
         return
     from rich.progress import track
