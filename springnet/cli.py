@@ -226,6 +226,10 @@ def solve(
     period_unit: Annotated[str | None, typer.Option("--period-unit", help="e.g. ms.")] = None,
     force_unit: Annotated[str | None, typer.Option("--force-unit", help="e.g. kN, lbf.")] = None,
     output: Output = None,
+    jobs: Annotated[
+        int,
+        typer.Option("--jobs", "-j", min=1, help="Solve a batch on this many processes; results stay in input order."),
+    ] = 1,
 ) -> None:
     """Reduce each system's springs to keq and report ω, f and T.
 
@@ -250,7 +254,14 @@ def solve(
     )
     sources = _sources(files)
     options = Options(method=method.value, loads=loads, sensitivity=sensitivity, formula=formula)
-    outcomes = _each_file(sources, lambda text, name: solve_text(text, name, options))
+    if jobs > 1 and fmt is not Format.table:
+        _solve_on(jobs, sources, options, fmt.value, chosen, output)
+    if jobs > 1:
+        from .parallel import solve_parallel
+
+        outcomes = _each_file(sources, lambda text, name: solve_parallel(text, name, options, jobs=jobs))
+    else:
+        outcomes = _each_file(sources, lambda text, name: solve_text(text, name, options))
     with _destination(output, sources) as out:
         written = render(
             outcomes,
@@ -261,6 +272,36 @@ def solve(
             units=chosen,
         )
         code = _report_quietly(written)
+    raise typer.Exit(code)
+
+
+def _solve_on(jobs: int, sources: list[str], options: Options, fmt: str, units: Any, output: str | None) -> None:
+    """A batch on ``jobs`` processes, rendered by the workers; exits."""
+    from .parallel import solve_parallel
+    from .render import write_rendered
+
+    def items() -> Iterator[tuple[str, str | None]]:
+        for path in sources:
+            try:
+                name, text = _read(path)
+            except SpringnetError as exc:
+                failure = Failure(name=None, source=path, error=exc)
+                from .render import render_one
+
+                yield render_one(failure, fmt, units), str(exc)
+                continue
+            yield from solve_parallel(text, name, options, jobs=jobs, fmt=fmt, units=units)
+
+    code = EXIT_OK
+    with _destination(output, sources) as out:
+        try:
+            for error in write_rendered(items(), out, fmt, units):
+                if error is not None:
+                    typer.echo(error, err=True)
+                    code = EXIT_FAILED
+        except BrokenPipeError:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            code = EXIT_BROKEN_PIPE
     raise typer.Exit(code)
 
 

@@ -562,30 +562,33 @@ def iter_systems(text: str, file: str = "<input>", *, fast: bool = True) -> Iter
     documents = 0
     for document in yamlio.iter_documents(text, file, fast=fast):
         documents += 1
-        data = document.data
-        doc = _Document(document)
-        if document.error is not None:
-            number += 1
-            yield Failure(None, f"{file}#{number}", document.error)
-        elif isinstance(data, dict) and "systems" in data:
-            group = data["systems"]
-            try:
-                _check_keys(doc, (), data, ("systems",))
-                if not isinstance(group, list):
-                    raise doc.error(("systems",), f"must be a list of systems, got {_shown(group)}")
-            except SpringnetError as exc:
-                number += 1
-                yield Failure(None, f"{file}#{number}", exc)
-                continue
-            for j, item in enumerate(group):
-                number += 1
-                yield _one(_Document(document, ("systems", j)), item, number)
-        elif data is not None:  # None: an empty document, e.g. after a trailing '---'
-            number += 1
-            yield _one(doc, data, number)
+        found = document_systems(document, number)
+        number += len(found)
+        yield from found
     if number == 0:
         what = "no YAML document" if documents <= 1 and "---" not in text else "only empty documents"
         yield Failure(None, file, InputError(f"no system found: the file holds {what}", file=file))
+
+
+def document_systems(document: yamlio.Document, number: int = 0) -> list[System | Pendulum | Failure]:
+    """The systems of one read document, numbered on from ``number`` (``file#number+1``, …)."""
+    file = document.file
+    data = document.data
+    doc = _Document(document)
+    if document.error is not None:
+        return [Failure(None, f"{file}#{number + 1}", document.error)]
+    if isinstance(data, dict) and "systems" in data:
+        group = data["systems"]
+        try:
+            _check_keys(doc, (), data, ("systems",))
+            if not isinstance(group, list):
+                raise doc.error(("systems",), f"must be a list of systems, got {_shown(group)}")
+        except SpringnetError as exc:
+            return [Failure(None, f"{file}#{number + 1}", exc)]
+        return [_one(_Document(document, ("systems", j)), item, number + 1 + j) for j, item in enumerate(group)]
+    if data is None:  # an empty document, e.g. after a trailing '---'
+        return []
+    return [_one(doc, data, number + 1)]
 
 
 def _one(doc: _Document, data: Any, number: int) -> System | Pendulum | Failure:

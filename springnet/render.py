@@ -8,6 +8,7 @@ the shortest text that reads back as the same number); only the table rounds.
 from __future__ import annotations
 
 import csv
+import io
 from collections.abc import Callable, Iterable, Iterator
 from typing import IO, Any
 
@@ -577,4 +578,39 @@ def write_rows(
             Console(file=out, force_terminal=True).print(table)
         elif cells:
             _plain(out, tuple(shown), cells)
+    out.flush()
+
+
+def render_one(outcome: Outcome, fmt: str, units: Any = None) -> str:
+    """One outcome as its JSON object (json, ndjson) or CSV row (csv), without a newline."""
+    if fmt == "csv":
+        row = _object(outcome, units, steps=False)
+        buffer = io.StringIO()
+        csv.writer(buffer, lineterminator="").writerow(["" if row.get(c) is None else row[c] for c in CSV_COLUMNS])
+        return buffer.getvalue()
+    return _dumps(_object(outcome, units))
+
+
+def write_rendered(
+    items: Iterable[tuple[str, str | None]], out: IO[str], fmt: str, units: Any = None
+) -> Iterator[str | None]:
+    """Outcomes already rendered by :func:`render_one`, framed as ``fmt`` wants; passes on
+    each one's error message (``None`` when it was solved)."""
+    if fmt == "csv":
+        plain = units is None or units.plain
+        out.write(",".join(CSV_COLUMNS if plain else [units.csv_header(c) for c in CSV_COLUMNS]) + "\n")
+    first = True
+    if fmt == "json":
+        out.write("[")
+    for text, error in items:
+        if fmt == "json":
+            out.write(("\n  " if first else ",\n  ") + text)
+        else:
+            out.write(text + "\n")
+            if fmt == "ndjson":
+                out.flush()
+        first = False
+        yield error
+    if fmt == "json":
+        out.write("]\n" if first else "\n]\n")
     out.flush()

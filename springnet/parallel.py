@@ -1,0 +1,118 @@
+"""A batch on several processes (``--jobs N``), its results in input order.
+
+The main process splits the text into documents (cheap) and numbers them; worker
+processes read, check and solve them in chunks; the results come back, in order, as each
+chunk is done. A file with a top-level ``systems:`` list is solved in one process: how
+many systems a document holds is known only once it is read, and the numbering
+(``file#n``) must not depend on ``--jobs``.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterator
+from dataclasses import replace
+from typing import Any
+
+from . import yamlio
+from .errors import SpringnetError
+from .loader import document_systems
+from .model import Failure, Outcome
+from .pipeline import Options, solve_system, solve_text
+
+#: Documents a worker takes at a time: enough to pay for the trip, few enough to stream.
+CHUNK = 256
+_SYSTEMS_LIST = re.compile(r'^(?:systems|"systems"|\'systems\')[ \t]*:|\{[ \t]*"?systems"?[ \t]*:', re.M)
+_EMPTY = re.compile(r"(?:[ \t]*(?:#.*|%.*|---[ \t]*(?:#.*)?|\.\.\.[ \t]*(?:#.*)?)?\r?\n?)*\Z")
+
+
+def _chunks(text: str, file: str) -> Iterator[list[tuple[str, int, int]]]:
+    """Lists of (document, lines before it, its number) for the workers."""
+    if text.startswith("\ufeff"):
+        text = text[1:]
+    split = yamlio.split_lines(text) if yamlio.is_ndjson(text, file) else yamlio.split_documents(text)
+    number = 0
+    batch: list[tuple[str, int, int]] = []
+    for chunk, offset in split:
+        if _EMPTY.match(chunk):
+            continue  # an empty document holds no system and takes no number
+        number += 1
+        batch.append((chunk, offset, number))
+        if len(batch) == CHUNK:
+            yield batch
+            batch = []
+    if batch:
+        yield batch
+
+
+def _work(job: tuple[str, list[tuple[str, int, int]], Options | None, bool, str | None, Any]) -> list[Any]:
+    """One chunk read and solved (in a worker process); rendered there too when ``fmt`` is
+    a machine format, since sending text back costs a fraction of sending the results."""
+    file, items, options, fast, fmt, units = job
+    outcomes = _solve(file, items, options, fast)
+    if fmt is None:
+        return outcomes
+    from .render import render_one
+
+    return [(render_one(o, fmt, units), str(o.error) if isinstance(o, Failure) else None) for o in outcomes]
+
+
+def _solve(file: str, items: list[tuple[str, int, int]], options: Options | None, fast: bool) -> list[Outcome]:
+    loader = yamlio.fast_loader() if fast else None
+    out: list[Outcome] = []
+    for text, offset, number in items:
+        document = yamlio.Document(text, file, offset)
+        document._load(loader)
+        for item in document_systems(document, number - 1):
+            if isinstance(item, Failure):
+                out.append(item)
+                continue
+            try:
+                result = solve_system(item, options)
+                out.append(replace(result, system=replace(result.system, locate=None)))
+            except SpringnetError as exc:
+                out.append(Failure(name=item.name, source=item.source, error=exc))
+    return out
+
+
+def solve_parallel(
+    text: str,
+    file: str = "<input>",
+    options: Options | None = None,
+    *,
+    jobs: int = 2,
+    fast: bool = True,
+    fmt: str | None = None,
+    units: Any = None,
+) -> Iterator[Any]:
+    """What :func:`springnet.solve_text` gives, computed on ``jobs`` processes.
+
+    With ``fmt`` (json, ndjson or csv) each outcome comes as (its rendered text, its error
+    message or ``None``) instead, rendered by the worker.
+    """
+    if jobs <= 1 or _SYSTEMS_LIST.search(text):
+        yield from _rendered(solve_text(text, file, options, fast=fast), fmt, units)
+        return
+    chunks = _chunks(text, file)
+    first = next(chunks, None)
+    if first is None:  # nothing to share out: the one-process path says what is wrong
+        yield from _rendered(solve_text(text, file, options, fast=fast), fmt, units)
+        return
+    import itertools
+    import multiprocessing
+
+    context = multiprocessing.get_context("fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn")
+    work: Any = ((file, batch, options, fast, fmt, units) for batch in itertools.chain([first], chunks))
+    with context.Pool(jobs) as pool:
+        for outcomes in pool.imap(_work, work):
+            yield from outcomes
+
+
+def _rendered(outcomes: Iterator[Outcome], fmt: str | None, units: Any) -> Iterator[Any]:
+    if fmt is None:
+        yield from outcomes
+        return
+    from .render import render_one
+
+    for o in outcomes:
+        yield render_one(o, fmt, units), str(o.error) if isinstance(o, Failure) else None
