@@ -262,6 +262,8 @@ def solve(
         outcomes = _each_file(sources, lambda text, name: solve_parallel(text, name, options, jobs=jobs))
     else:
         outcomes = _each_file(sources, lambda text, name: solve_text(text, name, options))
+    if sys.stderr.isatty():
+        outcomes = _counting(outcomes)
     with _destination(output, sources) as out:
         written = render(
             outcomes,
@@ -317,6 +319,40 @@ def _output_units(system: UnitSystem, overrides: dict[str, str | None]) -> Any:
     except UnitError as exc:
         typer.echo(f"springnet: a unit option: {exc}", err=True)
         raise typer.Exit(EXIT_USAGE) from None
+
+
+#: A batch shows its progress on a terminal once it has run this long (s): never for a quick one.
+PROGRESS_AFTER = 1.0
+
+
+def _counting(outcomes: Iterable[Outcome]) -> Iterator[Outcome]:
+    """``outcomes``, counted on stderr (a terminal) by a rich progress display, once slow."""
+    import time
+
+    start = time.perf_counter()
+    progress = None
+    task = None
+    try:
+        for i, outcome in enumerate(outcomes, 1):
+            if progress is None and time.perf_counter() - start > PROGRESS_AFTER:
+                from rich.console import Console
+                from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+                progress = Progress(
+                    SpinnerColumn(),
+                    TextColumn("{task.completed:,} systems solved"),
+                    TimeElapsedColumn(),
+                    console=Console(stderr=True),
+                    transient=True,
+                )
+                progress.start()
+                task = progress.add_task("solving", total=None)
+            if progress is not None and task is not None:
+                progress.update(task, completed=i)
+            yield outcome
+    finally:
+        if progress is not None:
+            progress.stop()
 
 
 def _report_quietly(written: Iterable[Any]) -> int:

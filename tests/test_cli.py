@@ -314,3 +314,19 @@ def test_check_names_the_kind_of_pendulum() -> None:
     out = run("check", str(ROOT / "examples" / "pendulum.yaml")).stdout.splitlines()
     assert out[0].endswith("one-metre-pendulum: simple pendulum")
     assert out[1].endswith("rod-pivoted-at-its-end: compound pendulum")
+
+
+@pytest.mark.slow
+def test_ctrl_c_ends_with_130_and_no_traceback(tmp_path: Path) -> None:
+    import signal
+
+    many = tmp_path / "many.yaml"
+    many.write_text("".join(f"---\nmass: 1\nsprings: [[mass, a, {i}], [a, ground, 5]]\n" for i in range(1, 40001)))
+    process = subprocess.Popen([str(SCRIPT), "solve", str(many), "-f", "ndjson"], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    assert process.stdout is not None
+    process.stdout.readline()  # it is under way
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130
+    assert "Traceback" not in err
