@@ -322,8 +322,9 @@ def test_ctrl_c_ends_with_130_and_no_traceback(tmp_path: Path) -> None:
 
     many = tmp_path / "many.yaml"
     many.write_text("".join(f"---\nmass: 1\nsprings: [[mass, a, {i}], [a, ground, 5]]\n" for i in range(1, 40001)))
-    process = subprocess.Popen([str(SCRIPT), "solve", str(many), "-f", "ndjson"], stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(
+        [str(SCRIPT), "solve", str(many), "-f", "ndjson"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
     assert process.stdout is not None
     process.stdout.readline()  # it is under way
     process.send_signal(signal.SIGINT)
