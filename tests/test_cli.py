@@ -160,7 +160,7 @@ def test_usage_errors_exit_2() -> None:
 
 def test_version_and_help() -> None:
     assert run("--version").stdout == f"springnet {springnet.__version__}\n"
-    for command in ([], ["solve"], ["check"]):
+    for command in ([], *([c] for c in ("solve", "check", "response", "draw", "plot", "sweep", "design", "schema"))):
         result = run(*command, "--help")
         assert result.exit_code == 0
         assert "Example: springnet" in result.stdout
