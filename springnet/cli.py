@@ -194,7 +194,9 @@ def solve(
     fmt: Annotated[
         Format, typer.Option("--format", "-f", help="Output: table for people; json, ndjson or csv for programs.")
     ] = Format.table,
-    all_steps: Annotated[bool, typer.Option("--all-steps", help="Show every reduction step in the table.")] = False,
+    all_steps: Annotated[
+        bool, typer.Option("--all-steps", help="Show every reduction step in the table (else the first 40).")
+    ] = False,
     loads: Annotated[
         bool,
         typer.Option(
@@ -219,6 +221,9 @@ def solve(
         UnitSystem, typer.Option("--units", help="Output units: si, or us (lbf/in, lb, in, lbf, …).")
     ] = UnitSystem.si,
     stiffness_unit: Annotated[str | None, typer.Option("--stiffness-unit", help="e.g. kN/m.")] = None,
+    torsional_stiffness_unit: Annotated[
+        str | None, typer.Option("--torsional-stiffness-unit", help="e.g. N*m/deg, lbf*ft/rad.")
+    ] = None,
     mass_unit: Annotated[str | None, typer.Option("--mass-unit", help="e.g. g, lb.")] = None,
     length_unit: Annotated[str | None, typer.Option("--length-unit", help="e.g. mm.")] = None,
     frequency_unit: Annotated[str | None, typer.Option("--frequency-unit", help="e.g. rpm, kHz.")] = None,
@@ -244,6 +249,7 @@ def solve(
         units,
         {
             "stiffness": stiffness_unit,
+            "torsional stiffness": torsional_stiffness_unit,
             "mass": mass_unit,
             "length": length_unit,
             "frequency": frequency_unit,
@@ -317,7 +323,7 @@ def _output_units(system: UnitSystem, overrides: dict[str, str | None]) -> Any:
     try:
         return OutputUnits(system.value, given)
     except UnitError as exc:
-        typer.echo(f"springnet: a unit option: {exc}", err=True)
+        typer.echo(f"springnet: {exc}", err=True)
         raise typer.Exit(EXIT_USAGE) from None
 
 
@@ -521,6 +527,9 @@ def sweep(
     from .design import Range
     from .design import sweep as run_sweep
 
+    if "=" not in vary_spec:
+        typer.echo("springnet: --vary PARAMETER=start:stop:step is required, e.g. --vary k3=100:2000:50", err=True)
+        raise typer.Exit(EXIT_USAGE)
     parameter, _, spec = vary_spec.partition("=")
     try:
         values = Range.parse(spec).values()
@@ -548,7 +557,15 @@ def sweep(
             drawn = picture if len(results) == 1 else f"{stem}-{safe}.{suffix}"
             plot_sweep(r.name, parameter, rows, drawn)
             typer.echo(f"wrote {drawn}", err=True)
-    _write_rows(table, ["name", parameter, "keq", "frequency", "damping_ratio", "error"], fmt)
+    headers = {"frequency": "frequency (Hz)", "damping_ratio": "ζ"}
+    if results:
+        from .design import unit_of
+
+        units = {unit_of(r.system, parameter) for r in results}
+        headers[parameter] = f"{parameter} ({' or '.join(sorted(units))})"
+        kinds = {r.kind for r in results}
+        headers["keq"] = "κ (N·m/rad)" if kinds == {"torsional"} else "keq (N/m)" if "torsional" not in kinds else "keq"
+    _write_rows(table, ["name", parameter, "keq", "frequency", "damping_ratio", "error"], fmt, headers)
     raise typer.Exit(code)
 
 
@@ -573,6 +590,9 @@ def design(
     """
     from .design import design as find
 
+    if not vary_name:
+        typer.echo("springnet: --vary PARAMETER is required: the spring, damper or quantity to find", err=True)
+        raise typer.Exit(EXIT_USAGE)
     if (target is None) == (target_ratio is None):
         typer.echo("springnet: give --target (a frequency) or --target-ratio (a damping ratio)", err=True)
         raise typer.Exit(EXIT_USAGE)
@@ -595,7 +615,13 @@ def design(
         except SpringnetError as exc:
             typer.echo(f"{r.source}: {r.name}: {exc.message}", err=True)
             code = EXIT_FAILED
-    _write_rows(rows, ["name", "parameter", "value", "target", "achieved", "quantity"], fmt)
+    headers = {"target": "target (Hz)", "achieved": "achieved (Hz)"} if quantity == "frequency" else {}
+    if results:
+        from .design import unit_of
+
+        units = {unit_of(r.system, vary_name) for r in results}
+        headers["value"] = f"value ({' or '.join(sorted(units))})"
+    _write_rows(rows, ["name", "parameter", "value", "target", "achieved", "quantity"], fmt, headers)
     raise typer.Exit(code)
 
 
@@ -629,10 +655,16 @@ def _progress(items: Iterable[Any], total: int, label: str) -> Iterator[Any]:
     yield from track(items, total=total, description=label, console=None, transient=True)
 
 
-def _write_rows(rows: list[dict[str, Any]], columns: list[str], fmt: Format) -> None:
+def _write_rows(
+    rows: list[dict[str, Any]], columns: list[str], fmt: Format, units: dict[str, str] | None = None
+) -> None:
     from .render import write_rows
 
-    write_rows(rows, columns, sys.stdout, fmt.value, terminal=sys.stdout.isatty())
+    try:
+        write_rows(rows, columns, sys.stdout, fmt.value, terminal=sys.stdout.isatty(), units=units)
+    except BrokenPipeError:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        raise typer.Exit(EXIT_BROKEN_PIPE) from None
 
 
 @app.command()

@@ -63,12 +63,36 @@ def vary(system: System | Pendulum, parameter: str, value: float) -> System | Pe
 
 
 def _check(system: System | Pendulum, parameter: str) -> None:
-    if parameter not in parameters(system):
+    names = parameters(system)
+    if parameter not in names:
+        import difflib
+
+        close = difflib.get_close_matches(parameter, names, n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
         raise InputError(
-            f"{system.name} has no parameter {parameter!r} to vary; it has: {', '.join(parameters(system))}",
+            f"{system.name} has no parameter {parameter!r} to vary{hint}; it has: {', '.join(names)}",
             file=system.file,
             line=system.line,
         )
+
+
+def unit_of(system: System | Pendulum, parameter: str) -> str:
+    """The SI unit a parameter is given and varied in."""
+    torsional = system.kind == "torsional"
+    if isinstance(system, System):
+        if any(s.name == parameter for s in system.springs):
+            return "N·m/rad" if torsional else "N/m"
+        if any(d.name == parameter for d in system.dampers):
+            return "N·m·s/rad" if torsional else "N·s/m"
+    units = {
+        "mass": "kg",
+        "inertia": "kg·m²",
+        "inertia_pivot": "kg·m²",
+        "gravity": "m/s²",
+        "length": "m",
+        "pivot_to_cm": "m",
+    }
+    return units.get(parameter, "SI")
 
 
 @dataclass(frozen=True)
@@ -198,12 +222,19 @@ def design(system: System | Pendulum, parameter: str, target: float, quantity: s
         if bracket:
             break
     if bracket is None:
-        low = min(f for _, f in seen)
-        high = max(f for _, f in seen)
-        what = "Hz" if quantity == "frequency" else "(damping ratio)"
+        ends = sorted(seen)  # by the parameter: its smallest value tried first
+        small, large = ends[0][1], ends[-1][1]
+        what = " Hz" if quantity == "frequency" else ""
+
+        def end(value: float, toward: str) -> str:
+            if value > 1e9 * abs(f0):
+                return f"grows without bound as {parameter} → {toward}"
+            return f"tends to {value:.6g}{what} as {parameter} → {toward}"
+
+        name = "f" if quantity == "frequency" else "ζ"
         raise UnsolvableError(
-            f"the target {target:.6g} {what} cannot be reached by varying {parameter}: over its physical "
-            f"range it gives {low:.6g} to {high:.6g} {what}"
+            f"the target {target:.6g}{what} cannot be reached by varying {parameter}: {name} "
+            f"{end(small, '0')} and {end(large, '∞')}"
         )
     a, b = bracket
     fa = measure(a)

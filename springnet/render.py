@@ -200,6 +200,11 @@ DAMPING: list[Column] = [
 
 
 def _motion(r: Result) -> str:
+    text = _motion_x(r)
+    return text if r.kind == "translational" else "θ" + text[1:]
+
+
+def _motion_x(r: Result) -> str:
     m = r.motion
     assert m is not None
     if m.regime == "undamped":
@@ -221,7 +226,7 @@ MOTION: list[Column] = [
     _NAME,
     ("x0", None, lambda r: r.motion.x0),  # type: ignore[union-attr]
     ("v0", None, lambda r: r.motion.v0),  # type: ignore[union-attr]
-    ("motion (SI)", None, _motion),
+    ("motion (m or rad, s)", None, _motion),
 ]
 
 Section = tuple[str | None, tuple[str, ...], list[list[str]]]
@@ -363,12 +368,13 @@ def _extra_tables(r: Result) -> list[tuple[str, tuple[str, ...], list[list[str]]
     return tables
 
 
-def _plain(out: IO[str], headers: tuple[str, ...], rows: list[list[str]]) -> None:
+def _plain(out: IO[str], headers: tuple[str, ...], rows: list[list[str]], left: set[str] | None = None) -> None:
     """Columns aligned with spaces: no colour, no box, one line a row."""
     widths = [max(len(h), *(len(row[i]) for row in rows)) for i, h in enumerate(headers)]
+    lefts = _LEFT if left is None else _LEFT | left
 
     def line(cells: Iterable[str]) -> str:
-        parts = [c.ljust(w) if h in _LEFT else c.rjust(w) for c, w, h in zip(cells, widths, headers, strict=True)]
+        parts = [c.ljust(w) if h in lefts else c.rjust(w) for c, w, h in zip(cells, widths, headers, strict=True)]
         return "  ".join(parts).rstrip()
 
     out.write(line(headers) + "\n")
@@ -550,9 +556,16 @@ def render(
 
 
 def write_rows(
-    rows: list[dict[str, Any]], columns: list[str], out: IO[str], fmt: str, *, terminal: bool = False
+    rows: list[dict[str, Any]],
+    columns: list[str],
+    out: IO[str],
+    fmt: str,
+    *,
+    terminal: bool = False,
+    units: dict[str, str] | None = None,
 ) -> None:
-    """Plain records (a sweep, a design) as a table, CSV, JSON or NDJSON."""
+    """Plain records (a sweep, a design) as a table, CSV, JSON or NDJSON; ``units`` gives
+    the table's headers with their units (CSV and JSON keep the plain names)."""
     if fmt == "csv":
         writer = csv.writer(out, lineterminator="\n")
         writer.writerow(columns)
@@ -567,17 +580,18 @@ def write_rows(
             [_num(v) if isinstance(v, float) else ("" if v is None else str(v)) for v in (row.get(c) for c in shown)]
             for row in rows
         ]
+        headers = tuple((units or {}).get(c, c) for c in shown)
         if terminal:
             from rich import box
             from rich.console import Console
             from rich.table import Table
 
-            table = Table(*shown, box=box.SIMPLE_HEAD, header_style="bold cyan")
+            table = Table(*headers, box=box.SIMPLE_HEAD, header_style="bold cyan")
             for row in cells:
                 table.add_row(*row)
             Console(file=out, force_terminal=True).print(table)
         elif cells:
-            _plain(out, tuple(shown), cells)
+            _plain(out, headers, cells, left={"name", "parameter", "quantity", "error"})
     out.flush()
 
 

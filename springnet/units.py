@@ -167,7 +167,13 @@ class OutputUnits:
     def __init__(self, system: str = "si", overrides: dict[str, str] | None = None) -> None:
         chosen = dict(US) if system == "us" else {}
         for dimension, unit in (overrides or {}).items():
-            to_si(f"1 {unit}", dimension)  # a wrong unit fails here, before any output
+            try:
+                to_si(f"1 {unit}", dimension)  # a wrong unit fails here, before any output
+            except UnitError as exc:
+                option = "--" + dimension.replace(" ", "-").replace("angular-velocity", "omega").replace(
+                    "time", "period"
+                )
+                raise UnitError(f"{option}-unit: {exc}") from None
             chosen[dimension] = unit
         self.chosen = chosen
         self._factor: dict[str, float] = {}
@@ -225,6 +231,10 @@ class OutputUnits:
         return out
 
     def csv_header(self, column: str) -> str:
-        """A CSV column's name, with its unit: ``keq[lbf/in]`` (the translational unit)."""
+        """A CSV column's name with its unit, ``keq[lbf/in]``; where a torsional system's unit
+        differs, both: ``keq[lbf/in; torsional lbf*in/rad]``."""
         dims = OUTPUT_KEYS.get(column)
-        return f"{column}[{self.unit(dims[0])}]" if dims else column
+        if not dims:
+            return column
+        plain, torsional = self.unit(dims[0]), self.unit(dims[1])
+        return f"{column}[{plain}]" if plain == torsional else f"{column}[{plain}; torsional {torsional}]"

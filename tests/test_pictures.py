@@ -114,8 +114,16 @@ def test_design_by_hand_and_damping_ratio() -> None:
 def test_design_out_of_reach_and_json() -> None:
     out = runner.invoke(app, ["design", FIG, "--target", "1 Hz", "--vary", "k3"])
     assert out.exit_code == 1
-    assert "the target 1 Hz cannot be reached by varying k3: over its physical range it gives 3.73" in out.stderr
+    assert out.stderr.endswith(
+        "fig-2-8: the target 1 Hz cannot be reached by varying k3: f tends to 3.73251 Hz as k3 → 0 "
+        "and grows without bound as k3 → ∞\n"
+    )
     (row,) = json.loads(runner.invoke(app, ["design", FIG, "--target", "300 rpm", "--vary", "k3", "-f", "json"]).stdout)
     assert set(row) == {"name", "parameter", "value", "target", "achieved", "quantity"}
     assert row["target"] == pytest.approx(5.0) and row["achieved"] == pytest.approx(5.0, rel=1e-9)
     assert runner.invoke(app, ["design", FIG, "--vary", "k3"]).exit_code == 2
+    table = runner.invoke(app, ["design", FIG, "--target", "5 Hz", "--vary", "k3"]).stdout
+    assert "value (N/m)" in table and "achieved (Hz)" in table
+    typo = runner.invoke(app, ["sweep", FIG, "--vary", "k33=1:2:1"])
+    assert "did you mean 'k3'?" in typo.stderr
+    assert "k3 (N/m)" in runner.invoke(app, ["sweep", FIG, "--vary", "k3=100:200:50"]).stdout

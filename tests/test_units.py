@@ -156,14 +156,22 @@ def test_output_units_in_json_and_csv(monkeypatch: pytest.MonkeyPatch) -> None:
     assert us["steps"][-1]["k"] == pytest.approx(us["keq"], rel=1e-15)
     rpm = runner.invoke(app, ["solve", FIG, "-f", "csv", "--frequency-unit", "rpm", "--stiffness-unit", "kN/m"]).stdout
     header, row = rpm.splitlines()
-    assert header == "name,source,keq[kN/m],mass[kg],omega[rad/s],frequency[rpm],period[s],error"
+    assert header == "name,source,keq[kN/m; torsional N*m/rad],mass[kg],omega[rad/s],frequency[rpm],period[s],error"
     assert float(row.split(",")[2]) == pytest.approx(1.6) and float(row.split(",")[5]) == pytest.approx(
         plain["frequency"] * 60
     )
     table = runner.invoke(app, ["solve", FIG, "--units", "us"]).stdout
     assert "keq (lbf/in)" in table and "k (lbf/in)" in table
     bad = runner.invoke(app, ["solve", FIG, "--stiffness-unit", "kg"])
-    assert bad.exit_code == 2 and "expected a stiffness (force/length), got mass" in bad.stderr
+    assert bad.exit_code == 2 and "--stiffness-unit: expected a stiffness (force/length), got mass" in bad.stderr
+    rotor = json.loads(
+        runner.invoke(
+            app, ["solve", "examples/torsional.yaml", "-f", "json", "--torsional-stiffness-unit", "N*m/deg"]
+        ).stdout
+    )[0]
+    assert rotor["units"]["keq"] == "N*m/deg" and rotor["keq"] == pytest.approx(157.07963267948966 * math.pi / 180)
+    us = runner.invoke(app, ["solve", "examples/torsional.yaml", "-f", "csv", "--units", "us"]).stdout
+    assert us.splitlines()[0].startswith("name,source,keq[lbf/in; torsional lbf*in/rad],")
 
 
 def test_every_unit_in_the_readme_list_parses() -> None:
