@@ -77,7 +77,7 @@ def _draw_graph(ax: Any, graph: Any, system: System, title: str, unit: str) -> N
         pair = frozenset((a, b))
         index = seen.get(pair, 0)
         seen[pair] = index + 1
-        offset = 0.15 * ((index + 1) // 2) * (1 if index % 2 else -1)
+        offset = 0.22 * ((index + 1) // 2) * (1 if index % 2 else -1)
         if a == b:
             continue
         if data.get("kind") == "damper":
@@ -92,8 +92,14 @@ def _draw_graph(ax: Any, graph: Any, system: System, title: str, unit: str) -> N
             xs, ys = _zigzag(pos[a], pos[b], offset)
             ax.plot(xs, ys, "-", color="tab:blue", lw=1.2)
             label = f"{key}\n{data['k']:.4g} {unit}"
-        mx = (pos[a][0] + pos[b][0]) / 2
-        my = (pos[a][1] + pos[b][1]) / 2
+        # At the spring as drawn, bowed aside like it and each at its own place along it, so
+        # that parallel springs' labels do not cover one another.
+        (x0, y0), (x1, y1) = pos[a], pos[b]
+        length = math.hypot(x1 - x0, y1 - y0) or 1.0
+        t = (0.5, 0.3, 0.7, 0.2, 0.8)[index % 5]
+        bow = offset * math.sin(math.pi * t)
+        mx = x0 + (x1 - x0) * t - (y1 - y0) / length * bow
+        my = y0 + (y1 - y0) * t + (x1 - x0) / length * bow
         ax.annotate(
             label,
             (mx, my),
