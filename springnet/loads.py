@@ -64,23 +64,24 @@ def static_loads(system: System, reduction: Reduction, oscillation: Oscillation)
 
     where = node_map(system)
     ends = [(where(s.a), where(s.b)) for s in system.springs]
+    idle = set(reduction.unused)  # no deflection: solving for them only risks a singular matrix
     adjacency: dict[Node, list[Node]] = {}
     for (a, b), spring in zip(ends, system.springs, strict=True):
-        if a != b and math.isfinite(spring.k):
+        if a != b and math.isfinite(spring.k) and spring.name not in idle:
             adjacency.setdefault(a, []).append(b)
             adjacency.setdefault(b, []).append(a)
     held = reach(adjacency, system.mass_node)
     edges = [
         (a, b, s.k)
         for (a, b), s in zip(ends, system.springs, strict=True)
-        if a != b and math.isfinite(s.k) and a in held
+        if a != b and math.isfinite(s.k) and a in held and s.name not in idle
     ]
     solution = nodal.solve(edges, system.mass_node, GROUND, force=system.force)
     x = {node: solution.displacement(node) for node in held}
     x_mass = solution.mass_displacement
     raw = []
     for (a, b), s in zip(ends, system.springs, strict=True):
-        if not math.isfinite(s.k) or a not in held:
+        if not math.isfinite(s.k) or a not in held or s.name in idle:
             raw.append((s, 0.0, None if not math.isfinite(s.k) else 0.0, 0.0))
             continue
         deflection = x.get(b, 0.0) - x.get(a, 0.0)

@@ -16,6 +16,8 @@ from collections.abc import Hashable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from .errors import UnsolvableError
+
 #: Rounds of iterative refinement. The LU alone leaves relative errors of cond(K)·1e-16
 #: (1e-11 on a chain of stiffnesses 10^4 apart, 1e-6 on stiff parts beside soft ones);
 #: a residual taken spring by spring, in long double, brings them to about 1e-16.
@@ -80,7 +82,13 @@ def solve(
     stiffness = coo_matrix((data, (rows, cols)), shape=(n, n)).tocsc()
     rhs = np.zeros(n, dtype=np.longdouble)
     rhs[0] = force
-    lu = splu(stiffness, permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
+    try:
+        lu = splu(stiffness, permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
+    except RuntimeError:  # "Factor is exactly singular": some k vanish beside others in floats
+        raise UnsolvableError(
+            "the stiffness matrix is singular in floating point: some stiffnesses are too small beside "
+            f"others to count (from {float(k.min())!r} to {float(k.max())!r} N/m)"
+        ) from None
     x = lu.solve(rhs.astype(np.float64)).astype(np.longdouble)
     # The residual spring by spring, k·(x_a − x_b): the difference of two nearly equal
     # displacements is exact, where K·x would cancel large terms and lose what matters.
