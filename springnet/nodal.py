@@ -89,19 +89,28 @@ def solve(
             "the stiffness matrix is singular in floating point: some stiffnesses are too small beside "
             f"others to count (from {float(k.min())!r} to {float(k.max())!r} N/m)"
         ) from None
-    x = lu.solve(rhs.astype(np.float64)).astype(np.longdouble)
-    # The residual spring by spring, k·(x_a − x_b): the difference of two nearly equal
-    # displacements is exact, where K·x would cancel large terms and lose what matters.
-    ku = k.astype(np.longdouble)
-    for _ in range(REFINEMENTS):
-        xa = np.where(fu, x[np.maximum(iu, 0)], 0)
-        xb = np.where(fv, x[np.maximum(iv, 0)], 0)
-        flow = ku * (xa - xb)
-        residual = rhs.copy()
-        np.subtract.at(residual, iu[fu], flow[fu])
-        np.add.at(residual, iv[fv], flow[fv])
-        x += lu.solve(residual.astype(np.float64))
-    return NodalSolution(nodes=tuple(index), x=x.astype(np.float64), mass_index=0)
+    # Stiffnesses hundreds of orders apart can overflow on the way: the result is checked
+    # below, and NumPy's warnings would only be noise on a user's terminal.
+    with np.errstate(all="ignore"):
+        x = lu.solve(rhs.astype(np.float64)).astype(np.longdouble)
+        # The residual spring by spring, k·(x_a − x_b): the difference of two nearly equal
+        # displacements is exact, where K·x would cancel large terms and lose what matters.
+        ku = k.astype(np.longdouble)
+        for _ in range(REFINEMENTS):
+            xa = np.where(fu, x[np.maximum(iu, 0)], 0)
+            xb = np.where(fv, x[np.maximum(iv, 0)], 0)
+            flow = ku * (xa - xb)
+            residual = rhs.copy()
+            np.subtract.at(residual, iu[fu], flow[fu])
+            np.add.at(residual, iv[fv], flow[fv])
+            x += lu.solve(residual.astype(np.float64))
+        result = x.astype(np.float64)
+    if not np.all(np.isfinite(result)):
+        raise UnsolvableError(
+            "the nodal solve left the range of floating-point numbers: the stiffnesses are too far apart "
+            f"(from {float(k.min())!r} to {float(k.max())!r})"
+        )
+    return NodalSolution(nodes=tuple(index), x=result, mass_index=0)
 
 
 def keq(edges: Sequence[tuple[Hashable, Hashable, float]], mass: Hashable, ground: Hashable) -> float:

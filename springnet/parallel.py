@@ -15,10 +15,9 @@ from dataclasses import replace
 from typing import Any
 
 from . import yamlio
-from .errors import SpringnetError
 from .loader import document_systems
-from .model import Failure, Outcome
-from .pipeline import Options, solve_system, solve_text
+from .model import Failure, Outcome, Result
+from .pipeline import Options, solve_item, solve_text
 
 #: Documents a worker takes at a time: enough to pay for the trip, few enough to stream.
 CHUNK = 256
@@ -64,14 +63,10 @@ def _solve(file: str, items: list[tuple[str, int, int]], options: Options | None
         document = yamlio.Document(text, file, offset)
         document._load(loader)
         for item in document_systems(document, number - 1):
-            if isinstance(item, Failure):
-                out.append(item)
-                continue
-            try:
-                result = solve_system(item, options)
-                out.append(replace(result, system=replace(result.system, locate=None)))
-            except SpringnetError as exc:
-                out.append(Failure(name=item.name, source=item.source, error=exc))
+            outcome = solve_item(item, options)
+            if isinstance(outcome, Result):  # its loader's hook to the text stays behind
+                outcome = replace(outcome, system=replace(outcome.system, locate=None))
+            out.append(outcome)
     return out
 
 

@@ -163,15 +163,22 @@ def solve_text(
     A user's mistake in one system never stops the others; nothing here raises for one.
     """
     for item in iter_systems(text, file, fast=fast):
-        if isinstance(item, Failure):
-            yield item
-            continue
-        try:
-            yield solve_system(item, options)
-        except SpringnetError as exc:
-            if exc.line is None and item.locate is not None:
-                exc.line = item.locate()
-            yield Failure(name=item.name, source=item.source, error=exc)
+        yield solve_item(item, options)
+
+
+def solve_item(item: System | Pendulum | Failure, options: Options | None = None) -> Outcome:
+    """A loaded system solved, or its failure; never raises for a user's system."""
+    if isinstance(item, Failure):
+        return item
+    try:
+        return solve_system(item, options)
+    except SpringnetError as exc:
+        # Errors from deep in the solve know nothing of the file: say where the system is.
+        if exc.file is None:
+            exc.file = item.file
+        if exc.line is None:
+            exc.line = item.line if item.line is not None else item.locate() if item.locate else None
+        return Failure(name=item.name, source=item.source, error=exc)
 
 
 @dataclass(frozen=True)

@@ -182,3 +182,21 @@ def test_output_is_written_atomically_and_never_over_an_input(tmp_path: Path) ->
     assert refused.exit_code == 2 and "is one of the inputs" in refused.stderr
     assert source.read_text() == "mass: 1\nsprings: [[mass, ground, 1]]\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["in.yaml", "out.json"]  # no temporary left behind
+
+
+def test_stiffnesses_too_far_apart_fail_cleanly_without_warnings() -> None:
+    import warnings
+
+    from springnet.pipeline import Options
+
+    text = "mass: 1\nsprings: [[mass, a, 1e300], [a, ground, 1e-300], [mass, b, 1], [b, a, 1e300], [b, ground, 1]]\n"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        (failure,) = solve_text(text, "f.yaml", Options(loads=True))
+    assert str(failure.error) == (
+        "f.yaml:1: the stiffness matrix is singular in floating point: some stiffnesses are too small beside "
+        "others to count (from 1e-300 to 1e+300 N/m)"
+    )
+    # A dead end of 1 beside a tiny load-carrying spring: its loads are still found.
+    (result,) = solve_text("mass: 1\nsprings: [[mass, ground, 1e-300], [mass, a, 1.0]]\n", options=Options(loads=True))
+    assert result.ok and result.loads.displacement == pytest.approx(1e300)
