@@ -286,17 +286,14 @@ def solve(
 def _solve_on(jobs: int, sources: list[str], options: Options, fmt: str, units: Any, output: str | None) -> None:
     """A batch on ``jobs`` processes, rendered by the workers; exits."""
     from .parallel import solve_parallel
-    from .render import write_rendered
+    from .render import render_one, write_rendered
 
     def items() -> Iterator[tuple[str, str | None]]:
         for path in sources:
             try:
                 name, text = _read(path)
             except SpringnetError as exc:
-                failure = Failure(name=None, source=path, error=exc)
-                from .render import render_one
-
-                yield render_one(failure, fmt, units), str(exc)
+                yield render_one(Failure(name=None, source=path, error=exc), fmt, units), str(exc)
                 continue
             yield from solve_parallel(text, name, options, jobs=jobs, fmt=fmt, units=units)
 
@@ -308,8 +305,7 @@ def _solve_on(jobs: int, sources: list[str], options: Options, fmt: str, units: 
                     typer.echo(error, err=True)
                     code = EXIT_FAILED
         except BrokenPipeError:
-            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-            code = EXIT_BROKEN_PIPE
+            code = _reader_gone()
     raise typer.Exit(code)
 
 
@@ -366,9 +362,14 @@ def _report_quietly(written: Iterable[Any]) -> int:
     try:
         return _report(written)
     except BrokenPipeError:
-        # The reader has gone (`| head -1`): stop quietly, as tools killed by SIGPIPE do.
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return EXIT_BROKEN_PIPE
+        return _reader_gone()
+
+
+def _reader_gone() -> int:
+    """The reader of stdout has gone (``| head -1``): stop quietly, as tools ended by
+    SIGPIPE do (later writes, and Python's own flush at exit, go to /dev/null)."""
+    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    return EXIT_BROKEN_PIPE
 
 
 @app.command()
@@ -459,6 +460,13 @@ def draw(
     raise typer.Exit(code)
 
 
+def _per_system(path: str, name: str) -> str:
+    """``response.png`` for system ``a b`` → ``response-a_b.png``."""
+    stem, _, suffix = path.rpartition(".")
+    safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in name)
+    return f"{stem}-{safe}.{suffix}"
+
+
 def _wrote(path: str) -> None:
     typer.echo(f"wrote {path} ({os.path.getsize(path):,} bytes)")
 
@@ -492,11 +500,10 @@ def plot(
         raise typer.Exit(EXIT_FAILED)
     tracks = [trajectory(r, duration, points) for r in moving]
     if each:
-        stem, dot, suffix = output.rpartition(".")
         for track, r in zip(tracks, moving, strict=True):
-            safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in r.name)
-            plot_motion([track], [r], f"{stem}-{safe}.{suffix}")
-            _wrote(f"{stem}-{safe}.{suffix}")
+            path = _per_system(output, r.name)
+            plot_motion([track], [r], path)
+            _wrote(path)
     else:
         plot_motion(tracks, moving, output)
         _wrote(output)
@@ -552,9 +559,7 @@ def sweep(
         if picture is not None:
             from .draw import plot_sweep
 
-            stem, _, suffix = picture.rpartition(".")
-            safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in r.name)
-            drawn = picture if len(results) == 1 else f"{stem}-{safe}.{suffix}"
+            drawn = picture if len(results) == 1 else _per_system(picture, r.name)
             plot_sweep(r.name, parameter, rows, drawn)
             typer.echo(f"wrote {drawn}", err=True)
     headers = {"frequency": "frequency (Hz)", "damping_ratio": "ζ"}
@@ -663,8 +668,7 @@ def _write_rows(
     try:
         write_rows(rows, columns, sys.stdout, fmt.value, terminal=sys.stdout.isatty(), units=units)
     except BrokenPipeError:
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        raise typer.Exit(EXIT_BROKEN_PIPE) from None
+        raise typer.Exit(_reader_gone()) from None
 
 
 @app.command()

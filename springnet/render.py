@@ -24,8 +24,9 @@ DEFAULT_MAX_STEPS = 40
 
 def _dumps(obj: dict[str, Any]) -> str:
     # orjson: twelve times quicker than json on a 10^5-step trace (0.014 s vs 0.17 s), and
-    # like it writes each float as the shortest text that reads back as the same float.
-    return orjson.dumps(obj).decode()
+    # like it writes each float as the shortest text that reads back as the same float;
+    # NumPy arrays (a response's samples) it writes as lists.
+    return orjson.dumps(obj, option=orjson.OPT_SERIALIZE_NUMPY).decode()
 
 
 def _object(outcome: Outcome, units: Any, *, steps: bool = True) -> dict[str, Any]:
@@ -467,10 +468,6 @@ WRITERS = {"json": write_json, "ndjson": write_ndjson, "csv": write_csv}
 RESPONSE_COLUMNS = ("name", "t", "x", "v", "a")
 
 
-def _json_bytes(obj: dict[str, Any]) -> str:
-    return orjson.dumps(obj, option=orjson.OPT_SERIALIZE_NUMPY).decode()
-
-
 def write_response(items: Iterable[Any], out: IO[str], fmt: str, *, terminal: bool = False) -> Iterator[Any]:
     """Trajectories (or failures, passed on untouched) as CSV, JSON, NDJSON or tables.
 
@@ -500,9 +497,9 @@ def write_response(items: Iterable[Any], out: IO[str], fmt: str, *, terminal: bo
                 for t, x, v, a in zip(item.t.tolist(), item.x.tolist(), item.v.tolist(), item.a.tolist(), strict=True)
             )
         elif fmt == "ndjson":
-            out.write(_json_bytes(item.to_dict()) + "\n")
+            out.write(_dumps(item.to_dict()) + "\n")
         elif fmt == "json":
-            out.write(("\n  " if first else ",\n  ") + _json_bytes(item.to_dict()))
+            out.write(("\n  " if first else ",\n  ") + _dumps(item.to_dict()))
         else:
             _response_table(out, item, terminal)
         first = False
