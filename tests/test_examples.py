@@ -61,3 +61,6 @@ def test_textbook_answers() -> None:
     assert by_name["two-in-series"]["keq"] == 100.0 and by_name["two-in-parallel"]["keq"] == 400.0
     assert by_name["with-dead-end"]["unused"] == ["dangling"]
     assert by_name["with-detached-pair"]["unused"] == ["left", "right"]
+    # 2 kN/m + 25 lbf/in, and 500 g: the units are converted before anything is solved.
+    assert by_name["foot-on-mounts"]["keq"] == pytest.approx(2000 + 25 * 4.4482216152605 / 0.0254, rel=1e-12)
+    assert by_name["foot-on-mounts"]["mass"] == 0.5
