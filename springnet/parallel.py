@@ -17,6 +17,7 @@ from typing import Any
 from . import yamlio
 from .loader import document_systems
 from .model import Failure, Outcome, Result
+from .perf import collected
 from .pipeline import Options, solve_item, solve_text
 
 #: Documents a worker takes at a time: enough to pay for the trip, few enough to stream.
@@ -49,6 +50,7 @@ def _work(job: tuple[str, list[tuple[str, int, int]], Options | None, bool, str 
     a machine format, since sending text back costs a fraction of sending the results."""
     file, items, options, fast, fmt, units = job
     outcomes = _solve(file, items, options, fast)
+    collected(len(outcomes))
     if fmt is None:
         return outcomes
     from .render import render_one

@@ -26,3 +26,34 @@ class no_gc:  # noqa: N801 - used like a function: ``with no_gc():``
     ) -> None:
         if self._enabled:
             gc.enable()
+
+
+#: Outcomes between two collections when the command line runs the collector by hand.
+COLLECT_EVERY = 4096
+_since = 0
+
+
+def collect_by_hand() -> None:
+    """Run the cyclic collector only when :func:`collected` says, for the whole process.
+
+    For the command line, which owns its process: with the collector on, building a
+    10^6-spring network makes it rescan every object several times over (measured: 1.4 s
+    of 7.5 on the compact 10^6 file, 2.8 s of 10 on the verbose one). springnet's values
+    hold no cycles, so almost everything is freed by reference counting; the few cycles
+    (an exception's traceback, a parser's state) are swept every :data:`COLLECT_EVERY`
+    outcomes, so a batch's memory stays bounded however many systems it holds.
+    """
+    gc.disable()
+
+
+def collected(outcomes: int = 1) -> None:
+    """Count ``outcomes`` done; sweep the cycles when enough have passed since the last sweep.
+
+    Harmless when the collector runs by itself: a sweep every 4096 outcomes of the few
+    objects then alive.
+    """
+    global _since
+    _since += outcomes
+    if _since >= COLLECT_EVERY:
+        _since = 0
+        gc.collect()

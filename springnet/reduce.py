@@ -235,9 +235,11 @@ def _reduce(system: System, method: str) -> Reduction:
         elif degree == 2:
             work.append(node)
 
-    if method != "nodal":
-        for node in adj:
-            enqueue(node)
+    if method != "nodal":  # enqueue() over every node, written out: 10^6 calls saved
+        for node, row in adj.items():
+            degree = len(row)
+            if degree <= 2 and node is not GROUND and node != mass:
+                (ends if degree <= 1 else work).append(node)
     _apply_rules(net, mass, ends, work, enqueue)
     remaining = {edge for row in adj.values() for edge in row.values()}
     if len(remaining) > 1 and method != "nodal":
@@ -265,6 +267,7 @@ def _apply_rules(
     at every queued node, dead ends first, until no rule applies."""
     adj = net.adj
     names, ks, steps, namer = net.names, net.ks, net.steps, net.namer
+    new = tuple.__new__
     while ends or work:
         node = ends.popleft() if ends else work.popleft()
         row = adj.get(node)
@@ -276,7 +279,8 @@ def _apply_rules(
             del adj[node], adj[a][node], adj[b][node]
             k = series(ks[ea], ks[eb])
             name = namer.next("S")
-            steps.append(Step("series", (names[ea], names[eb]), name, k))
+            # tuple.__new__, not Step(...): the named tuple's __new__ is Python code.
+            steps.append(new(Step, ("series", (names[ea], names[eb]), name, k)))
             row_a = adj[a]
             old = row_a.get(b)
             if old is None:
@@ -285,7 +289,7 @@ def _apply_rules(
             else:
                 k = parallel((ks[old], k))
                 merged = namer.next("P")
-                steps.append(Step("parallel", (names[old], name), merged, k))
+                steps.append(new(Step, ("parallel", (names[old], name), merged, k)))
                 names[old], ks[old] = merged, k
                 enqueue(a)
                 enqueue(b)
