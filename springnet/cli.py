@@ -7,6 +7,7 @@ gone (``| head -1``).
 
 from __future__ import annotations
 
+import io
 import math
 import os
 import sys
@@ -22,6 +23,7 @@ from . import __version__
 from .errors import SourceError, SpringnetError
 from .loader import iter_systems
 from .model import Failure, Outcome, Pendulum, Result, System
+from .perf import collect_by_hand, collected
 from .pipeline import Options, solve_text
 from .pipeline import response as trajectory
 from .render import DEFAULT_MAX_STEPS, render, write_response
@@ -167,15 +169,30 @@ def _sources(files: list[str] | None) -> list[str]:
 T = TypeVar("T")
 
 
-def _each_file(files: list[str], job: Callable[[str, str], Iterable[T]]) -> Iterator[T | Failure]:
-    """``job(text, name)`` over each file; an unreadable file is a failure of its own."""
+def _each_file(
+    files: list[str], job: Callable[[Any, str], Iterable[T]], *, stream: bool = True
+) -> Iterator[T | Failure]:
+    """``job(text, name)`` over each file; an unreadable file is a failure of its own.
+
+    Standard input is passed as a stream of lines when ``stream`` (``job`` takes either),
+    so that a pipe's systems are solved as they arrive, in memory that does not grow.
+    """
     for path in files:
+        if path == STDIN and stream:
+            yield from job(_stdin_lines(), "<stdin>")
+            continue
         try:
             name, text = _read(path)
         except SpringnetError as exc:
             yield Failure(name=None, source=path, error=exc)
             continue
         yield from job(text, name)
+
+
+def _stdin_lines() -> IO[str]:
+    """Standard input as text lines, as they come. A byte that is not UTF-8 is kept as a
+    lone surrogate (``surrogateescape``): it fails only the document it is in."""
+    return io.TextIOWrapper(sys.stdin.buffer, encoding="utf-8", errors="surrogateescape", newline="")
 
 
 def _report(outcomes: Iterable[Outcome | System | Pendulum]) -> int:
@@ -185,6 +202,7 @@ def _report(outcomes: Iterable[Outcome | System | Pendulum]) -> int:
         if isinstance(outcome, Failure):
             typer.echo(str(outcome.error), err=True)
             code = EXIT_FAILED
+        collected()
     return code
 
 
@@ -265,7 +283,8 @@ def solve(
     if jobs > 1:
         from .parallel import solve_parallel
 
-        outcomes = _each_file(sources, lambda text, name: solve_parallel(text, name, options, jobs=jobs))
+        # Whole texts: the documents are shared out before any is read.
+        outcomes = _each_file(sources, lambda text, name: solve_parallel(text, name, options, jobs=jobs), stream=False)
     else:
         outcomes = _each_file(sources, lambda text, name: solve_text(text, name, options))
     if sys.stderr.isatty():
@@ -710,4 +729,5 @@ def check(files: Files = None) -> None:
 
 def main() -> None:
     """Entry point of the ``springnet`` script."""
+    collect_by_hand()
     app(prog_name="springnet")

@@ -10,7 +10,7 @@ from __future__ import annotations
 import difflib
 import math
 import re
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -236,6 +236,7 @@ def _springs(doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS) -> t
             return ()
         raise doc.error((key,), "the list is empty: the mass needs at least one spring")
     quick = frozenset(("name", "between", value_key))
+    new = tuple.__new__
     springs: list[Spring] = []
     explicit: dict[str, int] = {}  # names given in the file, and where
     defaulted: list[int] = []  # edges named k1, k2, … (c1, c2, …) by position
@@ -262,17 +263,20 @@ def _springs(doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS) -> t
             and 0 < k <= _LARGEST
             and (name is None or (type(name) is str and name and name not in explicit))
         ):
-            spring = Spring(name or f"{prefix}{i + 1}", a, b, float(k))
+            # tuple.__new__, not Spring(...): the named tuple's own __new__ is Python code,
+            # twice the cost at 10^6 springs.
+            spring = new(Spring, (name or f"{prefix}{i + 1}", a, b, k if type(k) is float else float(k)))
         else:
             spring = _spring(doc, i, item, explicit, edges)
             name = spring.name if spring.name else None
+            if name is None:
+                spring = Spring(f"{prefix}{i + 1}", spring.a, spring.b, spring.k)
         if name is None:
             defaulted.append(i)
-            spring = Spring(f"{prefix}{i + 1}", spring.a, spring.b, spring.k) if not spring.name else spring
         else:
             explicit[name] = i
         springs.append(spring)
-    for i in defaulted:
+    for i in defaulted if explicit else ():
         default = springs[i].name
         if default in explicit:
             raise doc.error(
@@ -550,13 +554,17 @@ def _stem(file: str) -> str:
     return base.rsplit(".", 1)[0] if "." in base.lstrip(".") else base
 
 
-def iter_systems(text: str, file: str = "<input>", *, fast: bool = True) -> Iterator[System | Pendulum | Failure]:
+def iter_systems(
+    text: str | Iterable[str], file: str = "<input>", *, fast: bool = True
+) -> Iterator[System | Pendulum | Failure]:
     """Each system in ``text``, or a :class:`Failure` for each one that cannot be read.
 
     A file holds one system per YAML document (documents separated by ``---``), or a
     document ``systems: [...]`` with a list of them. Systems are numbered in file order
     (``file#1``, ``file#2``, …); a document that is not valid YAML counts as one. ``fast``
-    picks the parser (see :mod:`springnet.yamlio`).
+    picks the parser (see :mod:`springnet.yamlio`). ``text`` may be a stream of lines
+    (an open file, ``sys.stdin``): each system is then yielded as soon as its document
+    has been read.
     """
     number = 0
     documents = 0
@@ -566,14 +574,19 @@ def iter_systems(text: str, file: str = "<input>", *, fast: bool = True) -> Iter
         number += len(found)
         yield from found
     if number == 0:
-        what = "no YAML document" if documents <= 1 and "---" not in text else "only empty documents"
+        marked = documents > 1 or (isinstance(text, str) and "---" in text)
+        what = "only empty documents" if marked else "no YAML document"
         yield Failure(None, file, InputError(f"no system found: the file holds {what}", file=file))
 
 
 def document_systems(document: yamlio.Document, number: int = 0) -> list[System | Pendulum | Failure]:
-    """The systems of one read document, numbered on from ``number`` (``file#number+1``, …)."""
+    """The systems of one read document, numbered on from ``number`` (``file#number+1``, …).
+
+    Takes the document's data: the systems hold all they need of it, and the parsed tree of
+    a big file (10^6 dicts, 600 MB) is freed before anything is solved.
+    """
     file = document.file
-    data = document.data
+    data, document.data = document.data, None
     doc = _Document(document)
     if document.error is not None:
         return [Failure(None, f"{file}#{number + 1}", document.error)]

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -156,9 +156,10 @@ def _pendulum(p: Pendulum) -> Result:
 
 
 def solve_text(
-    text: str, file: str = "<input>", options: Options | None = None, *, fast: bool = True
+    text: str | Iterable[str], file: str = "<input>", options: Options | None = None, *, fast: bool = True
 ) -> Iterator[Outcome]:
-    """Every system in ``text``, solved, or a :class:`Failure` saying why not.
+    """Every system in ``text`` (the text, or a stream of its lines), solved, or a
+    :class:`Failure` saying why not; from a stream, each as soon as it has been read.
 
     A user's mistake in one system never stops the others; nothing here raises for one.
     """

@@ -24,8 +24,9 @@ one bad document leaves the others readable, and the documents stream one at a t
 
 from __future__ import annotations
 
+import itertools
 import re
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
 from .errors import YAMLSyntaxError
@@ -226,9 +227,15 @@ def _forbidden_character(text: str, file: str, offset: int) -> YAMLSyntaxError |
     if match is None:
         return None
     line_start = text.rfind("\n", 0, match.start()) + 1
-    code = f"U+{ord(match.group()):04X}"
+    code = ord(match.group())
+    # A byte that is not UTF-8, kept by a stream decoded with errors="surrogateescape".
+    problem = (
+        f"not UTF-8 text: byte 0x{code - 0xDC00:02X}"
+        if 0xDC80 <= code <= 0xDCFF
+        else f"not valid YAML: character U+{code:04X} is not allowed"
+    )
     return YAMLSyntaxError(
-        f"not valid YAML: character {code} is not allowed (column {match.start() - line_start + 1})",
+        f"{problem} (column {match.start() - line_start + 1})",
         file=file,
         line=offset + text.count("\n", 0, match.start()) + 1,
     )
@@ -392,6 +399,64 @@ def split_documents(text: str) -> Iterator[tuple[str, int]]:
         yield text[start:], line
 
 
+def _marker(line: str) -> str | None:
+    """``---`` or ``...`` if ``line`` is a document marker line, as :data:`_MARKER` finds them."""
+    head = line[:3]
+    if (head == "---" or head == "...") and (len(line) == 3 or line[3] in " \t\r\n"):
+        return head
+    return None
+
+
+def split_stream(lines: Iterable[str]) -> Iterator[tuple[str, int]]:
+    """What :func:`split_documents` gives, from a stream of lines read as they come.
+
+    Each document is yielded as soon as the line after it (or the end) is read, so a
+    pipe's systems are solved while the writer is still writing; only one document is
+    held at a time.
+    """
+    pending: list[str] = []
+    line = 0
+    yielded = False
+    for text in lines:
+        mark = _marker(text) if text[:1] in "-." else None
+        if mark is None:
+            pending.append(text)
+            continue
+        if mark == "---":
+            chunk = "".join(pending)
+            if _PREAMBLE.match(chunk):
+                pending.append(text)  # only comments, directives or blank lines so far
+                continue
+            pending = [text]
+        else:
+            pending.append(text)
+            chunk = "".join(pending)
+            pending = []
+        yield chunk, line
+        yielded = True
+        line += chunk.count("\n")
+    if pending or not yielded:
+        yield "".join(pending), line
+
+
+def _ndjson_stream(lines: Iterator[str], file: str) -> tuple[bool, Iterator[str]]:
+    """Whether a stream is NDJSON, by its name or by its first two lines with content
+    (each a ``{...}`` object on a line of its own); the stream, as if unread."""
+    if file.endswith((".ndjson", ".jsonl")):
+        return True, lines
+    seen: list[str] = []
+    content: list[str] = []
+    for text in lines:
+        seen.append(text)
+        if text.strip():
+            content.append(text.strip())
+            if len(content) == 2:
+                break
+    first = content[0] if content else ""
+    ndjson = len(content) == 2 and first[:1] == "{" and first[-1:] == "}" and content[1][:1] == "{"
+    return ndjson, itertools.chain(seen, lines)
+
+
 # Two JSON objects on lines of their own: NDJSON (pretty JSON puts a comma between them).
 _NDJSON = re.compile(r"\}[ \t]*\r?\n[ \t\r\n]*\{")
 
@@ -403,6 +468,21 @@ def is_ndjson(text: str, file: str) -> bool:
     return text.lstrip().startswith("{") and _NDJSON.search(text) is not None
 
 
+def _without_bom(lines: Iterator[str]) -> Iterator[str]:
+    first = next(lines, None)
+    if first is None:
+        return
+    yield first[1:] if first.startswith("\ufeff") else first
+    yield from lines
+
+
+def _stream_lines(lines: Iterable[str]) -> Iterator[tuple[str, int]]:
+    """What :func:`split_lines` gives, from a stream of lines."""
+    for number, line in enumerate(lines):
+        if line.strip():
+            yield line.rstrip("\r\n"), number
+
+
 def split_lines(text: str) -> Iterator[tuple[str, int]]:
     """(line, lines before it) of each non-blank line: the documents of NDJSON."""
     for number, line in enumerate(text.splitlines()):
@@ -410,16 +490,24 @@ def split_lines(text: str) -> Iterator[tuple[str, int]]:
             yield line, number
 
 
-def iter_documents(text: str, file: str, *, fast: bool = True) -> Iterator[Document]:
+def iter_documents(text: str | Iterable[str], file: str, *, fast: bool = True) -> Iterator[Document]:
     """Each document of ``text``, read, one at a time (``fast=False``: PyYAML alone).
 
+    ``text`` is the whole text, or a stream of its lines (a text file, ``sys.stdin``):
+    then each document is read as soon as it ends, and only one is held at a time.
     JSON is YAML, and is read as such (duplicate keys are errors there too); NDJSON is
     read a line at a time, each line a document.
     """
     loader = fast_loader() if fast else None
-    if text.startswith("\ufeff"):  # a byte order mark; yaml-rs would keep it in the first key
-        text = text[1:]
-    for chunk, offset in split_lines(text) if is_ndjson(text, file) else split_documents(text):
+    chunks: Iterable[tuple[str, int]]
+    if isinstance(text, str):
+        if text.startswith("\ufeff"):  # a byte order mark; yaml-rs would keep it in the first key
+            text = text[1:]
+        chunks = split_lines(text) if is_ndjson(text, file) else split_documents(text)
+    else:
+        ndjson, lines = _ndjson_stream(_without_bom(iter(text)), file)
+        chunks = _stream_lines(lines) if ndjson else split_stream(lines)
+    for chunk, offset in chunks:
         doc = Document(chunk, file, offset)
         doc._load(loader)
         yield doc

@@ -1,0 +1,119 @@
+"""Input read as a stream of lines: the same documents as the whole text, each as it ends."""
+
+from __future__ import annotations
+
+import io
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from springnet import solve_text
+from springnet.yamlio import iter_documents, split_documents, split_stream
+
+SCRIPT = Path(sys.executable).parent / "springnet"
+
+# Lines that matter to the splitter, among ordinary content.
+lines = st.lists(
+    st.sampled_from(
+        [
+            "---\n",
+            "--- \n",
+            "--- # a comment\n",
+            "---x\n",
+            "...\n",
+            "... \n",
+            "....\n",
+            "# a comment\n",
+            "%YAML 1.2\n",
+            "\n",
+            "  \n",
+            "mass: 1\n",
+            "  - [a, b, 1]\n",
+            "--- {mass: 1}\n",
+            " ---\n",
+            "text: |\n  ---\n",
+        ]
+    ),
+    max_size=30,
+)
+
+
+@settings(max_examples=400, deadline=None)
+@given(lines, st.booleans())
+def test_stream_splits_as_the_whole_text_does(parts: list[str], trailing: bool) -> None:
+    text = "".join(parts) + ("mass: 2" if trailing else "")  # the last line may lack its newline
+    assert list(split_stream(io.StringIO(text))) == list(split_documents(text))
+
+
+def test_a_stream_solves_as_the_text_does() -> None:
+    text = (
+        "\ufeffname: a\nmass: 1\nsprings: [[mass, ground, 4]]\n---\n# between\n---\n"
+        "mass: 1\nsprings: [[mass, ground, -4]]\n...\n"
+        "systems:\n  - {mass: 1, springs: [[mass, ground, 9]]}\n  - {mass: 4, springs: [[mass, ground, 9]]}\n"
+    )
+    whole = [o.to_dict() for o in solve_text(text, "f.yaml")]
+    streamed = [o.to_dict() for o in solve_text(io.StringIO(text), "f.yaml")]
+    assert streamed == whole
+    assert [o.get("error") for o in whole] == [
+        None,
+        "f.yaml:8: springs[0].k: stiffness must be a positive finite number, got -4",
+        None,
+        None,
+    ]
+
+
+def test_ndjson_streams_are_told_by_their_first_two_lines() -> None:
+    ndjson = '{"mass": 1, "springs": [["mass", "ground", 4]]}\n\n{"mass": 1, "springs": [["mass", "ground", 9]]}\n'
+    docs = list(iter_documents(io.StringIO(ndjson), "<stdin>"))
+    assert [(d.text, d.offset) for d in docs] == [(ndjson.splitlines()[0], 0), (ndjson.splitlines()[2], 2)]
+    # One JSON document written over several lines is YAML: one document.
+    pretty = '{\n  "mass": 1,\n  "springs": [["mass", "ground", 4]]\n}\n'
+    assert [d.data for d in iter_documents(io.StringIO(pretty), "<stdin>")] == [
+        {"mass": 1, "springs": [["mass", "ground", 4]]}
+    ]
+
+
+def test_the_first_result_comes_before_stdin_ends() -> None:
+    """A pipe's writer still writing: the first system's result is on stdout already."""
+    proc = subprocess.Popen(
+        [str(SCRIPT), "solve", "-", "-f", "ndjson"],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert proc.stdin is not None and proc.stdout is not None
+    try:
+        proc.stdin.write("name: first\nmass: 1\nsprings: [[mass, ground, 4]]\n---\n")
+        proc.stdin.flush()
+        start = time.monotonic()
+        first = json.loads(proc.stdout.readline())  # blocks until the first result is written
+        assert first["name"] == "first" and first["omega"] == 2.0
+        assert proc.poll() is None  # still running: stdin is open
+        proc.stdin.write("name: second\nmass: 1\nsprings: [[mass, ground, 9]]\n")
+        proc.stdin.close()
+        second = json.loads(proc.stdout.readline())
+        assert second["name"] == "second" and second["omega"] == 3.0
+        assert proc.wait(timeout=30) == 0
+        assert time.monotonic() - start < 30
+    finally:
+        proc.kill()
+        proc.wait()
+
+
+def test_a_byte_that_is_not_utf8_fails_only_its_document() -> None:
+    data = (
+        b"mass: 1\nsprings: [[mass, ground, 4]]\n---\n"
+        b"mass: 1\nsprings: [[mass, gr\xffound, 4]]\n---\n"
+        b"mass: 4\nsprings: [[mass, ground, 4]]\n"
+    )
+    done = subprocess.run([str(SCRIPT), "solve", "-", "-f", "ndjson"], input=data, capture_output=True, timeout=60)
+    assert done.returncode == 1
+    rows = [json.loads(line) for line in done.stdout.splitlines()]
+    assert [r.get("omega") for r in rows] == [2.0, None, 1.0]
+    assert done.stderr.decode() == "<stdin>:5: not UTF-8 text: byte 0xFF (column 20)\n"
