@@ -24,9 +24,9 @@ from .errors import SourceError, SpringnetError
 from .loader import iter_systems
 from .model import Failure, Outcome, Pendulum, Result, System
 from .perf import collect_by_hand, collected
-from .pipeline import Options, solve_text
+from .pipeline import Options, solve_item, solve_text
 from .pipeline import response as trajectory
-from .render import DEFAULT_MAX_STEPS, render, write_response
+from .render import DEFAULT_MAX_STEPS, ProgressCount, render, write_response
 
 app = typer.Typer(
     name="springnet",
@@ -280,16 +280,29 @@ def solve(
     options = Options(method=method.value, loads=loads, sensitivity=sensitivity, formula=formula)
     if jobs > 1 and fmt is not Format.table:
         _solve_on(jobs, sources, options, fmt.value, chosen, output)
-    if jobs > 1:
-        from .parallel import solve_parallel
-
-        # Whole texts: the documents are shared out before any is read.
-        outcomes = _each_file(sources, lambda text, name: solve_parallel(text, name, options, jobs=jobs), stream=False)
-    else:
-        outcomes = _each_file(sources, lambda text, name: solve_text(text, name, options))
-    if sys.stderr.isatty():
-        outcomes = _counting(outcomes)
     with _destination(output, sources) as out:
+        progress = ProgressCount(PROGRESS_AFTER) if _shows_progress(out) else None
+        outcomes: Iterable[Outcome]
+        if jobs > 1:
+            from .parallel import solve_parallel
+
+            # Whole texts: the documents are shared out before any is read.
+            outcomes = _each_file(
+                sources, lambda text, name: solve_parallel(text, name, options, jobs=jobs), stream=False
+            )
+        elif progress is not None:
+
+            def solved(text: Any, name: str) -> Iterator[Outcome]:
+                progress.doing(f"reading {name}")
+                for item in _counted(iter_systems(text, name), progress):
+                    yield solve_item(item, options)
+                    progress.doing(f"reading {name}")
+
+            outcomes = _each_file(sources, solved)
+        else:
+            outcomes = _each_file(sources, lambda text, name: solve_text(text, name, options))
+        if progress is not None:
+            outcomes = _counting(outcomes, progress)
         written = render(
             outcomes,
             out,
@@ -318,8 +331,11 @@ def _solve_on(jobs: int, sources: list[str], options: Options, fmt: str, units: 
 
     code = EXIT_OK
     with _destination(output, sources) as out:
+        rendered: Iterable[tuple[str, str | None]] = items()
+        if _shows_progress(out):
+            rendered = _counting(rendered, ProgressCount(PROGRESS_AFTER))
         try:
-            for error in write_rendered(items(), out, fmt, units):
+            for error in write_rendered(rendered, out, fmt, units):
                 if error is not None:
                     typer.echo(error, err=True)
                     code = EXIT_FAILED
@@ -342,38 +358,33 @@ def _output_units(system: UnitSystem, overrides: dict[str, str | None]) -> Any:
         raise typer.Exit(EXIT_USAGE) from None
 
 
-#: A batch shows its progress on a terminal once it has run this long (s): never for a quick one.
+#: A run shows its progress on a terminal once it has lasted this long (s): never a quick one.
 PROGRESS_AFTER = 1.0
 
 
-def _counting(outcomes: Iterable[Outcome]) -> Iterator[Outcome]:
-    """``outcomes``, counted on stderr (a terminal) by a rich progress display, once slow."""
-    import time
+def _shows_progress(out: IO[str]) -> bool:
+    """Progress goes to stderr when it is a terminal, unless stdout's results go to the
+    same screen (they show the progress themselves, and would be torn by the display)."""
+    return sys.stderr.isatty() and not out.isatty()
 
-    start = time.perf_counter()
-    progress = None
-    task = None
+
+def _counted(items: Iterable[System | Pendulum | Failure], progress: Any) -> Iterator[System | Pendulum | Failure]:
+    """``items``, each named on the progress display while it is solved."""
+    for item in items:
+        if not isinstance(item, Failure):
+            springs = f" ({len(item.springs):,} springs)" if isinstance(item, System) else ""
+            progress.doing(f"solving {item.source}{springs}")
+        yield item
+
+
+def _counting(outcomes: Iterable[Any], progress: Any) -> Iterator[Any]:
+    """``outcomes``, each counted on the progress display as it comes; closes it at the end."""
     try:
-        for i, outcome in enumerate(outcomes, 1):
-            if progress is None and time.perf_counter() - start > PROGRESS_AFTER:
-                from rich.console import Console
-                from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
-
-                progress = Progress(
-                    SpinnerColumn(),
-                    TextColumn("{task.completed:,} systems solved"),
-                    TimeElapsedColumn(),
-                    console=Console(stderr=True),
-                    transient=True,
-                )
-                progress.start()
-                task = progress.add_task("solving", total=None)
-            if progress is not None and task is not None:
-                progress.update(task, completed=i)
+        for outcome in outcomes:
+            progress.done()
             yield outcome
     finally:
-        if progress is not None:
-            progress.stop()
+        progress.close()
 
 
 def _report_quietly(written: Iterable[Any]) -> int:

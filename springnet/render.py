@@ -625,3 +625,74 @@ def write_rendered(
     if fmt == "json":
         out.write("]\n" if first else "\n]\n")
     out.flush()
+
+
+class ProgressCount:
+    """How many systems are solved, and what is being read or solved now, on stderr.
+
+    Shown only once a run has lasted ``after`` seconds, so a quick run never flickers.
+    A timer thread starts the display, and rich's own thread redraws it, so the count and
+    the elapsed time keep moving while one big network is read or reduced. Messages
+    written to stderr meanwhile appear above it. Safe to call from the main thread while
+    the timer starts it.
+    """
+
+    def __init__(self, after: float = 1.0) -> None:
+        import threading
+        import time
+
+        self._began = time.monotonic()
+        self._lock = threading.Lock()
+        self._done = 0
+        self._doing = ""
+        self._closed = False
+        self._live: Any = None
+        self._task: Any = None
+        self._timer = threading.Timer(after, self._start)
+        self._timer.daemon = True
+        self._timer.start()
+
+    def _start(self) -> None:
+        from rich.console import Console
+        from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+        from rich.table import Column
+
+        with self._lock:
+            if self._closed:
+                return
+            # Fixed widths for all but what is being done, which a narrow terminal cuts short.
+            live = Progress(
+                SpinnerColumn(table_column=Column(no_wrap=True, min_width=1)),
+                TimeElapsedColumn(table_column=Column(no_wrap=True, min_width=7)),
+                TextColumn("{task.completed:,} solved", table_column=Column(no_wrap=True, min_width=16)),
+                TextColumn("{task.description}", table_column=Column(no_wrap=True, overflow="ellipsis", ratio=1)),
+                console=Console(stderr=True),
+                transient=True,
+                redirect_stdout=False,  # results go to stdout's own stream, never through rich
+            )
+            self._task = live.add_task(self._doing, total=None, completed=self._done)
+            live.tasks[0].start_time = self._began  # the time elapsed since the run began
+            live.start()
+            self._live = live
+
+    def doing(self, what: str) -> None:
+        """Say what is being read or solved now."""
+        with self._lock:
+            self._doing = what
+            if self._live is not None:
+                self._live.update(self._task, description=what)
+
+    def done(self) -> None:
+        """Count one system more as solved (or failed)."""
+        with self._lock:
+            self._done += 1
+            self._doing = ""
+            if self._live is not None:
+                self._live.update(self._task, completed=self._done, description="")
+
+    def close(self) -> None:
+        self._timer.cancel()
+        with self._lock:
+            self._closed = True
+            if self._live is not None:
+                self._live.stop()

@@ -6,7 +6,7 @@ import math
 from collections.abc import Callable
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from strategies import networks
 
@@ -151,6 +151,8 @@ scalar_tokens = st.text(alphabet="0123456789_+-.eExXoObBafinINF~", min_size=1, m
 
 @settings(max_examples=2000, deadline=None)
 @given(scalar_tokens)
+@example(".Nan")  # found by this test: yaml-rs reads .inf and .nan in any case
+@example("-.inF")
 def test_exact_path_resolves_scalars_as_yaml_rs_does(token: str) -> None:
     import yaml_rs
 

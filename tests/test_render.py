@@ -60,3 +60,28 @@ def test_empty_json_array_is_valid() -> None:
     out = io.StringIO()
     list(render([], out, "json"))
     assert json.loads(out.getvalue()) == []
+
+
+def test_progress_starts_only_once_a_run_is_slow_and_counts_what_is_done() -> None:
+    import time
+
+    from springnet.render import ProgressCount
+
+    quick = ProgressCount(after=5.0)
+    quick.doing("solving f#1")
+    quick.done()
+    quick.close()
+    assert quick._live is None  # closed before its time: never shown
+
+    slow = ProgressCount(after=0.01)
+    slow.doing("solving f#1 (10 springs)")
+    deadline = time.monotonic() + 10
+    while slow._live is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+    (task,) = slow._live.tasks
+    assert (task.completed, task.description) == (0, "solving f#1 (10 springs)")
+    slow.done()
+    assert (task.completed, task.description) == (1, "")
+    assert task.start_time == slow._began
+    slow.close()
+    assert not slow._live.live.is_started
