@@ -13,7 +13,7 @@ from collections import deque
 from collections.abc import Callable, Hashable, Iterable, Mapping
 
 from .errors import FreeBodyError, NotSeriesParallelError, RigidBodyError
-from .model import Reduction, Spring, Step, System
+from .model import Reduction, Step, System
 from .perf import no_gc
 
 #: How many springs and nodes an error message names before it says "and N more".
@@ -87,45 +87,49 @@ class _Network:
     """
 
     def __init__(self, system: System) -> None:
-        self.names: list[str] = []
-        self.ks: list[float] = []
+        springs = system.springs
+        # Edge i is spring i to begin with; a reduction renames it in place.
+        self.names: list[str] = [s.name for s in springs]
+        self.ks: list[float] = [s.k for s in springs]
         self.steps: list[Step] = []
         self.unused: list[str] = []  # springs that carry no load (composites included)
-        self.namer = _Namer(s.name for s in system.springs)
+        self.namer = _Namer(self.names)
         supports = set(system.ground)
         merged = join_rigid(system, self.steps, self.unused)
         adj: dict[Node, dict[Node, int]] = {system.mass_node: {}, GROUND: {}}
         names, ks = self.names, self.ks
-        more: dict[int, list[Spring]] = {}  # the springs beside an edge's first one
-        for spring in system.springs:
-            a: Node = GROUND if spring.a in supports else spring.a
-            b: Node = GROUND if spring.b in supports else spring.b
+        more: dict[int, list[int]] = {}  # the springs beside an edge's first one
+        a: Node
+        b: Node
+        for edge, (name, a, b, k) in enumerate(springs):
+            if a in supports:
+                a = GROUND
+            if b in supports:
+                b = GROUND
             if merged:
-                if spring.k == math.inf:
+                if k == math.inf:
                     continue
                 a, b = merged.get(a, a), merged.get(b, b)
             if a == b:
-                self.unused.append(spring.name)
+                self.unused.append(name)
                 continue
             row = adj.get(a)
             if row is None:
-                row = adj[a] = {}
+                adj[a] = {b: edge}
             elif b in row:
-                more.setdefault(row[b], []).append(spring)
+                more.setdefault(row[b], []).append(edge)
                 continue
-            edge = len(names)
-            names.append(spring.name)
-            ks.append(spring.k)
-            row[b] = edge
+            else:
+                row[b] = edge
             other = adj.get(b)
             if other is None:
                 adj[b] = {a: edge}
             else:
                 other[a] = edge
         for edge, members in sorted(more.items()):  # in the order the pairs first appear
-            k = parallel([ks[edge], *(s.k for s in members)])
+            k = parallel([ks[edge], *(ks[m] for m in members)])
             name = self.namer.next("P")
-            self.steps.append(Step("parallel", (names[edge], *(s.name for s in members)), name, k))
+            self.steps.append(Step("parallel", (names[edge], *(names[m] for m in members)), name, k))
             names[edge], ks[edge] = name, k
         self.adj = adj
 
@@ -219,7 +223,11 @@ def _reduce(system: System, method: str) -> Reduction:
     part = reach(adj, mass)
     if GROUND not in part:
         raise _free_body(system, adj)
-    detached = {edge for node in [n for n in adj if n not in part] for edge in adj.pop(node).values()}
+    detached = (
+        {edge for node in [n for n in adj if n not in part] for edge in adj.pop(node).values()}
+        if len(part) < len(adj)
+        else set()
+    )
     net.unused.extend(net.names[edge] for edge in sorted(detached))  # parts that reach neither terminal
 
     # Dead ends go first, so that a dangling branch is dropped whole, not reduced first.
@@ -276,16 +284,17 @@ def _apply_rules(
         if len(row) == 2:
             # The hot loop, written out: the rules' bookkeeping inline, a third quicker.
             (a, ea), (b, eb) = row.items()
-            del adj[node], adj[a][node], adj[b][node]
-            k = series(ks[ea], ks[eb])
+            row_a, row_b = adj[a], adj[b]
+            del adj[node], row_a[node], row_b[node]
+            k1, k2 = ks[ea], ks[eb]
+            k = k1 / (1.0 + k1 / k2) if k1 <= k2 else k2 / (1.0 + k2 / k1)  # series(), inline
             name = namer.next("S")
             # tuple.__new__, not Step(...): the named tuple's __new__ is Python code.
             steps.append(new(Step, ("series", (names[ea], names[eb]), name, k)))
-            row_a = adj[a]
             old = row_a.get(b)
             if old is None:
                 names[ea], ks[ea] = name, k
-                row_a[b] = adj[b][a] = ea
+                row_a[b] = row_b[a] = ea
             else:
                 k = parallel((ks[old], k))
                 merged = namer.next("P")

@@ -278,6 +278,77 @@ def _fast_loader() -> Callable[[str], Any] | None:
     return load
 
 
+#: A document at least this long is read in two halves on two threads (see _read_halves).
+HALVES_FROM = 4 << 20
+_ITEM = re.compile(r"^( *)- ", re.M)
+_TOP_KEY = re.compile(r"^([^\s#\-%\[{'\"!&*|>][^:\n]*):[ \t]*$", re.M)
+
+
+def _read_halves(text: str, fast: Callable[[str], Any], near: int | None = None) -> Any:
+    """``fast(text)``, read as two halves at once; ``None`` where that cannot be trusted.
+
+    yaml-rs does its scanning without holding the GIL, so two threads read a big
+    document in three quarters of the time (10^6 named springs: 2.2 s instead of 2.9 s).
+    The document is cut between two items of its last top-level list (``springs:`` with
+    its items below it), after one written in flow style on one line; the second half is read as ``springs:`` and
+    those items, and the two halves' data joined (``near``: cut after this offset, not
+    the middle). Any doubt (no such list, the first
+    half not ending in that list, an error in either half, a key in both) gives ``None``,
+    and the caller reads the whole document; a test holds the two ways equal.
+    """
+    import threading
+
+    middle = len(text) // 2 if near is None else near
+    item = _ITEM.search(text, text.find("\n", middle) + 1)
+    if item is None:
+        return None
+    cut, indent = item.start(), item.group(1)
+    # The first half must end in a flow item ([a, b, k] or {...}) closed on its own line:
+    # a block item (a block scalar, say) can read differently where the text ends.
+    last = text[text.rfind("\n", 0, cut - 1) + 1 : cut].rstrip(" \t\r\n")
+    body = last[len(indent) + 2 :]
+    if not last.startswith(indent + "- ") or body[:1] not in ("[", "{") or last[-1:] not in ("]", "}"):
+        return None
+    keys = list(_TOP_KEY.finditer(text, 0, cut))
+    if not keys:
+        return None
+    key = keys[-1]
+    first = _ITEM.search(text, key.end())
+    if first is None or first.group(1) != indent or text[key.end() : first.start()].strip(" \t\r\n"):
+        return None  # the list's first item is not right below its key, at the cut's indent
+    tail: list[Any] = []
+
+    def read_tail() -> None:
+        try:
+            tail.append(fast(text[key.start() : key.end()] + "\n" + text[cut:]))
+        except Exception:  # noqa: BLE001 - any complaint: the whole document is read instead
+            pass
+
+    worker = threading.Thread(target=read_tail, daemon=True)
+    worker.start()
+    try:
+        head = fast(text[:cut])
+    except Exception:  # noqa: BLE001
+        return None
+    finally:
+        worker.join()
+    if not tail or not isinstance(head, dict) or not isinstance(tail[0], dict) or not head:
+        return None
+    name = next(reversed(head))
+    rest = tail[0]
+    if (
+        not isinstance(name, str)
+        or name != next(iter(rest), None)
+        or not isinstance(head[name], list)
+        or not isinstance(rest[name], list)
+        or any(k in head for k in list(rest)[1:])
+    ):
+        return None
+    head[name].extend(rest.pop(name))
+    head.update(rest)
+    return head
+
+
 _FAST: list[Callable[[str], Any] | None] = []
 
 
@@ -317,7 +388,8 @@ class Document:
         if fast is not None:
             try:
                 with no_gc():
-                    self.data = fast(text)
+                    data = _read_halves(text, fast) if len(text) >= HALVES_FROM else None
+                    self.data = fast(text) if data is None else data
                 return
             except Exception:  # noqa: BLE001 - any complaint: the exact path says what it is
                 pass

@@ -117,3 +117,63 @@ def test_a_byte_that_is_not_utf8_fails_only_its_document() -> None:
     rows = [json.loads(line) for line in done.stdout.splitlines()]
     assert [r.get("omega") for r in rows] == [2.0, None, 1.0]
     assert done.stderr.decode() == "<stdin>:5: not UTF-8 text: byte 0xFF (column 20)\n"
+
+
+# A document ending in a list, with every kind of line that could fool a cut among its items.
+ITEM = "  - [a, b, 1]\n"
+ODD_ITEMS = [
+    "  - {name: k, between: [a, b], k: 3}\n",
+    "    - [c, d, 4]\n",
+    "  - name: n\n    between:\n    - x\n",
+    "  - &anchor [e, f, 5]\n",
+    "  - *anchor\n",
+    '  - "quoted\n  text"\n',
+    '  - "quoted\n',
+    "  - {open: 1,\n",
+    "     b: 1}\n",
+    "  # a comment\n",
+    "\n",
+    "  - |\n",
+    "    - in a block scalar\n",
+    "\tbad: tab\n",
+    '  - [a, "x]\n',
+    "  - [g, h, 1] # c\n",
+    "  - [a, b, 7]\n    : v\n",
+    "- [a, b, 1]\n",
+    "springs:\n",
+    "  - [a, b, *x]\n",
+    "  - {k: 1, k: 2}\n",
+    "  -\n",
+]
+documents = st.builds(
+    lambda head, key, items, tail: "".join(head) + key + "".join(items) + tail,
+    st.lists(st.sampled_from(["name: a\n", "notes: |\n  - x\n", "other: []\n", "# c\n", "&x k: 1\n"]), max_size=3),
+    st.sampled_from(["springs:\n"] * 4 + ["- x:\n", "'springs':\n"]),
+    st.lists(st.sampled_from([ITEM] * 3 * len(ODD_ITEMS) + ODD_ITEMS), min_size=1, max_size=12),  # mostly plain
+    st.sampled_from(["", "dampers: []\n", "springs: []\n", "initial:\n  x0: 1\n", "extra: |\n  - [a, b, 1]\n"]),
+)
+
+
+@settings(max_examples=3000, deadline=None)
+@given(documents, st.floats(0, 1))
+def test_a_document_read_in_halves_is_the_document_read_whole(text: str, where: float) -> None:
+    from springnet.yamlio import _read_halves, fast_loader
+
+    fast = fast_loader()
+    assert fast is not None
+    halves = _read_halves(text, fast, near=int(where * len(text)))
+    if halves is None:
+        return  # not cut: read whole, as always
+    assert halves == fast(text)  # cut only where the whole reads the same (and reads at all)
+
+
+def test_a_big_document_is_read_in_halves() -> None:
+    from springnet.yamlio import _read_halves, fast_loader
+
+    fast = fast_loader()
+    assert fast is not None
+    text = "name: big\nmass: 1\nsprings:\n" + "".join(f"  - [n{i}, n{i + 1}, {i + 1}]\n" for i in range(1000))
+    text += "dampers:\n  - [mass, ground, 2]\n"
+    halves = _read_halves(text, fast)
+    assert halves is not None and halves == fast(text)
+    assert len(halves["springs"]) == 1000 and halves["dampers"] == [["mass", "ground", 2]]
