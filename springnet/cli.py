@@ -131,6 +131,20 @@ def _destination(output: str | None, inputs: list[str]) -> Iterator[IO[str]]:
                 os.unlink(temporary)
 
 
+def _open(path: str) -> IO[bytes]:
+    """A file opened to read, or a :class:`SourceError` saying why it cannot be."""
+    try:
+        return open(path, "rb")  # noqa: SIM115 - the caller closes it
+    except IsADirectoryError:
+        raise SourceError("cannot read: it is a directory", file=path) from None
+    except FileNotFoundError:
+        raise SourceError("cannot read: no such file", file=path) from None
+    except PermissionError:
+        raise SourceError("cannot read: permission denied", file=path) from None
+    except OSError as exc:
+        raise SourceError(f"cannot read: {exc.strerror or exc}", file=path) from None
+
+
 def _read(path: str) -> tuple[str, str]:
     """(source name, text) of a file, or of standard input for ``-``."""
     if path == STDIN:
@@ -138,17 +152,11 @@ def _read(path: str) -> tuple[str, str]:
         name = "<stdin>"
     else:
         name = path
-        try:
-            with open(path, "rb") as fh:
+        with _open(path) as fh:
+            try:
                 data = fh.read()
-        except IsADirectoryError:
-            raise SourceError("cannot read: it is a directory", file=name) from None
-        except FileNotFoundError:
-            raise SourceError("cannot read: no such file", file=name) from None
-        except PermissionError:
-            raise SourceError("cannot read: permission denied", file=name) from None
-        except OSError as exc:
-            raise SourceError(f"cannot read: {exc.strerror or exc}", file=name) from None
+            except OSError as exc:
+                raise SourceError(f"cannot read: {exc.strerror or exc}", file=name) from None
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
@@ -178,21 +186,40 @@ def _each_file(
     so that a pipe's systems are solved as they arrive, in memory that does not grow.
     """
     for path in files:
-        if path == STDIN and stream:
-            yield from job(_stdin_lines(), "<stdin>")
-            continue
         try:
-            name, text = _read(path)
+            name, text = _lines(path) if stream else _read(path)
         except SpringnetError as exc:
             yield Failure(name=None, source=path, error=exc)
             continue
-        yield from job(text, name)
+        try:
+            yield from job(text, name)
+        except SourceError as exc:  # the file could not be read to its end
+            yield Failure(name=None, source=name, error=exc)
 
 
-def _stdin_lines() -> IO[str]:
-    """Standard input as text lines, as they come. A byte that is not UTF-8 is kept as a
-    lone surrogate (``surrogateescape``): it fails only the document it is in."""
-    return io.TextIOWrapper(sys.stdin.buffer, encoding="utf-8", errors="surrogateescape", newline="")
+def _lines(path: str) -> tuple[str, Iterator[str]]:
+    """(source name, the text's lines as they are read) of a file, or of standard input.
+
+    Nothing is held but the document being read, so a batch of any length runs in the
+    same memory, and a pipe's systems are solved as they come. A byte that is not UTF-8
+    is kept as a lone surrogate (``surrogateescape``): it fails only its own document.
+    """
+    if path == STDIN:
+        return "<stdin>", _decoded(sys.stdin.buffer, "<stdin>", close=False)
+    return path, _decoded(_open(path), path, close=True)
+
+
+def _decoded(raw: IO[bytes], name: str, *, close: bool) -> Iterator[str]:
+    stream = io.TextIOWrapper(raw, encoding="utf-8", errors="surrogateescape", newline="")
+    try:
+        yield from stream
+    except OSError as exc:
+        raise SourceError(f"cannot read: {exc.strerror or exc}", file=name) from None
+    finally:
+        if close:
+            stream.close()
+        else:
+            stream.detach()  # standard input stays open
 
 
 def _report(outcomes: Iterable[Outcome | System | Pendulum]) -> int:

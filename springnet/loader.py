@@ -568,14 +568,16 @@ def iter_systems(
     """
     number = 0
     documents = 0
+    marked = False  # a '---' seen: the file has documents, all of them empty
     for document in yamlio.iter_documents(text, file, fast=fast):
         documents += 1
+        if number == 0 and document.data is None and "---" in document.text:
+            marked = True
         found = document_systems(document, number)
         number += len(found)
         yield from found
     if number == 0:
-        marked = documents > 1 or (isinstance(text, str) and "---" in text)
-        what = "only empty documents" if marked else "no YAML document"
+        what = "only empty documents" if marked or documents > 1 else "no YAML document"
         yield Failure(None, file, InputError(f"no system found: the file holds {what}", file=file))
 
 

@@ -509,7 +509,9 @@ def split_stream(lines: Iterable[str]) -> Iterator[tuple[str, int]]:
         yielded = True
         line += chunk.count("\n")
     if pending or not yielded:
-        yield "".join(pending), line
+        chunk = "".join(pending)
+        pending = []  # not held while the last document is solved
+        yield chunk, line
 
 
 def _ndjson_stream(lines: Iterator[str], file: str) -> tuple[bool, Iterator[str]]:

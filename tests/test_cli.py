@@ -114,7 +114,7 @@ def test_directory_and_non_utf8_files(tmp_path: Path) -> None:
     assert result.exit_code == 1
     assert result.stderr.splitlines() == [
         f"{tmp_path}: cannot read: it is a directory",
-        f"{binary}:2: not UTF-8 text (byte 8)",
+        f"{binary}:2: not UTF-8 text: byte 0xFF (column 1)",
     ]
 
 
