@@ -2,6 +2,7 @@
 
     python benchmarks/bench.py            # all cases, best of 5 runs each
     python benchmarks/bench.py --quick    # best of 2
+    python benchmarks/bench.py --heavy    # and the 10^6-spring and 10^5-system cases (minutes)
 
 Writes its generated inputs to benchmarks/data/ (not committed). Each case runs the
 installed ``springnet`` in a fresh process, as a user would, and reports the best wall time
@@ -57,6 +58,48 @@ def write_grid(path: Path, side: int) -> int:
                     lines.append(f"  - [{node(i, j)}, {node(i + di, j + dj)}, {1000.0 + n % 89}]")
     path.write_text("\n".join(lines) + "\n")
     return n
+
+
+def write_compact_chains(path: Path, branches: int, length: int) -> int:
+    """As :func:`write_parallel_chains`, each spring in the short form ``[a, b, k]``."""
+    lines = ["name: chains", "mass: 10.0", "springs:"]
+    n = 0
+    for b in range(branches):
+        prev = "mass"
+        for i in range(length):
+            nxt = "ground" if i == length - 1 else f"b{b}n{i}"
+            n += 1
+            lines.append(f"  - [{prev}, {nxt}, {1000.0 + (n % 97)}]")
+            prev = nxt
+    path.write_text("\n".join(lines) + "\n")
+    return n
+
+
+def calibration() -> float:
+    """Seconds for a 10^7-step Python loop: how fast this machine is running just now.
+
+    Shared machines vary (this one by 2x in an hour); compare figures by this.
+    """
+    start = time.perf_counter()
+    x = 0
+    for i in range(10_000_000):
+        x += i
+    return time.perf_counter() - start
+
+
+def first_result(path: Path) -> tuple[float, float]:
+    """(seconds to the first NDJSON line, seconds to the end) with ``path`` on stdin."""
+    start = time.perf_counter()
+    with path.open("rb") as stdin:
+        proc = subprocess.Popen(
+            [str(SCRIPT), "solve", "-", "-f", "ndjson"], stdin=stdin, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL
+        )
+        assert proc.stdout is not None
+        proc.stdout.readline()
+        first = time.perf_counter() - start
+        proc.stdout.read()
+        proc.wait()
+    return first, time.perf_counter() - start
 
 
 def write_batch(path: Path, systems: int) -> int:
@@ -141,15 +184,27 @@ def main() -> None:
     ]
     heavy = []
     if args.heavy:
+        named = DATA / "chains-1e6.yaml"
+        compact = DATA / "chains-compact-1e6.yaml"
+        many = DATA / "batch-1e5.yaml"
         huge = DATA / "grid-1e6.yaml"
+        write_parallel_chains(named, branches=10_000, length=100)
+        write_compact_chains(compact, branches=10_000, length=100)
+        write_batch(many, 100_000)
         huge_springs = write_grid(huge, 708)
-        cmd = [str(SCRIPT), "solve", str(huge), "-f", "json"]
-        heavy.append((f"solve {huge_springs:,}-spring grid --format json", cmd, "< 15 s, < 3 GB"))
+        solve = [str(SCRIPT), "solve"]
+        heavy += [
+            ("solve 10^6-spring network, [a, b, k] form", [*solve, str(compact), "-f", "json"], "< 8 s, < 2 GB"),
+            ("solve 10^6-spring network, {name, between, k}", [*solve, str(named), "-f", "json"], "< 8 s, < 2 GB"),
+            ("solve 10^5 systems --format ndjson", [*solve, str(many), "-f", "ndjson"], "< 10 s"),
+            ("  the same with -j 2", [*solve, str(many), "-f", "ndjson", "-j", "2"], "< 10 s"),
+            (f"solve {huge_springs:,}-spring grid --format json", [*solve, str(huge), "-f", "json"], "< 15 s, < 3 GB"),
+        ]
     for label, cmd, target in cases:
         seconds, rss = timed(cmd, repeat)
         rows.append((label, seconds, rss, target))
     for label, cmd, target in heavy:
-        seconds, rss = timed(cmd, 1)
+        seconds, rss = timed(cmd, 1 if args.quick else 2)
         rows.append((label, seconds, rss, target))
 
     width = max(len(r[0]) for r in rows)
@@ -157,9 +212,12 @@ def main() -> None:
     for label, seconds, rss, target in rows:
         print(f"{label:<{width}}  {seconds:7.3f}  {rss:8.1f}  {target}")
     print(f"\nsmall solve / imports: {rows[2][1] / baseline:.2f}× (json), {rows[1][1] / baseline:.2f}× (table)")
+    first, end = first_result(batch)
+    print(f"10^4 systems piped to stdin: first result after {first:.3f} s, last after {end:.3f} s")
     for path in (big, batch):
         print(f"stages of {path.name} (in process): {json.dumps({k: round(v, 3) for k, v in stages(path).items()})}")
-    print(f"\n{os.cpu_count()} cores, Python {sys.version.split()[0]}")
+    loop = calibration()
+    print(f"\n{os.cpu_count()} cores, Python {sys.version.split()[0]}; a 10^7-step Python loop took {loop:.2f} s")
 
 
 if __name__ == "__main__":

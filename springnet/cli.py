@@ -399,7 +399,8 @@ def _counted(items: Iterable[System | Pendulum | Failure], progress: Any) -> Ite
     """``items``, each named on the progress display while it is solved."""
     for item in items:
         if not isinstance(item, Failure):
-            springs = f" ({len(item.springs):,} springs)" if isinstance(item, System) else ""
+            n = len(item.springs) if isinstance(item, System) else 0
+            springs = f" ({n:,} spring{'s' * (n != 1)})" if isinstance(item, System) else ""
             progress.doing(f"solving {item.source}{springs}")
         yield item
 

@@ -331,3 +331,42 @@ def test_ctrl_c_ends_with_130_and_no_traceback(tmp_path: Path) -> None:
     _, err = process.communicate(timeout=60)
     assert process.returncode == 130
     assert "Traceback" not in err
+
+
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_the_progress_display_changes_nothing_on_stdout(monkeypatch: pytest.MonkeyPatch, jobs: str) -> None:
+    """With the display on (as on a terminal) and shown at once, the results are the same."""
+    import springnet.cli as cli
+    from springnet.render import ProgressCount
+
+    seen: list[str] = []
+
+    class Watched(ProgressCount):
+        def doing(self, what: str) -> None:
+            seen.append(what)
+            super().doing(what)
+
+    plain = run("solve", BATCH, FIG, "-", "-f", "ndjson", "-j", jobs, stdin=BAD_BATCH)
+    monkeypatch.setattr(cli, "_shows_progress", lambda out: True)
+    monkeypatch.setattr(cli, "PROGRESS_AFTER", 0.0)
+    monkeypatch.setattr(cli, "ProgressCount", Watched)
+    shown = run("solve", BATCH, FIG, "-", "-f", "ndjson", "-j", jobs, stdin=BAD_BATCH)
+    assert (shown.exit_code, shown.stdout) == (plain.exit_code, plain.stdout) == (1, plain.stdout)
+    if jobs == "1":  # one process: what is being read and solved is named
+        assert f"reading {FIG}" in seen and "solving <stdin>#3 (1 spring)" in seen
+
+
+def test_progress_is_shown_only_on_a_terminal_that_results_do_not_use(monkeypatch: pytest.MonkeyPatch) -> None:
+    import springnet.cli as cli
+
+    class Stream(io.StringIO):
+        def __init__(self, tty: bool) -> None:
+            super().__init__()
+            self.tty = tty
+
+        def isatty(self) -> bool:
+            return self.tty
+
+    for stderr, stdout, shown in [(True, False, True), (True, True, False), (False, False, False)]:
+        monkeypatch.setattr(sys, "stderr", Stream(stderr))
+        assert cli._shows_progress(Stream(stdout)) is shown
