@@ -7,7 +7,7 @@ gone (``| head -1``).
 
 from __future__ import annotations
 
-import io
+import codecs
 import math
 import os
 import sys
@@ -198,7 +198,7 @@ def _each_file(
 
 
 def _lines(path: str) -> tuple[str, Iterator[str]]:
-    """(source name, the text's lines as they are read) of a file, or of standard input.
+    """(source name, the text in blocks as it is read) of a file, or of standard input.
 
     Nothing is held but the document being read, so a batch of any length runs in the
     same memory, and a pipe's systems are solved as they come. A byte that is not UTF-8
@@ -209,17 +209,24 @@ def _lines(path: str) -> tuple[str, Iterator[str]]:
     return path, _decoded(_open(path), path, close=True)
 
 
+#: Bytes read at a time: whatever has arrived, up to this.
+BLOCK = 1 << 16
+
+
 def _decoded(raw: IO[bytes], name: str, *, close: bool) -> Iterator[str]:
-    stream = io.TextIOWrapper(raw, encoding="utf-8", errors="surrogateescape", newline="")
+    """The text of ``raw`` in blocks, each as soon as it arrives (``read1``: what a pipe has)."""
+    decoder = codecs.getincrementaldecoder("utf-8")("surrogateescape")
+    read = getattr(raw, "read1", raw.read)
     try:
-        yield from stream
+        while block := read(BLOCK):
+            yield decoder.decode(block)
+        if rest := decoder.decode(b"", final=True):
+            yield rest
     except OSError as exc:
         raise SourceError(f"cannot read: {exc.strerror or exc}", file=name) from None
     finally:
         if close:
-            stream.close()
-        else:
-            stream.detach()  # standard input stays open
+            raw.close()
 
 
 def _report(outcomes: Iterable[Outcome | System | Pendulum]) -> int:

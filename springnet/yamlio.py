@@ -472,64 +472,84 @@ def split_documents(text: str) -> Iterator[tuple[str, int]]:
         yield text[start:], line
 
 
-def _marker(line: str) -> str | None:
-    """``---`` or ``...`` if ``line`` is a document marker line, as :data:`_MARKER` finds them."""
-    head = line[:3]
-    if (head == "---" or head == "...") and (len(line) == 3 or line[3] in " \t\r\n"):
-        return head
-    return None
+def split_stream(pieces: Iterable[str]) -> Iterator[tuple[str, int]]:
+    """What :func:`split_documents` gives, from a text read in pieces as it comes.
 
-
-def split_stream(lines: Iterable[str]) -> Iterator[tuple[str, int]]:
-    """What :func:`split_documents` gives, from a stream of lines read as they come.
-
-    Each document is yielded as soon as the line after it (or the end) is read, so a
-    pipe's systems are solved while the writer is still writing; only one document is
-    held at a time.
+    The pieces may be lines or blocks of any size. Each document is yielded as soon as the
+    marker after it (or the end) is read, so a pipe's systems are solved while the writer
+    is still writing, and only one document is held at a time. Markers are found by the
+    same regex, over each run of whole lines: no Python loop over the lines.
     """
-    pending: list[str] = []
+    pending: list[str] = []  # the document being read
     line = 0
     yielded = False
-    for text in lines:
-        mark = _marker(text) if text[:1] in "-." else None
-        if mark is None:
-            pending.append(text)
-            continue
-        if mark == "---":
-            chunk = "".join(pending)
-            if _PREAMBLE.match(chunk):
-                pending.append(text)  # only comments, directives or blank lines so far
-                continue
-            pending = [text]
+    carry = ""  # a line not yet ended
+    for piece in itertools.chain(pieces, (None,)):
+        if piece is None:  # the end: the last line, ended or not
+            data, carry = carry, ""
         else:
-            pending.append(text)
-            chunk = "".join(pending)
+            data = carry + piece if carry else piece
+            cut = data.rfind("\n") + 1
+            data, carry = data[:cut], data[cut:]
+        if not data:
+            continue
+        if "---" not in data and "..." not in data:  # str's search: ten times the regex's speed
+            pending.append(data)
+            continue
+        start = 0
+        for match in _MARKER.finditer(data):
+            if match.group() == "---":
+                stop = match.start()
+                chunk = "".join(pending) + data[start:stop]
+                if _PREAMBLE.match(chunk):
+                    continue  # only comments, directives or blank lines: they lead into this document
+            else:  # '...': this line ends the document
+                stop = data.find("\n", match.end())
+                stop = len(data) if stop < 0 else stop + 1
+                chunk = "".join(pending) + data[start:stop]
             pending = []
-        yield chunk, line
-        yielded = True
-        line += chunk.count("\n")
-    if pending or not yielded:
-        chunk = "".join(pending)
-        pending = []  # not held while the last document is solved
+            yield chunk, line
+            yielded = True
+            line += chunk.count("\n")
+            start = stop
+        pending.append(data[start:] if start else data)
+    chunk = "".join(pending)
+    pending = []  # not held while the last document is solved
+    if chunk or not yielded:
         yield chunk, line
 
 
-def _ndjson_stream(lines: Iterator[str], file: str) -> tuple[bool, Iterator[str]]:
+def _stream_lines(pieces: Iterable[str]) -> Iterator[tuple[str, int]]:
+    """What :func:`split_lines` gives, from a text read in pieces."""
+    number = 0
+    carry = ""
+    for piece in itertools.chain(pieces, (None,)):
+        data = carry + piece if piece is not None else carry
+        lines = data.split("\n")
+        carry = lines.pop() if piece is not None else ""
+        for text in lines:
+            if text.strip():
+                yield text.rstrip("\r"), number
+            number += 1
+
+
+def _ndjson_stream(pieces: Iterator[str], file: str) -> tuple[bool, Iterator[str]]:
     """Whether a stream is NDJSON, by its name or by its first two lines with content
     (each a ``{...}`` object on a line of its own); the stream, as if unread."""
     if file.endswith((".ndjson", ".jsonl")):
-        return True, lines
+        return True, pieces
     seen: list[str] = []
     content: list[str] = []
-    for text in lines:
-        seen.append(text)
-        if text.strip():
-            content.append(text.strip())
-            if len(content) == 2:
-                break
+    for piece in pieces:
+        seen.append(piece)
+        content = [t.strip() for t in "".join(seen).split("\n")[:-1] if t.strip()]
+        if len(content) >= 2:
+            break
+    else:
+        content = [t.strip() for t in "".join(seen).split("\n") if t.strip()]
     first = content[0] if content else ""
-    ndjson = len(content) == 2 and first[:1] == "{" and first[-1:] == "}" and content[1][:1] == "{"
-    return ndjson, itertools.chain(seen, lines)
+    ndjson = len(content) >= 2 and first[:1] == "{" and first[-1:] == "}" and content[1][:1] == "{"
+    return ndjson, itertools.chain(seen, pieces)
 
 
 # Two JSON objects on lines of their own: NDJSON (pretty JSON puts a comma between them).
@@ -543,33 +563,32 @@ def is_ndjson(text: str, file: str) -> bool:
     return text.lstrip().startswith("{") and _NDJSON.search(text) is not None
 
 
-def _without_bom(lines: Iterator[str]) -> Iterator[str]:
-    first = next(lines, None)
-    if first is None:
-        return
-    yield first[1:] if first.startswith("\ufeff") else first
-    yield from lines
-
-
-def _stream_lines(lines: Iterable[str]) -> Iterator[tuple[str, int]]:
-    """What :func:`split_lines` gives, from a stream of lines."""
-    for number, line in enumerate(lines):
-        if line.strip():
-            yield line.rstrip("\r\n"), number
+def _without_bom(pieces: Iterator[str]) -> Iterator[str]:
+    for first in pieces:
+        if first:
+            yield first[1:] if first.startswith("\ufeff") else first
+            break
+    yield from pieces
 
 
 def split_lines(text: str) -> Iterator[tuple[str, int]]:
-    """(line, lines before it) of each non-blank line: the documents of NDJSON."""
-    for number, line in enumerate(text.splitlines()):
+    """(line, lines before it) of each non-blank line: the documents of NDJSON.
+
+    Lines end at "\n" alone (a "\r" before it is dropped), as JSON and a stream have it;
+    not at every character ``str.splitlines`` takes for a line end (U+2028 may sit in a
+    JSON string).
+    """
+    for number, line in enumerate(text.split("\n")):
         if line.strip():
-            yield line, number
+            yield line.rstrip("\r"), number
 
 
 def iter_documents(text: str | Iterable[str], file: str, *, fast: bool = True) -> Iterator[Document]:
     """Each document of ``text``, read, one at a time (``fast=False``: PyYAML alone).
 
-    ``text`` is the whole text, or a stream of its lines (a text file, ``sys.stdin``):
-    then each document is read as soon as it ends, and only one is held at a time.
+    ``text`` is the whole text, or the text in pieces as it is read (an open text file
+    gives its lines; any blocks will do): then each document is read as soon as it ends,
+    and only one is held at a time.
     JSON is YAML, and is read as such (duplicate keys are errors there too); NDJSON is
     read a line at a time, each line a document.
     """
@@ -580,8 +599,8 @@ def iter_documents(text: str | Iterable[str], file: str, *, fast: bool = True) -
             text = text[1:]
         chunks = split_lines(text) if is_ndjson(text, file) else split_documents(text)
     else:
-        ndjson, lines = _ndjson_stream(_without_bom(iter(text)), file)
-        chunks = _stream_lines(lines) if ndjson else split_stream(lines)
+        ndjson, pieces = _ndjson_stream(_without_bom(iter(text)), file)
+        chunks = _stream_lines(pieces) if ndjson else split_stream(pieces)
     for chunk, offset in chunks:
         doc = Document(chunk, file, offset)
         doc._load(loader)

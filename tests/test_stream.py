@@ -43,11 +43,31 @@ lines = st.lists(
 )
 
 
-@settings(max_examples=400, deadline=None)
-@given(lines, st.booleans())
-def test_stream_splits_as_the_whole_text_does(parts: list[str], trailing: bool) -> None:
+def pieces(text: str, cuts: list[int]) -> list[str]:
+    """``text`` cut at ``cuts``: blocks as a pipe delivers them, ending anywhere in a line."""
+    at = sorted({min(c, len(text)) for c in cuts})
+    return [text[i:j] for i, j in zip([0, *at], [*at, len(text)], strict=True)]
+
+
+@settings(max_examples=600, deadline=None)
+@given(lines, st.booleans(), st.lists(st.integers(0, 300), max_size=8))
+def test_stream_splits_as_the_whole_text_does(parts: list[str], trailing: bool, cuts: list[int]) -> None:
     text = "".join(parts) + ("mass: 2" if trailing else "")  # the last line may lack its newline
-    assert list(split_stream(io.StringIO(text))) == list(split_documents(text))
+    whole = list(split_documents(text))
+    assert list(split_stream(io.StringIO(text))) == whole  # by lines
+    assert list(split_stream(pieces(text, cuts))) == whole  # by blocks cut anywhere
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.lists(st.sampled_from(['{"mass": 1}\n', "\n", "  \r\n", '{"a": "\u2028"}\r\n', "{}"]), max_size=8),
+    st.lists(st.integers(0, 100), max_size=5),
+)
+def test_ndjson_lines_split_as_the_whole_text_does(parts: list[str], cuts: list[int]) -> None:
+    from springnet.yamlio import _stream_lines, split_lines
+
+    text = "".join(parts)
+    assert list(_stream_lines(pieces(text, cuts))) == list(split_lines(text))
 
 
 def test_a_stream_solves_as_the_text_does() -> None:
@@ -71,6 +91,10 @@ def test_ndjson_streams_are_told_by_their_first_two_lines() -> None:
     ndjson = '{"mass": 1, "springs": [["mass", "ground", 4]]}\n\n{"mass": 1, "springs": [["mass", "ground", 9]]}\n'
     docs = list(iter_documents(io.StringIO(ndjson), "<stdin>"))
     assert [(d.text, d.offset) for d in docs] == [(ndjson.splitlines()[0], 0), (ndjson.splitlines()[2], 2)]
+    for cuts in ([1], [5, 30, 49], [48, 49, 50]):  # blocks ending anywhere, even mid-line
+        assert [(d.text, d.offset) for d in iter_documents(pieces(ndjson, cuts), "<stdin>")] == [
+            (d.text, d.offset) for d in docs
+        ]
     # One JSON document written over several lines is YAML: one document.
     pretty = '{\n  "mass": 1,\n  "springs": [["mass", "ground", 4]]\n}\n'
     assert [d.data for d in iter_documents(io.StringIO(pretty), "<stdin>")] == [
