@@ -82,8 +82,9 @@ class _Document:
         name = field_name((*self.prefix, *(path if shown is None else shown)))
         return FieldError(message, file=self.file, line=line, field=name or None)
 
-    def line(self) -> int | None:
-        return self.doc.line(self.prefix)
+    def line(self, path: Path = ()) -> int | None:
+        """The line of ``path`` in this system (``()``: where the system starts)."""
+        return self.doc.line((*self.prefix, *path))
 
     def text(self, path: Path, value: Any) -> str:
         """A scalar used as a name, as written in the file: ``1.50`` stays ``1.50``."""
@@ -469,7 +470,8 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum:
         "source": f"{sub.file}#{number}",
         "file": sub.file,
         "line": sub.line() if not sub.prefix else None,
-        "locate": sub.line if sub.prefix else None,  # a second parse: only if an error needs it
+        # The line of any part of the system: a second parse, made only if an error needs it.
+        "locate": sub.line,
     }
     if kind in ("pendulum", "compound"):
         return _pendulum(sub, data, name, kind, where)

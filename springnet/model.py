@@ -32,7 +32,8 @@ class System:
     them are one fixed node. ``dampers`` (N·s/m, or N·m·s/rad) are edges like the springs.
     ``initial`` is (x0, v0), ``gravity`` (m/s²) gives the static deflection. ``source`` is
     ``file#n`` (the n-th system in the file), ``line`` the line where the system starts;
-    where finding that line costs a second parse, ``locate`` finds it on demand instead.
+    where finding that line costs a second parse, ``locate(path)`` finds it on demand
+    instead, for the system (``path=()``) or any part of it (``("dampers", 2)``).
     """
 
     name: str
@@ -48,7 +49,7 @@ class System:
     dampers: tuple[Spring, ...] = ()
     initial: tuple[float, float] | None = None
     gravity: float | None = None
-    locate: Callable[[], int | None] | None = field(default=None, compare=False, repr=False)
+    locate: Callable[..., int | None] | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -72,7 +73,7 @@ class Pendulum:
     source: str = "<input>#1"
     file: str | None = None
     line: int | None = None
-    locate: Callable[[], int | None] | None = field(default=None, compare=False, repr=False)
+    locate: Callable[..., int | None] | None = field(default=None, compare=False, repr=False)
 
     @property
     def restoring(self) -> float:

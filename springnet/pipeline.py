@@ -73,6 +73,12 @@ def solve_system(system: System | Pendulum, options: Options | None = None) -> R
     )
 
 
+def _line_of(system: System, path: tuple[str | int, ...]) -> int | None:
+    """The line of a part of the system, where the loader can find it; else the system's."""
+    found = system.locate(path) if system.locate is not None else None
+    return found if found is not None else system.line
+
+
 def _natural(system: System | Pendulum, restoring: float, inertia: float, field: str) -> Oscillation:
     try:
         return natural(restoring, inertia)
@@ -97,7 +103,7 @@ def _damping(system: System, reduction: Reduction) -> Damping:
             for n in (where(s.a), where(s.b)):
                 spring_at.setdefault(n, s.name)
     dampers = []
-    for d in system.dampers:
+    for i, d in enumerate(system.dampers):
         a, b = where(d.a), where(d.b)
         for n in (a, b):
             if n is not GROUND and n != mass and n in spring_at:
@@ -105,8 +111,8 @@ def _damping(system: System, reduction: Reduction) -> Damping:
                     f"damper {d.name} and spring {spring_at[n]} meet at node {_node_name(n)!r}, which has no mass: "
                     "a spring and a damper in series are not a single-degree-of-freedom system",
                     file=system.file,
-                    line=system.line,
-                    field="dampers",
+                    line=_line_of(system, ("dampers", i)),
+                    field=f"dampers[{i}]",
                 )
         fixed = system.ground[0]  # every node a rigid link joined is named after one of its own
         dampers.append(d._replace(a=fixed if a is GROUND else str(a), b=fixed if b is GROUND else str(b)))

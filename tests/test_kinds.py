@@ -280,7 +280,7 @@ def test_dampers_reduce_by_the_same_rules() -> None:
     [
         (
             "mass: 1\nsprings: [[ground, n1, 100], [n1, mass, 100]]\ndampers: [[n1, ground, 5]]\n",
-            "k.yaml:1: dampers: damper c1 and spring k1 meet at node 'n1', which has no mass: a spring and a damper "
+            "k.yaml:3: dampers[0]: damper c1 and spring k1 meet at node 'n1', which has no mass: a spring and a damper "
             "in series are not a single-degree-of-freedom system",
         ),
         (
@@ -435,8 +435,8 @@ def test_formula_of_a_long_chain_stays_short_and_quick() -> None:
             "k.yaml:3: springs[0].shaft: a shaft is a torsional spring: it needs 'kind: torsional'",
         ),
         (
-            "mass: 1\nsprings: [[mass, ground, 400], [mass, tip, 5]]\ndampers: [[tip, ground, 3]]\n",
-            "k.yaml:1: dampers: damper c1 and spring k2 meet at node 'tip', which has no mass: a spring and a damper in "
+            "mass: 1\nsprings: [[mass, ground, 400], [mass, tip, 5]]\ndampers:\n  - [mass, ground, 1]\n  - [tip, ground, 3]\n",
+            "k.yaml:5: dampers[1]: damper c2 and spring k2 meet at node 'tip', which has no mass: a spring and a damper in "
             "series are not a single-degree-of-freedom system",
         ),
     ],
@@ -475,3 +475,14 @@ def test_stiff_parts_beside_soft_ones_are_solved_exactly() -> None:
 def test_a_failed_system_keeps_its_default_name() -> None:
     (failure,) = solve_text("mass: -1\nsprings: [[mass, ground, 1]]\n", "dir/mount.yaml")
     assert failure.name == "mount#1"
+
+
+def test_a_damper_error_names_the_damper_and_its_line_in_a_systems_list() -> None:
+    text = (
+        "systems:\n  - {mass: 1, springs: [[mass, ground, 1]]}\n  - mass: 1\n"
+        "    springs: [[ground, n1, 100], [n1, mass, 100]]\n    dampers:\n      - [mass, ground, 2]\n"
+        "      - [n1, ground, 5]\n"
+    )
+    first, second = solve_text(text, "k.yaml")
+    assert first.ok
+    assert str(second.error).startswith("k.yaml:7: dampers[1]: damper c2 and spring k1 meet at node 'n1'")
