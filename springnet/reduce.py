@@ -13,7 +13,7 @@ from collections import deque
 from collections.abc import Callable, Hashable, Iterable, Mapping
 
 from .errors import FreeBodyError, NotSeriesParallelError, RigidBodyError
-from .model import Reduction, Step, System
+from .model import Reduction, Spring, Step, System
 from .perf import no_gc
 
 #: How many springs and nodes an error message names before it says "and N more".
@@ -160,7 +160,7 @@ def join_rigid(system: System, steps: list[Step], unused: list[str]) -> dict[Nod
     def rank(n: Node) -> int:
         return 0 if n is GROUND else 1 if n == mass else 2
 
-    for spring in rigid:
+    for i, spring in enumerate(rigid):
         a = find(GROUND if spring.a in supports else spring.a)
         b = find(GROUND if spring.b in supports else spring.b)
         if a == b:  # already one node: a self-loop carries nothing, else it is redundant
@@ -174,14 +174,42 @@ def join_rigid(system: System, steps: list[Step], unused: list[str]) -> dict[Nod
         parent[b] = a
         steps.append(Step("rigid", (spring.name,), None, None))
         if find(mass) is GROUND:
-            raise RigidBodyError(
-                f"the mass is joined rigidly to a support (rigid links: {', '.join(s.name for s in rigid)}): "
-                "it cannot vibrate",
-                file=system.file,
-                line=system.line,
-                field="springs",
-            )
+            raise _rigid_body(system, rigid[: i + 1])
     return {n: find(n) for n in list(parent)}
+
+
+def _rigid_body(system: System, links: list[Spring]) -> RigidBodyError:
+    """The error for rigid ``links`` (the last closing the chain) that fix the mass to a
+    support: it names the chain of links from the mass to the support, and the last one's line."""
+    supports = set(system.ground)
+    ends: dict[Node, list[tuple[Node, str]]] = {}
+    for link in links:
+        a: Node = GROUND if link.a in supports else link.a
+        b: Node = GROUND if link.b in supports else link.b
+        ends.setdefault(a, []).append((b, link.name))
+        ends.setdefault(b, []).append((a, link.name))
+    came: dict[Node, tuple[Node, str] | None] = {system.mass_node: None}
+    queue: deque[Node] = deque([system.mass_node])
+    while queue and GROUND not in came:  # the shortest chain, breadth first
+        node = queue.popleft()
+        for other, name in ends.get(node, ()):
+            if other not in came:
+                came[other] = (node, name)
+                queue.append(other)
+    chain: list[str] = []
+    step = came.get(GROUND)
+    while step is not None:
+        chain.append(step[1])
+        step = came[step[0]]
+    last = links[-1]
+    index = next(i for i, s in enumerate(system.springs) if s is last)
+    line = system.locate(("springs", index)) if system.locate is not None else None
+    return RigidBodyError(
+        f"the mass is joined rigidly to a support (rigid links: {', '.join(reversed(chain))}): it cannot vibrate",
+        file=system.file,
+        line=line if line is not None else system.line,
+        field=f"springs[{index}]",
+    )
 
 
 def node_map(system: System) -> Callable[[str], Node]:

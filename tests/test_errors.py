@@ -55,7 +55,17 @@ def messages(text: str, fast: bool = True, file: str = "fig.yaml") -> list[str]:
         ),
         (
             "mass: 1\nsprings:\n  - [mass, a, 5]\n  - {name: weld, between: [a, mass], k: rigid}\n  - [a, ground, rigid]\n",
-            "fig.yaml:1: springs: the mass is joined rigidly to a support (rigid links: weld, k3): it cannot vibrate",
+            "fig.yaml:5: springs[2]: the mass is joined rigidly to a support (rigid links: weld, k3): it cannot vibrate",
+        ),
+        (  # only the chain from the mass to the support is named, at the link that closes it
+            "mass: 1\nsprings:\n  - [b, c, rigid]\n  - [mass, a, rigid]\n  - [c, ground, rigid]\n"
+            "  - [a, b, rigid]\n  - [a, ground, 4]\n",
+            "fig.yaml:6: springs[3]: the mass is joined rigidly to a support (rigid links: k2, k4, k1, k3): "
+            "it cannot vibrate",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [x, y, rigid]\n  - [mass, ground, rigid]\n",
+            "fig.yaml:4: springs[1]: the mass is joined rigidly to a support (rigid links: k2): it cannot vibrate",
         ),
         (
             "mass: 1\nsprings:\n  - [mass, ground, true]\n",
