@@ -23,7 +23,7 @@ from . import __version__
 from .errors import SourceError, SpringnetError
 from .loader import iter_systems
 from .model import Failure, Outcome, Pendulum, Result, System
-from .perf import collect_by_hand, collected
+from .perf import collect_automatically, collect_by_hand, collected
 from .pipeline import Options, solve_item, solve_text
 from .pipeline import response as trajectory
 from .render import DEFAULT_MAX_STEPS, ProgressCount, render, write_response
@@ -147,22 +147,24 @@ def _open(path: str) -> IO[bytes]:
 
 def _read(path: str) -> tuple[str, str]:
     """(source name, text) of a file, or of standard input for ``-``."""
-    if path == STDIN:
-        data = sys.stdin.buffer.read()
-        name = "<stdin>"
-    else:
-        name = path
-        with _open(path) as fh:
-            try:
-                data = fh.read()
-            except OSError as exc:
-                raise SourceError(f"cannot read: {exc.strerror or exc}", file=name) from None
+    name = "<stdin>" if path == STDIN else path
+    fh = _stdin() if path == STDIN else _open(path)
     try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        line = data[: exc.start].count(b"\n") + 1
-        raise SourceError(f"not UTF-8 text (byte {exc.start})", file=name, line=line) from None
-    return name, text
+        data = fh.read()
+    except OSError as exc:
+        raise SourceError(f"cannot read: {exc.strerror or exc}", file=name) from None
+    finally:
+        if path != STDIN:
+            fh.close()
+    # As when streamed: a byte that is not UTF-8 fails only its own document (see yamlio).
+    return name, data.decode("utf-8", errors="surrogateescape")
+
+
+def _stdin() -> IO[bytes]:
+    """Standard input's bytes, or a SourceError if it is closed."""
+    if sys.stdin is None or getattr(sys.stdin, "buffer", None) is None:
+        raise SourceError("cannot read: standard input is closed", file="<stdin>")
+    return sys.stdin.buffer
 
 
 def _sources(files: list[str] | None) -> list[str]:
@@ -205,7 +207,7 @@ def _lines(path: str) -> tuple[str, Iterator[str]]:
     is kept as a lone surrogate (``surrogateescape``): it fails only its own document.
     """
     if path == STDIN:
-        return "<stdin>", _decoded(sys.stdin.buffer, "<stdin>", close=False)
+        return "<stdin>", _decoded(_stdin(), "<stdin>", close=False)
     return path, _decoded(_open(path), path, close=True)
 
 
@@ -214,7 +216,8 @@ BLOCK = 1 << 16
 
 
 def _decoded(raw: IO[bytes], name: str, *, close: bool) -> Iterator[str]:
-    """The text of ``raw`` in blocks, each as soon as it arrives (``read1``: what a pipe has)."""
+    """The text of ``raw`` in blocks, each as soon as it arrives (``read1``: what a pipe
+    has); ``raw`` is closed at the end if ``close``."""
     decoder = codecs.getincrementaldecoder("utf-8")("surrogateescape")
     read = getattr(raw, "read1", raw.read)
     try:
@@ -236,6 +239,7 @@ def _report(outcomes: Iterable[Outcome | System | Pendulum]) -> int:
         if isinstance(outcome, Failure):
             typer.echo(str(outcome.error), err=True)
             code = EXIT_FAILED
+        del outcome  # not held while the next system is read
         collected()
     return code
 
@@ -329,7 +333,10 @@ def solve(
             def solved(text: Any, name: str) -> Iterator[Outcome]:
                 progress.doing(f"reading {name}")
                 for item in _counted(iter_systems(text, name), progress):
-                    yield solve_item(item, options)
+                    outcome = solve_item(item, options)
+                    del item
+                    yield outcome
+                    del outcome
                     progress.doing(f"reading {name}")
 
             outcomes = _each_file(sources, solved)
@@ -410,6 +417,7 @@ def _counted(items: Iterable[System | Pendulum | Failure], progress: Any) -> Ite
             springs = f" ({n:,} spring{'s' * (n != 1)})" if isinstance(item, System) else ""
             progress.doing(f"solving {item.source}{springs}")
         yield item
+        del item  # not held while the next system is read
 
 
 def _counting(outcomes: Iterable[Any], progress: Any) -> Iterator[Any]:
@@ -418,6 +426,7 @@ def _counting(outcomes: Iterable[Any], progress: Any) -> Iterator[Any]:
         for outcome in outcomes:
             progress.done()
             yield outcome
+            del outcome
     finally:
         progress.close()
 
@@ -482,6 +491,9 @@ def response(
 
 def _solved(files: list[str] | None) -> tuple[list[Result], int]:
     """Every system solved, failures told on stderr: (results, exit code so far)."""
+    # Pictures and sweeps keep every result, and matplotlib's figures are full of cycles:
+    # the collector runs by itself again here (the batch speed-up does not apply).
+    collect_automatically()
     results: list[Result] = []
     code = EXIT_OK
     for outcome in _each_file(_sources(files), solve_text):

@@ -6,6 +6,8 @@ CLI can print ``file:line: field: message`` and nothing more.
 
 from __future__ import annotations
 
+from typing import TypeVar
+
 
 class SpringnetError(Exception):
     """Root of every error springnet raises for a user's input.
@@ -48,6 +50,20 @@ def _rebuild(
     cls: type[SpringnetError], message: str, file: str | None, line: int | None, field: str | None
 ) -> SpringnetError:
     return cls(message, file=file, line=line, field=field)
+
+
+E = TypeVar("E", bound="SpringnetError")
+
+
+def bare(error: E) -> E:
+    """``error`` without the frames it was raised from, to be kept (in a Failure, say).
+
+    A kept traceback holds its frames and everything they hold: a cycle that only the
+    cyclic collector frees, which the command line runs only now and then.
+    """
+    error.__traceback__ = None
+    error.__context__ = None
+    return error
 
 
 class InputError(SpringnetError, ValueError):

@@ -573,11 +573,14 @@ def iter_systems(
     marked = False  # a '---' seen: the file has documents, all of them empty
     for document in yamlio.iter_documents(text, file, fast=fast):
         documents += 1
-        if number == 0 and document.data is None and "---" in document.text:
-            marked = True
         found = document_systems(document, number)
+        if not found and "---" in document.text:
+            marked = True
         number += len(found)
-        yield from found
+        del document  # neither is held while the next document is read
+        found.reverse()
+        while found:
+            yield found.pop()
     if number == 0:
         what = "only empty documents" if marked or documents > 1 else "no YAML document"
         yield Failure(None, file, InputError(f"no system found: the file holds {what}", file=file))

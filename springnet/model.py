@@ -6,7 +6,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
-from .errors import SpringnetError
+from .errors import SpringnetError, bare
 
 
 class Spring(NamedTuple):
@@ -284,6 +284,9 @@ class Failure:
     source: str
     error: SpringnetError
     ok: bool = field(default=False, init=False)
+
+    def __post_init__(self) -> None:
+        bare(self.error)  # its message and place are kept, not the frames it came from
 
     def to_dict(self, *, steps: bool = True) -> dict[str, Any]:
         return {"name": self.name, "source": self.source, "error": str(self.error)}

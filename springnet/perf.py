@@ -46,6 +46,11 @@ def collect_by_hand() -> None:
     gc.disable()
 
 
+def collect_automatically() -> None:
+    """Let the cyclic collector run by itself again (for commands that keep what they make)."""
+    gc.enable()
+
+
 def collected(outcomes: int = 1) -> None:
     """Count ``outcomes`` done; sweep the cycles when enough have passed since the last sweep.
 

@@ -170,7 +170,10 @@ def solve_text(
     A user's mistake in one system never stops the others; nothing here raises for one.
     """
     for item in iter_systems(text, file, fast=fast):
-        yield solve_item(item, options)
+        outcome = solve_item(item, options)
+        del item  # not held while the next system is read
+        yield outcome
+        del outcome
 
 
 def solve_item(item: System | Pendulum | Failure, options: Options | None = None) -> Outcome:

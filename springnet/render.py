@@ -42,6 +42,7 @@ def write_ndjson(outcomes: Iterable[Outcome], out: IO[str], units: Any = None) -
         out.write(_dumps(_object(outcome, units)) + "\n")
         out.flush()
         yield outcome
+        del outcome  # not held while the next system is read
 
 
 def write_json(outcomes: Iterable[Outcome], out: IO[str], units: Any = None) -> Iterator[Outcome]:
@@ -53,6 +54,7 @@ def write_json(outcomes: Iterable[Outcome], out: IO[str], units: Any = None) -> 
         out.write(_dumps(_object(outcome, units)))
         first = False
         yield outcome
+        del outcome
     out.write("\n]\n" if not first else "]\n")
     out.flush()
 
@@ -69,6 +71,7 @@ def write_csv(outcomes: Iterable[Outcome], out: IO[str], units: Any = None) -> I
         row = _object(outcome, units, steps=False)
         writer.writerow(["" if row.get(c) is None else row[c] for c in CSV_COLUMNS])
         yield outcome
+        del outcome, row
     out.flush()
 
 

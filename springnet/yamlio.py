@@ -29,7 +29,7 @@ import re
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
-from .errors import YAMLSyntaxError
+from .errors import YAMLSyntaxError, bare
 from .perf import no_gc
 
 Path = tuple[str | int, ...]
@@ -270,7 +270,15 @@ def _fast_loader() -> Callable[[str], Any] | None:
         import yaml_rs
     except ImportError:  # pragma: no cover - yaml-rs is a dependency; PyYAML still works
         return None
-    limits = yaml_rs.AliasLimits(max_total_replayed_events=1_000_000)
+    return _yaml_rs_loads(yaml_rs.AliasLimits(max_total_replayed_events=MAX_REPLAYED))
+
+
+#: Events yaml-rs may replay for aliases in one document (each half of one has half).
+MAX_REPLAYED = 1_000_000
+
+
+def _yaml_rs_loads(limits: Any) -> Callable[[str], Any]:
+    import yaml_rs
 
     def load(text: str) -> Any:
         return yaml_rs.loads(text, parse_datetime=False, alias_limits=limits)
@@ -281,22 +289,29 @@ def _fast_loader() -> Callable[[str], Any] | None:
 #: A document at least this long is read in two halves on two threads (see _read_halves).
 HALVES_FROM = 4 << 20
 _ITEM = re.compile(r"^( *)- ", re.M)
-_TOP_KEY = re.compile(r"^([^\s#\-%\[{'\"!&*|>][^:\n]*):[ \t]*$", re.M)
+_TOP_KEY = re.compile(r"^([^\s#\-%\[{'\"!&*|>][^:\r\n]*):[ \t]*\r?$", re.M)
 
 
-def _read_halves(text: str, fast: Callable[[str], Any], near: int | None = None) -> Any:
-    """``fast(text)``, read as two halves at once; ``None`` where that cannot be trusted.
+def _read_halves(text: str, near: int | None = None) -> Any:
+    """What yaml-rs reads in ``text``, read as two halves at once; ``None`` where that
+    cannot be trusted.
 
     yaml-rs does its scanning without holding the GIL, so two threads read a big
     document in three quarters of the time (10^6 named springs: 2.2 s instead of 2.9 s).
     The document is cut between two items of its last top-level list (``springs:`` with
-    its items below it), after one written in flow style on one line; the second half is read as ``springs:`` and
-    those items, and the two halves' data joined (``near``: cut after this offset, not
-    the middle). Any doubt (no such list, the first
-    half not ending in that list, an error in either half, a key in both) gives ``None``,
-    and the caller reads the whole document; a test holds the two ways equal.
+    its items below it), after one written in flow style on one line; the second half is
+    read as ``springs:`` and those items, and the two halves' data joined (``near``: cut
+    after this offset, not the middle). Any doubt (no such list, the first half not
+    ending in that list, an error in either half, a key in both) gives ``None``,
+    and the caller reads the whole document; a test holds the two ways equal. Each half
+    may replay half as many alias events, so that the two together stay within the
+    document's budget.
     """
     import threading
+
+    import yaml_rs
+
+    fast = _yaml_rs_loads(yaml_rs.AliasLimits(max_total_replayed_events=MAX_REPLAYED // 2))
 
     middle = len(text) // 2 if near is None else near
     item = _ITEM.search(text, text.find("\n", middle) + 1)
@@ -388,7 +403,7 @@ class Document:
         if fast is not None:
             try:
                 with no_gc():
-                    data = _read_halves(text, fast) if len(text) >= HALVES_FROM else None
+                    data = _read_halves(text) if len(text) >= HALVES_FROM else None
                     self.data = fast(text) if data is None else data
                 return
             except Exception:  # noqa: BLE001 - any complaint: the exact path says what it is
@@ -396,7 +411,7 @@ class Document:
         try:
             self.data, self._nodes = exact_load(text, self.file, self.offset)
         except YAMLSyntaxError as exc:
-            self.error = exc
+            self.error = bare(exc)
 
     @property
     def start(self) -> int:
@@ -483,14 +498,17 @@ def split_stream(pieces: Iterable[str]) -> Iterator[tuple[str, int]]:
     pending: list[str] = []  # the document being read
     line = 0
     yielded = False
-    carry = ""  # a line not yet ended
+    carry: list[str] = []  # the pieces of a line not yet ended: joined once, when it ends
     for piece in itertools.chain(pieces, (None,)):
         if piece is None:  # the end: the last line, ended or not
-            data, carry = carry, ""
+            data, carry = "".join(carry), []
         else:
-            data = carry + piece if carry else piece
-            cut = data.rfind("\n") + 1
-            data, carry = data[:cut], data[cut:]
+            cut = piece.rfind("\n") + 1
+            if not cut:
+                carry.append(piece)
+                continue
+            data = "".join((*carry, piece[:cut])) if carry else piece[:cut]
+            carry = [piece[cut:]] if cut < len(piece) else []
         if not data:
             continue
         if "---" not in data and "..." not in data:  # str's search: ten times the regex's speed
@@ -519,48 +537,71 @@ def split_stream(pieces: Iterable[str]) -> Iterator[tuple[str, int]]:
         yield chunk, line
 
 
+def _lines_of(pieces: Iterable[str]) -> Iterator[str]:
+    """The lines of a text read in pieces, without their "\n"; each long line joined once."""
+    carry: list[str] = []
+    for piece in pieces:
+        if "\n" not in piece:
+            carry.append(piece)
+            continue
+        lines = piece.split("\n")
+        if carry:
+            lines[0] = "".join((*carry, lines[0]))
+        carry = [lines.pop()]
+        yield from lines
+    yield "".join(carry)
+
+
 def _stream_lines(pieces: Iterable[str]) -> Iterator[tuple[str, int]]:
     """What :func:`split_lines` gives, from a text read in pieces."""
-    number = 0
-    carry = ""
-    for piece in itertools.chain(pieces, (None,)):
-        data = carry + piece if piece is not None else carry
-        lines = data.split("\n")
-        carry = lines.pop() if piece is not None else ""
-        for text in lines:
-            if text.strip():
-                yield text.rstrip("\r"), number
-            number += 1
+    for number, text in enumerate(_lines_of(pieces)):
+        if text.strip():
+            yield text.rstrip("\r"), number
+
+
+def _looks_ndjson(lines: Iterable[str]) -> bool:
+    """Whether the first two lines with content (not blank, not a comment) are JSON
+    objects a line each: the one rule for a text and a stream."""
+    content = []
+    for text in lines:
+        text = text.strip()
+        if text and text[0] != "#":
+            content.append(text)
+            if len(content) == 2:
+                break
+    return len(content) == 2 and content[0][0] == "{" and content[0][-1] == "}" and content[1][0] == "{"
 
 
 def _ndjson_stream(pieces: Iterator[str], file: str) -> tuple[bool, Iterator[str]]:
-    """Whether a stream is NDJSON, by its name or by its first two lines with content
-    (each a ``{...}`` object on a line of its own); the stream, as if unread."""
+    """Whether a stream is NDJSON (:func:`is_ndjson`); the stream, as if unread."""
     if file.endswith((".ndjson", ".jsonl")):
         return True, pieces
     seen: list[str] = []
-    content: list[str] = []
-    for piece in pieces:
-        seen.append(piece)
-        content = [t.strip() for t in "".join(seen).split("\n")[:-1] if t.strip()]
-        if len(content) >= 2:
-            break
-    else:
-        content = [t.strip() for t in "".join(seen).split("\n") if t.strip()]
-    first = content[0] if content else ""
-    ndjson = len(content) >= 2 and first[:1] == "{" and first[-1:] == "}" and content[1][:1] == "{"
+
+    def watched() -> Iterator[str]:
+        for piece in pieces:
+            seen.append(piece)
+            yield piece
+
+    ndjson = _looks_ndjson(_lines_of(watched()))  # reads only as far as it needs
     return ndjson, itertools.chain(seen, pieces)
 
 
-# Two JSON objects on lines of their own: NDJSON (pretty JSON puts a comma between them).
-_NDJSON = re.compile(r"\}[ \t]*\r?\n[ \t\r\n]*\{")
-
-
 def is_ndjson(text: str, file: str) -> bool:
-    """Whether ``text`` is NDJSON (one JSON object a line): by its name, or by its look."""
+    """Whether ``text`` is NDJSON (one JSON object a line): by its name, or by its look,
+    its first two lines with content each a JSON object (pretty JSON has "{" alone)."""
     if file.endswith((".ndjson", ".jsonl")):
         return True
-    return text.lstrip().startswith("{") and _NDJSON.search(text) is not None
+
+    def lines() -> Iterator[str]:
+        start = 0
+        while start <= len(text):
+            end = text.find("\n", start)
+            end = len(text) if end < 0 else end
+            yield text[start:end]
+            start = end + 1
+
+    return _looks_ndjson(lines())
 
 
 def _without_bom(pieces: Iterator[str]) -> Iterator[str]:
@@ -603,5 +644,7 @@ def iter_documents(text: str | Iterable[str], file: str, *, fast: bool = True) -
         chunks = _stream_lines(pieces) if ndjson else split_stream(pieces)
     for chunk, offset in chunks:
         doc = Document(chunk, file, offset)
+        del chunk
         doc._load(loader)
         yield doc
+        del doc  # not held while the next document is read

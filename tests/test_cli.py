@@ -370,3 +370,34 @@ def test_progress_is_shown_only_on_a_terminal_that_results_do_not_use(monkeypatc
     for stderr, stdout, shown in [(True, False, True), (True, True, False), (False, False, False)]:
         monkeypatch.setattr(sys, "stderr", Stream(stderr))
         assert cli._shows_progress(Stream(stdout)) is shown
+
+
+def test_a_byte_that_is_not_utf8_fails_its_document_alone_on_every_path(tmp_path: Path) -> None:
+    path = tmp_path / "b.yaml"
+    path.write_bytes(b"mass: 1\nsprings: [[mass, ground, 4]]\n---\nmass: 1\nsprings: [[mass, gr\xffound, 4]]\n")
+    for jobs in ("1", "2"):
+        result = run("solve", str(path), "-f", "ndjson", "-j", jobs)
+        assert result.exit_code == 1
+        assert [json.loads(line).get("omega") for line in result.stdout.splitlines()] == [2.0, None]
+        assert result.stderr == f"{path}:5: not UTF-8 text: byte 0xFF (column 20)\n"
+
+
+def test_a_closed_stdin_is_a_clear_error() -> None:
+    done = subprocess.run(
+        [str(SCRIPT), "check", "-"],
+        stdin=subprocess.DEVNULL,
+        capture_output=True,
+        text=True,
+        timeout=60,
+        close_fds=True,
+    )
+    assert done.returncode == 1
+    closed = subprocess.run(
+        f"{SCRIPT} check - <&-",
+        shell=True,
+        capture_output=True,
+        text=True,
+        timeout=60,  # noqa: S602
+    )
+    assert closed.returncode == 1
+    assert closed.stderr == "<stdin>: cannot read: standard input is closed\n"

@@ -222,6 +222,8 @@ def test_exact_message(text: str, message: str, fast: bool) -> None:
         ("# nothing but a comment\n", "fig.yaml: no system found: the file holds no YAML document"),
         ("", "fig.yaml: no system found: the file holds no YAML document"),
         ("---\n---\n", "fig.yaml: no system found: the file holds only empty documents"),
+        ("---\n", "fig.yaml: no system found: the file holds only empty documents"),
+        ("---\nsystems: []\n", "fig.yaml: no system found: the file holds only empty documents"),
     ],
 )
 def test_exact_message_for_unreadable_yaml(text: str, message: str, fast: bool) -> None:

@@ -185,7 +185,7 @@ def test_a_document_read_in_halves_is_the_document_read_whole(text: str, where: 
 
     fast = fast_loader()
     assert fast is not None
-    halves = _read_halves(text, fast, near=int(where * len(text)))
+    halves = _read_halves(text, near=int(where * len(text)))
     if halves is None:
         return  # not cut: read whole, as always
     assert halves == fast(text)  # cut only where the whole reads the same (and reads at all)
@@ -198,6 +198,63 @@ def test_a_big_document_is_read_in_halves() -> None:
     assert fast is not None
     text = "name: big\nmass: 1\nsprings:\n" + "".join(f"  - [n{i}, n{i + 1}, {i + 1}]\n" for i in range(1000))
     text += "dampers:\n  - [mass, ground, 2]\n"
-    halves = _read_halves(text, fast)
+    halves = _read_halves(text)
     assert halves is not None and halves == fast(text)
     assert len(halves["springs"]) == 1000 and halves["dampers"] == [["mass", "ground", 2]]
+
+
+def test_halves_keep_the_documents_alias_budget() -> None:
+    """The review's counterexample: two halves, each within the budget, together past it."""
+    import pytest
+    import yaml_rs
+
+    from springnet.yamlio import _read_halves, fast_loader
+
+    fast = fast_loader()
+    assert fast is not None
+    one = "[" + ", ".join(["1"] * 1000) + "]"
+    text = f"springs:\n  - &a {one}\n  - [{', '.join(['*a'] * 600)}]\n  - &b {one}\n  - [{', '.join(['*b'] * 600)}]\n"
+    with pytest.raises(yaml_rs.YAMLDecodeError, match="alias"):
+        fast(text)
+    cut = text.index("  - &b")
+    assert _read_halves(text, near=cut - 1) is None
+
+
+@settings(max_examples=500, deadline=None)
+@given(
+    st.lists(
+        st.sampled_from(['{"mass": 1}\n', "\n", "# exported by a tool\n", "{\n", "mass: 1\n", "}\n", "{}\f\n", "[]\n"]),
+        max_size=6,
+    ),
+    st.lists(st.integers(0, 60), max_size=4),
+)
+def test_a_stream_and_a_text_agree_on_ndjson(parts: list[str], cuts: list[int]) -> None:
+    from springnet.yamlio import _ndjson_stream, is_ndjson
+
+    text = "".join(parts)
+    ndjson, rest = _ndjson_stream(iter(pieces(text, cuts)), "<stdin>")
+    assert ndjson == is_ndjson(text, "<stdin>")
+    assert "".join(rest) == text  # nothing read to decide is lost
+
+
+def test_ndjson_may_have_a_comment_among_its_lines() -> None:
+    text = (
+        '{"mass": 1, "springs": [["mass", "ground", 4]]}\n# exported by a tool\n'
+        '{"mass": 4, "springs": [["mass", "ground", 4]]}\n'
+    )
+    for source in (text, io.StringIO(text)):
+        assert [o.oscillation.omega for o in solve_text(source, "<stdin>")] == [2.0, 1.0]
+
+
+def test_a_line_longer_than_many_blocks_is_read_whole() -> None:
+    text = "mass: 1\nsprings: [" + ", ".join(f"[n{i}, n{i + 1}, 1]" for i in range(20_000)) + "]\n---\nmass: 2\n"
+    blocks = [text[i : i + 1024] for i in range(0, len(text), 1024)]
+    assert list(split_stream(blocks)) == list(split_documents(text))
+
+
+def test_kept_errors_hold_no_frames() -> None:
+    """A kept traceback is a cycle only the collector frees; the CLI runs it now and then."""
+    docs = list(iter_documents("mass: 1\nsprings: [[mass, ground, !!str 4]]\n---\nmass: [1\n", "f.yaml"))
+    assert all(d.error is not None and d.error.__traceback__ is None for d in docs)
+    (failure,) = solve_text("mass: 1\nsprings: [[mass, ground, -4]]\n", "f.yaml")
+    assert not failure.ok and failure.error.__traceback__ is None and failure.error.__context__ is None
