@@ -312,13 +312,32 @@ def _apply_rules(
         if len(row) == 2:
             # The hot loop, written out: the rules' bookkeeping inline, a third quicker.
             (a, ea), (b, eb) = row.items()
-            row_a, row_b = adj[a], adj[b]
-            del adj[node], row_a[node], row_b[node]
+            del adj[node]
             k1, k2 = ks[ea], ks[eb]
             k = k1 / (1.0 + k1 / k2) if k1 <= k2 else k2 / (1.0 + k2 / k1)  # series(), inline
             name = namer.next("S")
             # tuple.__new__, not Step(...): the named tuple's __new__ is Python code.
             steps.append(new(Step, ("series", (names[ea], names[eb]), name, k)))
+            # On along the chain while its far end is an inner node with two springs: each
+            # joins the series in turn, and the ends' adjacency is touched once per chain.
+            # (No dead end waits: the walk starts only when there is none.)
+            prev = node
+            while b is not GROUND and b != mass:
+                row = adj[b]
+                if len(row) != 2:
+                    break
+                (x, ex), (y, ey) = row.items()
+                onward, edge = (y, ey) if x == prev else (x, ex)
+                if onward == a:  # the chain closes on itself: the parallel rule takes it
+                    break
+                del adj[b]
+                k1, k2 = k, ks[edge]
+                k = k1 / (1.0 + k1 / k2) if k1 <= k2 else k2 / (1.0 + k2 / k1)
+                joined = namer.next("S")
+                steps.append(new(Step, ("series", (name, names[edge]), joined, k)))
+                name, prev, b = joined, b, onward
+            row_a, row_b = adj[a], adj[b]
+            del row_a[node], row_b[prev]
             old = row_a.get(b)
             if old is None:
                 names[ea], ks[ea] = name, k
