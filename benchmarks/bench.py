@@ -25,8 +25,9 @@ ROOT = HERE.parent
 SCRIPT = Path(sys.executable).parent / "springnet"
 
 
-def write_parallel_chains(path: Path, branches: int, length: int) -> int:
-    """``branches`` chains of ``length`` springs each, side by side between mass and ground."""
+def write_parallel_chains(path: Path, branches: int, length: int, *, compact: bool = False) -> int:
+    """``branches`` chains of ``length`` springs each, side by side between mass and ground;
+    each spring as ``{name, between, k}``, or ``[a, b, k]`` when ``compact``."""
     lines = ["name: chains", "mass: 10.0", "springs:"]
     n = 0
     for b in range(branches):
@@ -34,7 +35,9 @@ def write_parallel_chains(path: Path, branches: int, length: int) -> int:
         for i in range(length):
             nxt = "ground" if i == length - 1 else f"b{b}n{i}"
             n += 1
-            lines.append(f"  - {{name: k{n}, between: [{prev}, {nxt}], k: {1000.0 + (n % 97)}}}")
+            k = 1000.0 + (n % 97)
+            spring = f"[{prev}, {nxt}, {k}]" if compact else f"{{name: k{n}, between: [{prev}, {nxt}], k: {k}}}"
+            lines.append(f"  - {spring}")
             prev = nxt
     path.write_text("\n".join(lines) + "\n")
     return n
@@ -56,21 +59,6 @@ def write_grid(path: Path, side: int) -> int:
                 if i + di < side and j + dj < side:
                     n += 1
                     lines.append(f"  - [{node(i, j)}, {node(i + di, j + dj)}, {1000.0 + n % 89}]")
-    path.write_text("\n".join(lines) + "\n")
-    return n
-
-
-def write_compact_chains(path: Path, branches: int, length: int) -> int:
-    """As :func:`write_parallel_chains`, each spring in the short form ``[a, b, k]``."""
-    lines = ["name: chains", "mass: 10.0", "springs:"]
-    n = 0
-    for b in range(branches):
-        prev = "mass"
-        for i in range(length):
-            nxt = "ground" if i == length - 1 else f"b{b}n{i}"
-            n += 1
-            lines.append(f"  - [{prev}, {nxt}, {1000.0 + (n % 97)}]")
-            prev = nxt
     path.write_text("\n".join(lines) + "\n")
     return n
 
@@ -189,7 +177,7 @@ def main() -> None:
         many = DATA / "batch-1e5.yaml"
         huge = DATA / "grid-1e6.yaml"
         write_parallel_chains(named, branches=10_000, length=100)
-        write_compact_chains(compact, branches=10_000, length=100)
+        write_parallel_chains(compact, branches=10_000, length=100, compact=True)
         write_batch(many, 100_000)
         huge_springs = write_grid(huge, 708)
         solve = [str(SCRIPT), "solve"]
