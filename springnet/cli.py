@@ -24,7 +24,7 @@ from .errors import SourceError, SpringnetError
 from .loader import iter_systems
 from .model import Failure, Outcome, Pendulum, Result, System
 from .perf import collect_automatically, collect_by_hand, collected
-from .pipeline import Options, solve_item, solve_text
+from .pipeline import Options, solve_items, solve_text
 from .pipeline import response as trajectory
 from .render import DEFAULT_MAX_STEPS, ProgressCount, render, write_response
 
@@ -184,8 +184,9 @@ def _each_file(
 ) -> Iterator[T | Failure]:
     """``job(text, name)`` over each file; an unreadable file is a failure of its own.
 
-    Standard input is passed as a stream of lines when ``stream`` (``job`` takes either),
-    so that a pipe's systems are solved as they arrive, in memory that does not grow.
+    With ``stream``, ``text`` is the file's text in blocks as it is read (``job`` takes
+    either), so that a pipe's systems are solved as they arrive, in memory that does not
+    grow; without it, the whole text.
     """
     for path in files:
         try:
@@ -329,17 +330,9 @@ def solve(
                 sources, lambda text, name: solve_parallel(text, name, options, jobs=jobs), stream=False
             )
         elif progress is not None:
-
-            def solved(text: Any, name: str) -> Iterator[Outcome]:
-                progress.doing(f"reading {name}")
-                for item in _counted(iter_systems(text, name), progress):
-                    outcome = solve_item(item, options)
-                    del item
-                    yield outcome
-                    del outcome
-                    progress.doing(f"reading {name}")
-
-            outcomes = _each_file(sources, solved)
+            outcomes = _each_file(
+                sources, lambda text, name: solve_items(_counted(iter_systems(text, name), progress, name), options)
+            )
         else:
             outcomes = _each_file(sources, lambda text, name: solve_text(text, name, options))
         if progress is not None:
@@ -409,8 +402,12 @@ def _shows_progress(out: IO[str]) -> bool:
     return sys.stderr.isatty() and not out.isatty()
 
 
-def _counted(items: Iterable[System | Pendulum | Failure], progress: Any) -> Iterator[System | Pendulum | Failure]:
-    """``items``, each named on the progress display while it is solved."""
+def _counted(
+    items: Iterable[System | Pendulum | Failure], progress: Any, name: str
+) -> Iterator[System | Pendulum | Failure]:
+    """``items`` read from file ``name``, each named on the progress display while it is
+    solved, the file while the next is read."""
+    progress.doing(f"reading {name}")
     for item in items:
         if not isinstance(item, Failure):
             n = len(item.springs) if isinstance(item, System) else 0
@@ -418,6 +415,7 @@ def _counted(items: Iterable[System | Pendulum | Failure], progress: Any) -> Ite
             progress.doing(f"solving {item.source}{springs}")
         yield item
         del item  # not held while the next system is read
+        progress.doing(f"reading {name}")
 
 
 def _counting(outcomes: Iterable[Any], progress: Any) -> Iterator[Any]:

@@ -169,9 +169,14 @@ def solve_text(
 
     A user's mistake in one system never stops the others; nothing here raises for one.
     """
-    for item in iter_systems(text, file, fast=fast):
+    return solve_items(iter_systems(text, file, fast=fast), options)
+
+
+def solve_items(items: Iterable[System | Pendulum | Failure], options: Options | None = None) -> Iterator[Outcome]:
+    """Each loaded system solved (or its failure passed on), as :func:`solve_text` does."""
+    for item in items:
         outcome = solve_item(item, options)
-        del item  # not held while the next system is read
+        del item  # neither is held while the next system is read
         yield outcome
         del outcome
 
