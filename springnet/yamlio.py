@@ -324,13 +324,17 @@ def _read_halves(text: str, near: int | None = None) -> Any:
     body = last[len(indent) + 2 :]
     if not last.startswith(indent + "- ") or body[:1] not in ("[", "{") or last[-1:] not in ("]", "}"):
         return None
-    keys = list(_TOP_KEY.finditer(text, 0, cut))
-    if not keys:
+    # The list's key: the first top-level key with its first item right below it, at the
+    # cut's indent (a scan from the top, not over the whole first half). That the cut is
+    # in this list is checked below, on the data: the first half must end in it.
+    key = _TOP_KEY.search(text, 0, cut)
+    while key is not None:
+        first = _ITEM.search(text, key.end(), cut + 1)
+        if first is not None and first.group(1) == indent and not text[key.end() : first.start()].strip(" \t\r\n"):
+            break
+        key = _TOP_KEY.search(text, key.end(), cut)
+    if key is None:
         return None
-    key = keys[-1]
-    first = _ITEM.search(text, key.end())
-    if first is None or first.group(1) != indent or text[key.end() : first.start()].strip(" \t\r\n"):
-        return None  # the list's first item is not right below its key, at the cut's indent
     tail: list[Any] = []
 
     def read_tail() -> None:
