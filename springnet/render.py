@@ -23,10 +23,34 @@ DEFAULT_MAX_STEPS = 40
 
 
 def _dumps(obj: dict[str, Any]) -> str:
+    return _encoded(obj).decode()
+
+
+def _encoded(obj: dict[str, Any]) -> bytes:
     # orjson: twelve times quicker than json on a 10^5-step trace (0.014 s vs 0.17 s), and
     # like it writes each float as the shortest text that reads back as the same float;
     # NumPy arrays (a response's samples) it writes as lists.
-    return orjson.dumps(obj, option=orjson.OPT_SERIALIZE_NUMPY).decode()
+    return orjson.dumps(obj, option=orjson.OPT_SERIALIZE_NUMPY)
+
+
+#: A JSON object this long (bytes) goes to a UTF-8 file's bytes directly, not through text.
+_DIRECT = 1 << 20
+
+
+def _write_object(out: IO[str], obj: dict[str, Any], before: str = "", after: str = "") -> None:
+    """``before``, ``obj`` as JSON, ``after``. A big object (a 10^6-step trace: 90 MB) is
+    written as the bytes orjson made, not decoded to text and encoded back: 0.08 s and
+    twice its size in memory saved."""
+    data = _encoded(obj)
+    buffer = getattr(out, "buffer", None)
+    encoding = str(getattr(out, "encoding", "")).lower().replace("-", "").replace("_", "")
+    if len(data) >= _DIRECT and buffer is not None and encoding == "utf8":
+        out.write(before)
+        out.flush()
+        buffer.write(data)
+        out.write(after)
+    else:
+        out.write(before + data.decode() + after)
 
 
 def _object(outcome: Outcome, units: Any, *, steps: bool = True) -> dict[str, Any]:
@@ -39,7 +63,7 @@ def _object(outcome: Outcome, units: Any, *, steps: bool = True) -> dict[str, An
 def write_ndjson(outcomes: Iterable[Outcome], out: IO[str], units: Any = None) -> Iterator[Outcome]:
     """One JSON object a line, flushed as each system is solved."""
     for outcome in outcomes:
-        out.write(_dumps(_object(outcome, units)) + "\n")
+        _write_object(out, _object(outcome, units), after="\n")
         out.flush()
         yield outcome
         del outcome  # not held while the next system is read
@@ -50,8 +74,7 @@ def write_json(outcomes: Iterable[Outcome], out: IO[str], units: Any = None) -> 
     first = True
     out.write("[")
     for outcome in outcomes:
-        out.write("\n  " if first else ",\n  ")
-        out.write(_dumps(_object(outcome, units)))
+        _write_object(out, _object(outcome, units), before="\n  " if first else ",\n  ")
         first = False
         yield outcome
         del outcome

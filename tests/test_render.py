@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+from pathlib import Path
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -85,3 +86,22 @@ def test_progress_starts_only_once_a_run_is_slow_and_counts_what_is_done() -> No
     assert task.start_time == slow._began
     slow.close()
     assert not slow._live.live.is_started
+
+
+def test_a_big_object_goes_to_a_utf8_files_bytes_as_it_would_as_text(tmp_path: Path) -> None:
+    """Over 1 MB, JSON is written as orjson's bytes to the file's buffer: the same text."""
+    from springnet import solve_text
+    from springnet.render import write_json, write_ndjson
+
+    chain = "".join(f"  - [n{i}, n{i + 1}, {1 + i % 7}]\n" for i in range(20_000)).replace("n0,", "mass,", 1)
+    text = (
+        f"name: long\nmass: 1\nsprings:\n{chain}  - [n20000, ground, 3]\n---\nmass: 1\nsprings: [[mass, ground, 4]]\n"
+    )
+    for writer in (write_json, write_ndjson):
+        as_text = io.StringIO()
+        list(writer(solve_text(text, "f.yaml"), as_text))
+        path = tmp_path / "out.json"
+        with path.open("w", encoding="utf-8") as out:
+            list(writer(solve_text(text, "f.yaml"), out))
+        assert len(as_text.getvalue()) > 1 << 20
+        assert path.read_text(encoding="utf-8") == as_text.getvalue()
