@@ -225,6 +225,10 @@ TORSION_DAMPERS = _Edges(
 )
 
 
+#: The keys of an edge in its common form, by the name of its number (k or c).
+_QUICK_KEYS = {"k": frozenset(("name", "between", "k")), "c": frozenset(("name", "between", "c"))}
+
+
 def _springs(doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS) -> tuple[Spring, ...]:
     key, value_key, prefix = edges.key, edges.value, edges.value
     if key not in data:
@@ -236,7 +240,7 @@ def _springs(doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS) -> t
         if key == "dampers":
             return ()
         raise doc.error((key,), "the list is empty: the mass needs at least one spring")
-    quick = frozenset(("name", "between", value_key))
+    quick = _QUICK_KEYS[value_key]
     new = tuple.__new__
     springs: list[Spring] = []
     explicit: dict[str, int] = {}  # names given in the file, and where

@@ -24,10 +24,13 @@ class Options:
     formula: bool = False  # keq as a formula in the springs' names
 
 
+_DEFAULTS = Options()
+
+
 def solve_system(system: System | Pendulum, options: Options | None = None) -> Result:
     """Reduce the network and find the natural frequency (and, where the input has them,
     the damping, the static deflection and the free motion); raises a ``SpringnetError``."""
-    options = options or Options()
+    options = options or _DEFAULTS
     if isinstance(system, Pendulum):
         return _pendulum(system)
     reduction = reduce_system(system, options.method)

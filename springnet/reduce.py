@@ -95,7 +95,8 @@ class _Network:
         self.unused: list[str] = []  # springs that carry no load (composites included)
         self.namer = _Namer(self.names)
         supports = set(system.ground)
-        merged = join_rigid(system, self.steps, self.unused)
+        # The list's own search (in C) first: most networks have no rigid link.
+        merged = join_rigid(system, self.steps, self.unused) if math.inf in self.ks else {}
         adj: dict[Node, dict[Node, int]] = {system.mass_node: {}, GROUND: {}}
         names, ks = self.names, self.ks
         more: dict[int, list[int]] = {}  # the springs beside an edge's first one
@@ -129,7 +130,7 @@ class _Network:
         for edge, members in sorted(more.items()):  # in the order the pairs first appear
             k = parallel([ks[edge], *(ks[m] for m in members)])
             name = self.namer.next("P")
-            self.steps.append(Step("parallel", (names[edge], *(names[m] for m in members)), name, k))
+            self.steps.append(tuple.__new__(Step, ("parallel", (names[edge], *(names[m] for m in members)), name, k)))
             names[edge], ks[edge] = name, k
         self.adj = adj
 
@@ -256,7 +257,8 @@ def _reduce(system: System, method: str) -> Reduction:
         if len(part) < len(adj)
         else set()
     )
-    net.unused.extend(net.names[edge] for edge in sorted(detached))  # parts that reach neither terminal
+    if detached:  # parts that reach neither terminal
+        net.unused.extend(net.names[edge] for edge in sorted(detached))
 
     # Dead ends go first, so that a dangling branch is dropped whole, not reduced first.
     ends: deque[Node] = deque()
