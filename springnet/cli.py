@@ -145,7 +145,7 @@ def _open(path: str) -> IO[bytes]:
         raise SourceError(f"cannot read: {exc.strerror or exc}", file=path) from None
 
 
-def _read(path: str) -> tuple[str, str]:
+def _read(path: str, progress: Any = None) -> tuple[str, str]:
     """(source name, text) of a file, or of standard input for ``-``."""
     name = "<stdin>" if path == STDIN else path
     fh = _stdin() if path == STDIN else _open(path)
@@ -156,6 +156,8 @@ def _read(path: str) -> tuple[str, str]:
     finally:
         if path != STDIN:
             fh.close()
+    if progress is not None:
+        progress.read(len(data))
     # As when streamed: a byte that is not UTF-8 fails only its own document (see yamlio).
     return name, data.decode("utf-8", errors="surrogateescape")
 
@@ -180,17 +182,17 @@ T = TypeVar("T")
 
 
 def _each_file(
-    files: list[str], job: Callable[[Any, str], Iterable[T]], *, stream: bool = True
+    files: list[str], job: Callable[[Any, str], Iterable[T]], *, stream: bool = True, progress: Any = None
 ) -> Iterator[T | Failure]:
     """``job(text, name)`` over each file; an unreadable file is a failure of its own.
 
     With ``stream``, ``text`` is the file's text in blocks as it is read (``job`` takes
     either), so that a pipe's systems are solved as they arrive, in memory that does not
-    grow; without it, the whole text.
+    grow; without it, the whole text. ``progress`` (a ProgressCount) hears of the bytes read.
     """
     for path in files:
         try:
-            name, text = _lines(path) if stream else _read(path)
+            name, text = _lines(path, progress) if stream else _read(path, progress)
         except SpringnetError as exc:
             yield Failure(name=None, source=path, error=exc)
             continue
@@ -200,29 +202,32 @@ def _each_file(
             yield Failure(name=None, source=name, error=exc)
 
 
-def _lines(path: str) -> tuple[str, Iterator[str]]:
+def _lines(path: str, progress: Any = None) -> tuple[str, Iterator[str]]:
     """(source name, the text in blocks as it is read) of a file, or of standard input.
 
     Nothing is held but the document being read, so a batch of any length runs in the
     same memory, and a pipe's systems are solved as they come. A byte that is not UTF-8
     is kept as a lone surrogate (``surrogateescape``): it fails only its own document.
     """
+    read = progress.read if progress is not None else None
     if path == STDIN:
-        return "<stdin>", _decoded(_stdin(), "<stdin>", close=False)
-    return path, _decoded(_open(path), path, close=True)
+        return "<stdin>", _decoded(_stdin(), "<stdin>", close=False, read=read)
+    return path, _decoded(_open(path), path, close=True, read=read)
 
 
 #: Bytes read at a time: whatever has arrived, up to this.
 BLOCK = 1 << 16
 
 
-def _decoded(raw: IO[bytes], name: str, *, close: bool) -> Iterator[str]:
+def _decoded(raw: IO[bytes], name: str, *, close: bool, read: Callable[[int], None] | None = None) -> Iterator[str]:
     """The text of ``raw`` in blocks, each as soon as it arrives (``read1``: what a pipe
-    has); ``raw`` is closed at the end if ``close``."""
+    has), each block's size told to ``read``; ``raw`` is closed at the end if ``close``."""
     decoder = codecs.getincrementaldecoder("utf-8")("surrogateescape")
-    read = getattr(raw, "read1", raw.read)
+    take = getattr(raw, "read1", raw.read)
     try:
-        while block := read(BLOCK):
+        while block := take(BLOCK):
+            if read is not None:
+                read(len(block))
             yield decoder.decode(block)
         if rest := decoder.decode(b"", final=True):
             yield rest
@@ -320,18 +325,23 @@ def solve(
     if jobs > 1 and fmt is not Format.table:
         _solve_on(jobs, sources, options, fmt.value, chosen, output)
     with _destination(output, sources) as out:
-        progress = ProgressCount(PROGRESS_AFTER) if _shows_progress(out) else None
+        progress = ProgressCount(PROGRESS_AFTER, _size(sources)) if _shows_progress(out) else None
         outcomes: Iterable[Outcome]
         if jobs > 1:
             from .parallel import solve_parallel
 
             # Whole texts: the documents are shared out before any is read.
             outcomes = _each_file(
-                sources, lambda text, name: solve_parallel(text, name, options, jobs=jobs), stream=False
+                sources,
+                lambda text, name: solve_parallel(text, name, options, jobs=jobs),
+                stream=False,
+                progress=progress,
             )
         elif progress is not None:
             outcomes = _each_file(
-                sources, lambda text, name: solve_items(_counted(iter_systems(text, name), progress, name), options)
+                sources,
+                lambda text, name: solve_items(_counted(iter_systems(text, name), progress, name), options),
+                progress=progress,
             )
         else:
             outcomes = _each_file(sources, lambda text, name: solve_text(text, name, options))
@@ -354,10 +364,12 @@ def _solve_on(jobs: int, sources: list[str], options: Options, fmt: str, units: 
     from .parallel import solve_parallel
     from .render import render_one, write_rendered
 
+    progress = None  # set below when shown; items() reads it as it runs
+
     def items() -> Iterator[tuple[str, str | None]]:
         for path in sources:
             try:
-                name, text = _read(path)
+                name, text = _read(path, progress)
             except SpringnetError as exc:
                 yield render_one(Failure(name=None, source=path, error=exc), fmt, units), str(exc)
                 continue
@@ -367,7 +379,8 @@ def _solve_on(jobs: int, sources: list[str], options: Options, fmt: str, units: 
     with _destination(output, sources) as out:
         rendered: Iterable[tuple[str, str | None]] = items()
         if _shows_progress(out):
-            rendered = _counting(rendered, ProgressCount(PROGRESS_AFTER))
+            progress = ProgressCount(PROGRESS_AFTER, _size(sources))
+            rendered = _counting(rendered, progress)
         try:
             for error in write_rendered(rendered, out, fmt, units):
                 if error is not None:
@@ -394,6 +407,17 @@ def _output_units(system: UnitSystem, overrides: dict[str, str | None]) -> Any:
 
 #: A run shows its progress on a terminal once it has lasted this long (s): never a quick one.
 PROGRESS_AFTER = 1.0
+
+
+def _size(sources: list[str]) -> int | None:
+    """The bytes in all ``sources``, or ``None`` when one is a pipe (or not a plain file)."""
+    total = 0
+    for path in sources:
+        if path == STDIN or not os.path.isfile(path):
+            return None
+        with suppress(OSError):
+            total += os.path.getsize(path)
+    return total
 
 
 def _shows_progress(out: IO[str]) -> bool:

@@ -654,22 +654,26 @@ def write_rendered(
 
 
 class ProgressCount:
-    """How many systems are solved, and what is being read or solved now, on stderr.
+    """How much of the input is read, how many systems are solved, and what is being read
+    or solved now, on stderr.
 
     Shown only once a run has lasted ``after`` seconds, so a quick run never flickers.
-    A timer thread starts the display, and rich's own thread redraws it, so the count and
-    the elapsed time keep moving while one big network is read or reduced. Messages
-    written to stderr meanwhile appear above it. Safe to call from the main thread while
-    the timer starts it.
+    A timer thread starts the display, and rich's own thread redraws it, so it keeps
+    moving while one big network is read or reduced. The bar fills as the input is read
+    (``total_bytes``: the files' sizes; ``None`` for a pipe, whose length is unknown).
+    Messages written to stderr meanwhile appear above it. Safe to call from the main
+    thread while the timer starts it.
     """
 
-    def __init__(self, after: float = 1.0) -> None:
+    def __init__(self, after: float = 1.0, total_bytes: int | None = None) -> None:
         import threading
         import time
 
         self._began = time.monotonic()
         self._lock = threading.Lock()
         self._done = 0
+        self._read = 0
+        self._total = total_bytes
         self._doing = ""
         self._closed = False
         self._live: Any = None
@@ -680,7 +684,7 @@ class ProgressCount:
 
     def _start(self) -> None:
         from rich.console import Console
-        from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+        from rich.progress import BarColumn, DownloadColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
         from rich.table import Column
 
         with self._lock:
@@ -689,14 +693,16 @@ class ProgressCount:
             # Fixed widths for all but what is being done, which a narrow terminal cuts short.
             live = Progress(
                 SpinnerColumn(table_column=Column(no_wrap=True, min_width=1)),
+                BarColumn(bar_width=20),
+                DownloadColumn(table_column=Column(no_wrap=True, min_width=13)),
                 TimeElapsedColumn(table_column=Column(no_wrap=True, min_width=7)),
-                TextColumn("{task.completed:,} solved", table_column=Column(no_wrap=True, min_width=16)),
+                TextColumn("{task.fields[solved]:,} solved", table_column=Column(no_wrap=True, min_width=16)),
                 TextColumn("{task.description}", table_column=Column(no_wrap=True, overflow="ellipsis", ratio=1)),
                 console=Console(stderr=True),
                 transient=True,
                 redirect_stdout=False,  # results go to stdout's own stream, never through rich
             )
-            self._task = live.add_task(self._doing, total=None, completed=self._done)
+            self._task = live.add_task(self._doing, total=self._total, completed=self._read, solved=self._done)
             live.tasks[0].start_time = self._began  # the time elapsed since the run began
             live.start()
             self._live = live
@@ -708,13 +714,20 @@ class ProgressCount:
             if self._live is not None:
                 self._live.update(self._task, description=what)
 
+    def read(self, size: int) -> None:
+        """Count ``size`` bytes more of the input as read."""
+        with self._lock:
+            self._read += size
+            if self._live is not None:
+                self._live.update(self._task, completed=self._read)
+
     def done(self) -> None:
         """Count one system more as solved (or failed)."""
         with self._lock:
             self._done += 1
             self._doing = ""
             if self._live is not None:
-                self._live.update(self._task, completed=self._done, description="")
+                self._live.update(self._task, solved=self._done, description="")
 
     def close(self) -> None:
         self._timer.cancel()

@@ -354,6 +354,8 @@ def test_the_progress_display_changes_nothing_on_stdout(monkeypatch: pytest.Monk
     assert (shown.exit_code, shown.stdout) == (plain.exit_code, plain.stdout) == (1, plain.stdout)
     if jobs == "1":  # one process: what is being read and solved is named
         assert f"reading {FIG}" in seen and "solving <stdin>#3 (1 spring)" in seen
+    assert cli._size([BATCH, FIG]) == Path(BATCH).stat().st_size + Path(FIG).stat().st_size
+    assert cli._size([BATCH, "-"]) is None  # a pipe's length is not known
 
 
 def test_progress_is_shown_only_on_a_terminal_that_results_do_not_use(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -74,15 +74,22 @@ def test_progress_starts_only_once_a_run_is_slow_and_counts_what_is_done() -> No
     quick.close()
     assert quick._live is None  # closed before its time: never shown
 
-    slow = ProgressCount(after=0.01)
+    slow = ProgressCount(after=0.01, total_bytes=1000)
+    slow.read(200)  # before it shows: counted all the same
     slow.doing("solving f#1 (10 springs)")
     deadline = time.monotonic() + 10
     while slow._live is None and time.monotonic() < deadline:
         time.sleep(0.01)
     (task,) = slow._live.tasks
-    assert (task.completed, task.description) == (0, "solving f#1 (10 springs)")
+    assert (task.completed, task.total, task.fields["solved"], task.description) == (
+        200,
+        1000,
+        0,
+        "solving f#1 (10 springs)",
+    )
+    slow.read(300)
     slow.done()
-    assert (task.completed, task.description) == (1, "")
+    assert (task.completed, task.fields["solved"], task.description) == (500, 1, "")
     assert task.start_time == slow._began
     slow.close()
     assert not slow._live.live.is_started
