@@ -420,6 +420,11 @@ def _size(sources: list[str]) -> int | None:
     return total
 
 
+def _count(n: int, thing: str) -> str:
+    """``1 spring``, ``1,000 springs``."""
+    return f"{n:,} {thing}{'s' * (n != 1)}"
+
+
 def _shows_progress(out: IO[str]) -> bool:
     """Progress goes to stderr when it is a terminal, unless stdout's results go to the
     same screen (they show the progress themselves, and would be torn by the display)."""
@@ -434,8 +439,7 @@ def _counted(
     progress.doing(f"reading {name}")
     for item in items:
         if not isinstance(item, Failure):
-            n = len(item.springs) if isinstance(item, System) else 0
-            springs = f" ({n:,} spring{'s' * (n != 1)})" if isinstance(item, System) else ""
+            springs = f" ({_count(len(item.springs), 'spring')})" if isinstance(item, System) else ""
             progress.doing(f"solving {item.source}{springs}")
         yield item
         del item  # not held while the next system is read
@@ -797,8 +801,8 @@ def check(files: Files = None) -> None:
     def checked() -> Iterator[System | Pendulum | Failure]:
         for outcome in _each_file(_sources(files), iter_systems):
             if isinstance(outcome, System):
-                dampers = f", {len(outcome.dampers)} dampers" if outcome.dampers else ""
-                typer.echo(f"ok {outcome.source} {outcome.name}: {len(outcome.springs)} springs{dampers}")
+                dampers = f", {_count(len(outcome.dampers), 'damper')}" if outcome.dampers else ""
+                typer.echo(f"ok {outcome.source} {outcome.name}: {_count(len(outcome.springs), 'spring')}{dampers}")
             elif isinstance(outcome, Pendulum):
                 what = "simple pendulum" if outcome.kind == "pendulum" else "compound pendulum"
                 typer.echo(f"ok {outcome.source} {outcome.name}: {what}")

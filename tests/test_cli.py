@@ -403,3 +403,8 @@ def test_a_closed_stdin_is_a_clear_error() -> None:
     )
     assert closed.returncode == 1
     assert closed.stderr == "<stdin>: cannot read: standard input is closed\n"
+
+
+def test_check_counts_in_words() -> None:
+    result = run("check", "-", stdin="mass: 1\nsprings: [[mass, ground, 1]]\ndampers: [[mass, ground, 2]]\n")
+    assert result.stdout == "ok <stdin>#1 <stdin>#1: 1 spring, 1 damper\n"
