@@ -325,8 +325,8 @@ def _read_halves(text: str, near: int | None = None) -> Any:
     if not last.startswith(indent + "- ") or body[:1] not in ("[", "{") or last[-1:] not in ("]", "}"):
         return None
     # The list's key: the first top-level key with its first item right below it, at the
-    # cut's indent (a scan from the top, not over the whole first half). That the cut is
-    # in this list is checked below, on the data: the first half must end in it.
+    # cut's indent. That the cut is in this list is checked below: no other key-like line
+    # before the cut, and on the data, the first half must end in it.
     key = _TOP_KEY.search(text, 0, cut)
     while key is not None:
         first = _ITEM.search(text, key.end(), cut + 1)
@@ -346,6 +346,11 @@ def _read_halves(text: str, near: int | None = None) -> Any:
     worker = threading.Thread(target=read_tail, daemon=True)
     worker.start()
     try:
+        # No line that looks like a top-level key between the key and the cut: else the
+        # key found may be text in a quoted scalar, and the cut in another list. Looked for
+        # while the worker reads, so the scan costs little.
+        if _TOP_KEY.search(text, key.end(), cut) is not None:
+            return None
         head = fast(text[:cut])
     except Exception:  # noqa: BLE001
         return None

@@ -258,3 +258,14 @@ def test_kept_errors_hold_no_frames() -> None:
     assert all(d.error is not None and d.error.__traceback__ is None for d in docs)
     (failure,) = solve_text("mass: 1\nsprings: [[mass, ground, -4]]\n", "f.yaml")
     assert not failure.ok and failure.error.__traceback__ is None and failure.error.__context__ is None
+
+
+def test_halves_are_not_fooled_by_a_key_inside_a_quoted_scalar() -> None:
+    """The second review's counterexample: 'springs:' at column 0 inside a quoted string."""
+    from springnet.yamlio import _read_halves
+
+    text = (
+        'name: x\nnote: {a: "x\nsprings:\n    - [f, g, 1]\n y"}\nmass: 1\nsprings:\n'
+        "  - between:\n    - [mass, a]\n    - [a, ground]\n    - [b, c]\n"
+    )
+    assert _read_halves(text, near=text.index("    - [a, ground]")) is None
