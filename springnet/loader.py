@@ -191,6 +191,8 @@ def _ground(doc: _Document, data: dict[str, Any]) -> tuple[str, ...]:
     if isinstance(value, list):
         if not value:
             raise doc.error(("ground",), "give at least one support node")
+        if all(type(v) is str and v for v in value):  # the common case: names, as _node takes them
+            return tuple(dict.fromkeys(value))
         return tuple(dict.fromkeys(_node(doc, ("ground", i), v) for i, v in enumerate(value)))
     return (_node(doc, ("ground",), value),)
 
