@@ -312,18 +312,13 @@ def _apply_rules(
         if row is None:
             continue
         if len(row) == 2:
-            # The hot loop, written out: the rules' bookkeeping inline, a third quicker.
-            (a, ea), (b, eb) = row.items()
-            del adj[node]
-            k1, k2 = ks[ea], ks[eb]
-            k = k1 / (1.0 + k1 / k2) if k1 <= k2 else k2 / (1.0 + k2 / k1)  # series(), inline
-            name = namer.next("S")
-            # tuple.__new__, not Step(...): the named tuple's __new__ is Python code.
-            steps.append(new(Step, ("series", (names[ea], names[eb]), name, k)))
-            # On along the chain while its far end is an inner node with two springs: each
-            # joins the series in turn, and the ends' adjacency is touched once per chain.
-            # (No dead end waits: the walk starts only when there is none.)
-            prev = node
+            # The hot loop, written out. From ``node``'s first neighbour ``a``, on along the
+            # chain while the far end is an inner node with two springs: each joins the
+            # series in turn, and the ends' adjacency is touched once per chain. (No dead
+            # end waits: the walk starts only when there is none.)
+            (a, ea), _ = row.items()
+            name, k = names[ea], ks[ea]
+            prev, b = a, node
             while b is not GROUND and b != mass:
                 row = adj[b]
                 if len(row) != 2:
@@ -334,8 +329,9 @@ def _apply_rules(
                     break
                 del adj[b]
                 k1, k2 = k, ks[edge]
-                k = k1 / (1.0 + k1 / k2) if k1 <= k2 else k2 / (1.0 + k2 / k1)
+                k = k1 / (1.0 + k1 / k2) if k1 <= k2 else k2 / (1.0 + k2 / k1)  # series(), inline
                 joined = namer.next("S")
+                # tuple.__new__, not Step(...): the named tuple's __new__ is Python code.
                 steps.append(new(Step, ("series", (name, names[edge]), joined, k)))
                 name, prev, b = joined, b, onward
             row_a, row_b = adj[a], adj[b]
