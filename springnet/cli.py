@@ -142,7 +142,11 @@ def _open(path: str) -> IO[bytes]:
     except PermissionError:
         raise SourceError("cannot read: permission denied", file=path) from None
     except OSError as exc:
-        raise SourceError(f"cannot read: {exc.strerror or exc}", file=path) from None
+        raise _unreadable(exc, path) from None
+
+
+def _unreadable(exc: OSError, name: str) -> SourceError:
+    return SourceError(f"cannot read: {exc.strerror or exc}", file=name)
 
 
 def _read(path: str, progress: Any = None) -> tuple[str, str]:
@@ -152,7 +156,7 @@ def _read(path: str, progress: Any = None) -> tuple[str, str]:
     try:
         data = fh.read()
     except OSError as exc:
-        raise SourceError(f"cannot read: {exc.strerror or exc}", file=name) from None
+        raise _unreadable(exc, name) from None
     finally:
         if path != STDIN:
             fh.close()
@@ -232,7 +236,7 @@ def _decoded(raw: IO[bytes], name: str, *, close: bool, read: Callable[[int], No
         if rest := decoder.decode(b"", final=True):
             yield rest
     except OSError as exc:
-        raise SourceError(f"cannot read: {exc.strerror or exc}", file=name) from None
+        raise _unreadable(exc, name) from None
     finally:
         if close:
             raw.close()

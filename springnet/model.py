@@ -103,11 +103,14 @@ class Step(NamedTuple):
     k: float | None
 
     def to_dict(self) -> dict[str, Any]:
-        # ``springs`` stays a tuple: JSON writes it as a list. One C-level call per step.
-        return dict(zip(_STEP_KEYS, self, strict=True))
+        return step_dicts((self,))[0]
 
 
-_STEP_KEYS = Step._fields
+def step_dicts(steps: tuple[Step, ...]) -> list[dict[str, Any]]:
+    """The steps as JSON objects. Dict displays in one comprehension, not a method call a
+    step: 0.3 s instead of 0.8 s for 10^6 steps. ``springs`` stays a tuple: JSON writes it
+    as a list."""
+    return [{"rule": r, "springs": s, "result": n, "k": k} for r, s, n, k in steps]
 
 
 @dataclass(frozen=True, slots=True)
@@ -260,8 +263,7 @@ class Result:
             return out
         out["method"] = self.reduction.method
         if steps:
-            # Dict displays, not Step.to_dict(): 0.3 s instead of 0.8 s for 10^6 steps.
-            out["steps"] = [{"rule": r, "springs": s, "result": n, "k": k} for r, s, n, k in self.reduction.steps]
+            out["steps"] = step_dicts(self.reduction.steps)
         out["unused"] = list(self.reduction.unused)
         if self.loads is not None:
             if not self.sensitivity_only:
