@@ -23,13 +23,24 @@ from .yamlio import field_name
 Path = tuple[str | int, ...]
 
 MASS_KEYS = ("value", "at")
-INERTIA_KEYS = ("inertia_pivot", "inertia_cm", "radius_of_gyration")
-#: Each kind of system and the keys it takes.
+INERTIA_KEYS = ("inertia_pivot", "inertia_cm", "radius_of_gyration_pivot", "radius_of_gyration_cm")
+#: Each kind of system and the keys it takes (a bare ``radius_of_gyration`` is refused
+#: with a message of its own: textbooks give it about the pivot or about the centre).
 KINDS: dict[str, tuple[str, ...]] = {
-    "translational": ("name", "kind", "mass", "ground", "springs", "dampers", "force", "gravity", "initial"),
+    "translational": ("name", "kind", "mass", "weight", "ground", "springs", "dampers", "force", "gravity", "initial"),
     "torsional": ("name", "kind", "inertia", "ground", "springs", "dampers", "force", "initial"),
     "pendulum": ("name", "kind", "length", "gravity", "initial"),
-    "compound": ("name", "kind", "mass", "pivot_to_cm", *INERTIA_KEYS, "gravity", "initial"),
+    "compound": (
+        "name",
+        "kind",
+        "mass",
+        "weight",
+        "pivot_to_cm",
+        *INERTIA_KEYS,
+        "radius_of_gyration",
+        "gravity",
+        "initial",
+    ),
 }
 STANDARD_GRAVITY = 9.80665  # m/s²
 #: ``k: rigid`` joins a spring's two nodes into one; it is kept as an infinite stiffness.
@@ -172,18 +183,28 @@ def _force(doc: _Document, value: Any, dimension: str = "force") -> float:
     raise doc.error(("force",), f"force must be a finite, non-zero number (N), got {got}")
 
 
-def _mass(doc: _Document, data: dict[str, Any]) -> tuple[float, str]:
-    if "mass" not in data:
-        raise doc.error((), "mass: missing: give the mass in kg, e.g. 'mass: 2.0'")
-    value = data["mass"]
+def _mass(doc: _Document, data: dict[str, Any], gravity: float | None = None) -> tuple[float, str]:
+    """The mass (kg) and its node: from ``mass:``, or from ``weight:`` as m = W/g (the
+    system's ``gravity``, else standard gravity)."""
+    if "mass" in data and "weight" in data:
+        raise doc.error(("weight",), "give 'mass' or 'weight', not both", key=True)
+    key = "weight" if "weight" in data else "mass"
+    if key not in data:
+        raise doc.error((), "mass: missing: give the mass in kg, e.g. 'mass: 2.0' (or its weight: 'weight: 19.6 N')")
+    value = data[key]
+    what, dimension, unit = ("weight", "force", "N") if key == "weight" else ("mass", "mass", "kg")
+    path: Path = (key,)
+    at = "mass"
     if isinstance(value, dict):
-        _check_keys(doc, ("mass",), value, MASS_KEYS)
+        _check_keys(doc, (key,), value, MASS_KEYS)
         if "value" not in value:
-            raise doc.error(("mass",), "missing 'value': the mass in kg, e.g. {value: 2.0, at: cart}")
-        m = _positive(doc, ("mass", "value"), value["value"], "mass", dimension="mass")
-        at = _node(doc, ("mass", "at"), value["at"]) if "at" in value else "mass"
-        return m, at
-    return _positive(doc, ("mass",), value, "mass", dimension="mass"), "mass"
+            raise doc.error((key,), f"missing 'value': the {what} in {unit}, e.g. {{value: 2.0, at: cart}}")
+        at = _node(doc, (key, "at"), value["at"]) if "at" in value else "mass"
+        path, value = (key, "value"), value["value"]
+    m = _positive(doc, path, value, what, dimension=dimension)
+    if key == "weight":
+        m = _in_range(doc, path, m / (gravity if gravity is not None else STANDARD_GRAVITY), "the mass W/g")
+    return m, at
 
 
 def _ground(doc: _Document, data: dict[str, Any]) -> tuple[str, ...]:
@@ -486,8 +507,8 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum:
         at_path: Path = ("inertia", "at")
         spring_kind = TORSION_SPRINGS
     else:
-        mass, at = _mass(sub, data)
-        at_path = ("mass", "at")
+        mass, at = _mass(sub, data, _gravity(sub, data, None))
+        at_path = ("weight" if "weight" in data else "mass", "at")
         spring_kind = SPRINGS
     ground = _ground(sub, data)
     if at in ground:
@@ -525,10 +546,19 @@ def _pendulum(sub: _Document, data: dict[str, Any], name: str, kind: str, where:
             raise sub.error((), "length: missing: give the pendulum's length in m, e.g. 'length: 1.0'")
         length = _positive(sub, ("length",), data["length"], "length", dimension="length")
         return Pendulum(name=name, kind=kind, gravity=gravity, length=length, initial=initial, **where)
-    for required, example in (("mass", "mass: 3.0"), ("pivot_to_cm", "pivot_to_cm: 0.25")):
-        if required not in data:
-            raise sub.error((), f"{required}: missing: e.g. '{required}: {example.split(': ')[1]}'")
-    mass = _positive(sub, ("mass",), data["mass"], "mass", dimension="mass")
+    if "radius_of_gyration" in data:
+        raise sub.error(
+            ("radius_of_gyration",),
+            "say about which point: 'radius_of_gyration_cm' (about the centre of mass, as most textbooks "
+            "give k_G) or 'radius_of_gyration_pivot' (about the pivot)",
+            key=True,
+        )
+    if "pivot_to_cm" not in data:
+        raise sub.error((), "pivot_to_cm: missing: e.g. 'pivot_to_cm: 0.25'")
+    if isinstance(data.get("mass", data.get("weight")), dict):
+        key = "mass" if "mass" in data else "weight"
+        raise sub.error((key,), f"a pendulum's {key} is a number (it hangs from its pivot, not at a node)")
+    mass, _ = _mass(sub, data, gravity)
     r = _positive(sub, ("pivot_to_cm",), data["pivot_to_cm"], "pivot_to_cm", dimension="length")
     given = [k for k in INERTIA_KEYS if k in data]
     if len(given) != 1:
@@ -538,14 +568,17 @@ def _pendulum(sub: _Document, data: dict[str, Any], name: str, kind: str, where:
             f"give one of {options}" + (f", not {' and '.join(given)}" if len(given) > 1 else ""),
         )
     (which,) = given
-    dimension = "length" if which == "radius_of_gyration" else "moment of inertia"
+    dimension = "length" if which.startswith("radius_of_gyration") else "moment of inertia"
     value = _positive(sub, (which,), data[which], which.replace("_", " "), dimension=dimension)
     if which == "inertia_pivot":
         j = value
     elif which == "inertia_cm":
         j = value + mass * r * r  # the parallel-axis theorem
+    elif which == "radius_of_gyration_cm":
+        j = mass * (value * value + r * r)  # k_G about the centre, then the parallel axis
     else:
         j = mass * value * value  # the radius of gyration about the pivot
+    j = _in_range(sub, (which,), j, "the inertia about the pivot")
     if j < mass * r * r * (1.0 - 1e-12):
         raise sub.error(
             (which,),

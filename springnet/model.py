@@ -88,6 +88,27 @@ class Pendulum:
         return self.length if self.kind == "pendulum" else self.inertia_pivot  # type: ignore[return-value]
 
 
+class Note(NamedTuple):
+    """A note on a result whose quantities are written in the output's units.
+
+    ``template`` has ``{0}``, ``{1}``, … where ``values`` go: each an SI magnitude and its
+    dimension (a name of :data:`springnet.units.DIMENSIONS`).
+    """
+
+    template: str
+    values: tuple[tuple[float, str], ...] = ()
+
+    def text(self, units: Any = None) -> str:
+        from .units import quantity_text
+
+        return self.template.format(*(quantity_text(v, d, units) for v, d in self.values))
+
+
+def note_text(note: Note | str, units: Any = None) -> str:
+    """A note as text, its quantities in ``units`` (SI without)."""
+    return note if isinstance(note, str) else note.text(units)
+
+
 class Step(NamedTuple):
     """One application of a reduction rule.
 
@@ -218,7 +239,7 @@ class Result:
     damping: Damping | None = None
     motion: Motion | None = None
     extra: dict[str, Any] = field(default_factory=dict)
-    notes: tuple[str, ...] = ()
+    notes: tuple[Note | str, ...] = ()
     ok: bool = field(default=True, init=False)
 
     @property
@@ -258,7 +279,7 @@ class Result:
         if self.motion is not None:
             out.update(self.motion.to_dict())
         if self.notes:
-            out["notes"] = list(self.notes)
+            out["notes"] = [note_text(n) for n in self.notes]
         if self.reduction is None:
             return out
         out["method"] = self.reduction.method

@@ -10,7 +10,7 @@ from typing import Any
 from .dynamics import damping, free_motion, natural, pendulum_amplitude, period_at_amplitude, sample
 from .errors import FreeBodyError, InputError, SpringnetError, UnsolvableError
 from .loader import iter_systems
-from .model import Damping, Failure, Oscillation, Outcome, Pendulum, Reduction, Result, System
+from .model import Damping, Failure, Note, Oscillation, Outcome, Pendulum, Reduction, Result, System
 from .reduce import GROUND, node_map, reduce_system
 
 
@@ -44,11 +44,11 @@ def solve_system(system: System | Pendulum, options: Options | None = None) -> R
         )
     oscillation = _natural(system, reduction.keq, system.mass, "mass" if system.kind == "translational" else "inertia")
     extra: dict[str, float] = {}
-    notes: list[str] = []
+    notes: list[Note | str] = []
     if system.gravity is not None:
         delta = system.mass * system.gravity / reduction.keq
         extra["static_deflection"] = delta
-        notes.append(f"under gravity the mass settles {delta:.6g} m lower; ω = √(g/δ)")
+        notes.append(Note("under gravity the mass settles {0} lower; ω = √(g/δ)", ((delta, "length"),)))
     damped = _damping(system, reduction) if system.dampers else None
     motion = None
     if system.initial is not None:

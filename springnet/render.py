@@ -14,7 +14,8 @@ from typing import IO, Any
 
 import orjson
 
-from .model import Outcome, Result
+from .model import Outcome, Result, note_text
+from .units import DIMENSIONS, quantity_text, unit_label
 
 CSV_COLUMNS = ("name", "source", "keq", "mass", "omega", "frequency", "period", "error")
 
@@ -57,7 +58,10 @@ def _object(outcome: Outcome, units: Any, *, steps: bool = True) -> dict[str, An
     obj = outcome.to_dict(steps=steps)
     if units is None or units.plain or not isinstance(outcome, Result):
         return obj
-    return units.convert(obj, outcome.kind)
+    converted = units.convert(obj, outcome.kind)
+    if outcome.notes:
+        converted["notes"] = [note_text(n, units) for n in outcome.notes]
+    return converted
 
 
 def write_ndjson(outcomes: Iterable[Outcome], out: IO[str], units: Any = None) -> Iterator[Outcome]:
@@ -102,19 +106,16 @@ def _num(x: float) -> str:
     return f"{x + 0.0:.6g}"  # + 0.0: no "-0" for a negative zero
 
 
-#: Units of stiffness, deflection, force and energy by kind of network.
-UNITS = {
-    "translational": {"k": "N/m", "x": "m", "F": "N", "E": "J"},
-    "torsional": {"k": "N·m/rad", "x": "rad", "F": "N·m", "E": "J"},
-}
+def _in(dimension: str, units: Any) -> tuple[str, float]:
+    """The unit a quantity of ``dimension`` is shown in, and the factor from SI to it."""
+    if units is None:
+        return unit_label(DIMENSIONS[dimension].si), 1.0
+    return unit_label(units.unit(dimension)), units.factor(dimension)
 
 
 def _stiffness(r: Result, units: Any) -> tuple[str, float]:
     """The unit a system's stiffnesses are shown in, and the factor from SI to it."""
-    if units is None:
-        return UNITS[r.kind]["k"], 1.0
-    dimension = "torsional stiffness" if r.kind == "torsional" else "stiffness"
-    return unit_label(units.unit(dimension)), units.factor(dimension)
+    return _in("torsional stiffness" if r.kind == "torsional" else "stiffness", units)
 
 
 def _steps_headers(r: Result, units: Any = None) -> tuple[str, ...]:
@@ -226,49 +227,52 @@ DAMPING: list[Column] = [
 ]
 
 
-def _motion(r: Result) -> str:
-    text = _motion_x(r)
-    return text if r.kind == "translational" else "θ" + text[1:]
+def _motion_text(units: Any) -> Callable[[Result], str]:
+    """The free motion's formula, its amplitude (or constants) in the output's units; ω,
+    β and φ in rad/s, 1/s and rad, so that the argument of the cosine is in radians."""
+
+    def text(r: Result) -> str:
+        m = r.motion
+        assert m is not None
+        unit, factor = _in("length" if r.kind == "translational" else "angle", units)
+        x = "x" if r.kind == "translational" else "θ"
+
+        def q(value: float) -> str:
+            return f"{_num(value * factor)} {unit}"
+
+        if m.regime == "undamped":
+            return f"{x} = {q(m.amplitude)}·cos({_num(m.omega)}·t − {_num(m.phase)})"  # type: ignore[arg-type]
+        if m.regime == "underdamped":
+            return (
+                f"{x} = {q(m.amplitude)}·e^(−{_num(m.decay_rate)}·t)·"  # type: ignore[arg-type]
+                f"cos({_num(m.damped_omega)}·t − {_num(m.phase)})"  # type: ignore[arg-type]
+            )
+        c = m.constants
+        assert c is not None
+        if m.regime == "critically damped":
+            return f"{x} = ({q(c['C1'])} + {q(c['C2'])}/s·t)·e^(−{_num(m.decay_rate)}·t)"
+        second = f"{'−' if c['C2'] < 0 else '+'} {q(abs(c['C2']))}"
+        return f"{x} = {q(c['C1'])}·e^(−{_num(-c['s1'])}·t) {second}·e^(−{_num(-c['s2'])}·t)"
+
+    return text
 
 
-def _motion_x(r: Result) -> str:
-    m = r.motion
-    assert m is not None
-    if m.regime == "undamped":
-        return f"x = {_num(m.amplitude)}·cos({_num(m.omega)}·t − {_num(m.phase)})"  # type: ignore[arg-type]
-    if m.regime == "underdamped":
-        return (
-            f"x = {_num(m.amplitude)}·e^(−{_num(m.decay_rate)}·t)·"  # type: ignore[arg-type]
-            f"cos({_num(m.damped_omega)}·t − {_num(m.phase)})"  # type: ignore[arg-type]
-        )
-    c = m.constants
-    assert c is not None
-    if m.regime == "critically damped":
-        return f"x = ({_num(c['C1'])} + {_num(c['C2'])}·t)·e^(−{_num(m.decay_rate)}·t)"
-    second = f"{'−' if c['C2'] < 0 else '+'} {_num(abs(c['C2']))}"
-    return f"x = {_num(c['C1'])}·e^(−{_num(-c['s1'])}·t) {second}·e^(−{_num(-c['s2'])}·t)"
+def _motion_columns(rotational: bool, units: Any) -> list[Column]:
+    x0, v0 = ("θ0", "θ'0") if rotational else ("x0", "v0")
+    dims = ("angle", "angular velocity") if rotational else ("length", "velocity")
+    return [
+        _NAME,
+        (x0, dims[0], lambda r: r.motion.x0),
+        (v0, dims[1], lambda r: r.motion.v0),
+        ("motion (t in s)", None, _motion_text(units)),
+    ]
 
-
-MOTION: list[Column] = [
-    _NAME,
-    ("x0", None, lambda r: r.motion.x0),  # type: ignore[union-attr]
-    ("v0", None, lambda r: r.motion.v0),  # type: ignore[union-attr]
-    ("motion (m or rad, s)", None, _motion),
-]
 
 Section = tuple[str | None, tuple[str, ...], list[list[str]]]
 
 
-def unit_label(unit: str) -> str:
-    """A unit as a header writes it: ``N*m/rad`` → ``N·m/rad``, ``kg*m**2`` → ``kg·m²``."""
-    return unit.replace("**2", "²").replace("**3", "³").replace("*", "·")
-
-
 def _section(title: str | None, columns: list[Column], results: list[Result], units: Any = None) -> Section:
-    if units is None:
-        from .units import DIMENSIONS
-
-        si = {name: d.si for name, d in DIMENSIONS.items()}
+    si = {name: d.si for name, d in DIMENSIONS.items()}
     headers_all: list[str] = []
     factors: list[float | None] = []
     for label, dimension, _ in columns:
@@ -309,16 +313,17 @@ def _summaries(results: list[Result], units: Any = None) -> list[Section]:
         if damped:
             title = "damping" if kind != "torsional" else "damping (rotors)"
             sections.append(_section(title, _damping_columns(kind), damped, units))
-    moving = [r for r in results if r.motion is not None]
-    if moving:
-        sections.append(_section("free motion from x0, v0", MOTION, moving, units))
+    for rotational, title in ((False, "free motion from x0, v0"), (True, "free motion from θ0, θ'0")):
+        moving = [r for r in results if r.motion is not None and (r.kind != "translational") == rotational]
+        if moving:
+            sections.append(_section(title, _motion_columns(rotational, units), moving, units))
     return sections
 
 
 def _step_rows(r: Result, max_steps: int | None, units: Any = None) -> tuple[list[list[str]], list[str]]:
     """The rows of a system's steps table, and the notes printed under it."""
     if r.reduction is None:
-        return [], list(r.notes)
+        return [], [note_text(n, units) for n in r.notes]
     unit, factor = _stiffness(r, units)
     steps = r.reduction.steps
     shown = steps if max_steps is None else steps[:max_steps]
@@ -343,55 +348,87 @@ def _step_rows(r: Result, max_steps: int | None, units: Any = None) -> tuple[lis
         notes.append(f"keq = {r.formula.text}" if r.formula.text else str(r.formula.note))
     if r.damping is not None and r.damping.steps:
         rules = "; ".join(f"{s.rule} {', '.join(s.springs)} → {s.result or '(dropped)'}" for s in r.damping.steps)
-        notes.append(f"dampers: {rules}; c = {_num(r.damping.c)}")
-    return rows, [*notes, *r.notes]
+        damping = "torsional damping coefficient" if r.kind == "torsional" else "damping coefficient"
+        notes.append(f"dampers: {rules}; c = {quantity_text(r.damping.c, damping, units)}")
+    return rows, [*notes, *(note_text(n, units) for n in r.notes)]
 
 
-def _loads_headers(r: Result) -> tuple[str, ...]:
-    u = UNITS[r.kind]
-    return ("spring", "between", f"k ({u['k']})", f"deflection ({u['x']})", f"force ({u['F']})", "energy (J)", "share")
+def _load_units(r: Result, units: Any) -> dict[str, tuple[str, float]]:
+    rotational = r.kind != "translational"
+    return {
+        "k": _stiffness(r, units),
+        "x": _in("angle" if rotational else "length", units),
+        "F": _in("torque" if rotational else "force", units),
+        "E": _in("energy", units),
+    }
 
 
-def _sensitivity_headers(r: Result) -> tuple[str, ...]:
-    return ("rank", "spring", f"∂f/∂k (Hz per {UNITS[r.kind]['k']})", "share of energy")
+def _loads_headers(r: Result, units: Any = None) -> tuple[str, ...]:
+    u = {key: unit for key, (unit, _) in _load_units(r, units).items()}
+    return (
+        "spring",
+        "between",
+        f"k ({u['k']})",
+        f"deflection ({u['x']})",
+        f"force ({u['F']})",
+        f"energy ({u['E']})",
+        "share",
+    )
+
+
+def _sensitivity_unit(r: Result, units: Any) -> tuple[str, float]:
+    if units is None:
+        return f"Hz per {_stiffness(r, None)[0]}", 1.0
+    unit, factor = units.sensitivity(r.kind)
+    return unit_label(unit).replace("/(", " per ").rstrip(")"), factor
+
+
+def _sensitivity_headers(r: Result, units: Any = None) -> tuple[str, ...]:
+    return ("rank", "spring", f"∂f/∂k ({_sensitivity_unit(r, units)[0]})", "share of energy")
 
 
 _LEFT.update({"spring", "between"})
 
 
-def _load_rows(r: Result) -> list[list[str]]:
+def _load_rows(r: Result, units: Any = None) -> list[list[str]]:
+    f = {key: factor for key, (_, factor) in _load_units(r, units).items()}
     return [
         [
             s.name,
             " → ".join(s.between),
-            "rigid" if s.force is None else _num(s.k),
-            _num(s.deflection),
-            "—" if s.force is None else _num(s.force),
-            _num(s.energy),
+            "rigid" if s.force is None else _num(s.k * f["k"]),
+            _num(s.deflection * f["x"]),
+            "—" if s.force is None else _num(s.force * f["F"]),
+            _num(s.energy * f["E"]),
             f"{100 * s.energy_share:.1f}%",
         ]
         for s in r.loads.springs
     ]
 
 
-def _sensitivity_rows(r: Result) -> list[list[str]]:
+def _sensitivity_rows(r: Result, units: Any = None) -> list[list[str]]:
     share = {s.name: s.energy_share for s in r.loads.springs}
+    factor = _sensitivity_unit(r, units)[1]
     return [
-        [str(i), name, _num(value), f"{100 * share[name]:.1f}%"] for i, (name, value) in enumerate(r.loads.ranked(), 1)
+        [str(i), name, _num(value * factor), f"{100 * share[name]:.1f}%"]
+        for i, (name, value) in enumerate(r.loads.ranked(), 1)
     ]
 
 
-def _extra_tables(r: Result) -> list[tuple[str, tuple[str, ...], list[list[str]]]]:
+def _extra_tables(r: Result, units: Any = None) -> list[tuple[str, tuple[str, ...], list[list[str]]]]:
     """The loads and sensitivity tables a result carries: (title, headers, rows)."""
     if r.loads is None:
         return []
     tables: list[tuple[str, tuple[str, ...], list[list[str]]]] = []
     if not r.sensitivity_only:
-        u = UNITS[r.kind]
-        force = f"{_num(r.loads.force)} {u['F']} at the mass; it moves {_num(r.loads.displacement)} {u['x']}"
-        tables.append((f"{r.name}: static loads ({force})", _loads_headers(r), _load_rows(r)))
+        u = _load_units(r, units)
+        force = (
+            f"{_num(r.loads.force * u['F'][1])} {u['F'][0]} at the mass; "
+            f"it moves {_num(r.loads.displacement * u['x'][1])} {u['x'][0]}"
+        )
+        tables.append((f"{r.name}: static loads ({force})", _loads_headers(r, units), _load_rows(r, units)))
     title = f"{r.name}: springs by influence on f (stiffen the first to raise f most)"
-    tables.append((title, _sensitivity_headers(r), _sensitivity_rows(r)))
+    tables.append((title, _sensitivity_headers(r, units), _sensitivity_rows(r, units)))
     return tables
 
 
@@ -448,7 +485,7 @@ def write_table(
             _plain(out, _steps_headers(r, units), rows)
         for note in notes:
             out.write(f"  {note}\n")
-        for title, headers, extra in _extra_tables(r):
+        for title, headers, extra in _extra_tables(r, units):
             out.write(f"\n{title}\n")
             _plain(out, headers, extra)
     out.flush()
@@ -481,7 +518,7 @@ def _rich_tables(out: IO[str], results: list[Result], max_steps: int | None, uni
             console.print(f"[bold]{r.name}[/bold]")
         for note in notes:
             console.print(f"  {note}", markup=False, style="dim")
-        for title, headers, extra in _extra_tables(r):
+        for title, headers, extra in _extra_tables(r, units):
             console.print(table(title, headers, extra))
         console.print()
     if len(results) > TERMINAL_STEP_TABLES:

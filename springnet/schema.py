@@ -12,6 +12,8 @@ from __future__ import annotations
 import json
 from typing import Any
 
+from .loader import INERTIA_KEYS
+
 # A number and a unit, as pint reads it: "2 kN/m", "500 g", "3000 rpm", "0.01 kg·m²".
 QUANTITY_PATTERN = r"^\s*[-+]?(\d[\d_]*(\.\d*)?|\.\d+)([eE][-+]?\d+)?\s*[^\s\d].*$"
 
@@ -115,6 +117,7 @@ def _shape(fields: dict[str, Any]) -> dict[str, Any]:
 
 
 MASS = _quantity("mass", "500 g")
+WEIGHT = _quantity("weight", "10 lbf")
 LENGTH = _quantity("length", "10 mm")
 INERTIA_SHAPES = {
     "disc": _shape({"mass": MASS, "radius": LENGTH}),
@@ -179,6 +182,11 @@ def build() -> dict[str, Any]:
         "translational",
         {
             "mass": {"description": "the mass (kg) at node 'mass', or {value, at}", **_at(MASS)},
+            "weight": {
+                "description": "instead of mass: its weight W (N), m = W/g with the system's gravity "
+                "(else 9.80665 m/s²), or {value, at}",
+                **_at(WEIGHT),
+            },
             "ground": GROUND,
             "springs": _edges("k", "stiffness", "2 kN/m", rigid=True),
             "dampers": _edges("c", "damping coefficient", "12 N*s/m"),
@@ -209,16 +217,26 @@ def build() -> dict[str, Any]:
         "compound",
         {
             "mass": MASS,
+            "weight": WEIGHT,
             "pivot_to_cm": _quantity("distance from the pivot to the centre of mass", "25 cm"),
             "inertia_pivot": _quantity("moment of inertia about the pivot", "1 kg*m^2"),
             "inertia_cm": _quantity("moment of inertia about the centre of mass", "0.25 kg*m^2"),
-            "radius_of_gyration": _quantity("radius of gyration about the pivot", "0.58 m"),
+            "radius_of_gyration_pivot": _quantity("radius of gyration about the pivot (J = m·k²)", "0.58 m"),
+            "radius_of_gyration_cm": _quantity(
+                "radius of gyration about the centre of mass, k_G (J = m·(k_G² + r²))", "0.3 m"
+            ),
             "gravity": GRAVITY,
             "initial": _initial(True),
         },
         ["mass", "pivot_to_cm"],
     )
-    compound["oneOf"] = [{"required": [k]} for k in ("inertia_pivot", "inertia_cm", "radius_of_gyration")]
+    compound["allOf"] = [
+        {"oneOf": [{"required": [k]} for k in INERTIA_KEYS]},
+        {"oneOf": [{"required": ["mass"]}, {"required": ["weight"]}]},
+    ]
+    compound["required"] = [k for k in compound["required"] if k != "mass"]
+    translational["oneOf"] = [{"required": ["mass"]}, {"required": ["weight"]}]
+    translational["required"] = [k for k in translational["required"] if k != "mass"]
     systems = [translational, torsional, pendulum, compound]
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",

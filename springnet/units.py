@@ -8,6 +8,7 @@ another. Output can be given in other units (``--units us``, ``--stiffness-unit 
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from functools import cache
 from typing import Any
@@ -15,48 +16,63 @@ from typing import Any
 
 @dataclass(frozen=True)
 class Dimension:
-    """What a field holds: its name for messages, its SI unit, and pint's dimensionality."""
+    """What a field holds: its name for messages, its SI unit, pint's dimensionality, and
+    its power of angle.
+
+    pint (as SI) treats the radian as a plain number, so rad/s and Hz look alike to it.
+    springnet does not: ``angle`` is the power of angle the quantity carries (1 for an
+    angle or an angular speed, −1 for a torsional stiffness, 0 for the rest), and a
+    frequency counts cycles, one cycle being 2π rad. A unit may leave the angle out (rad
+    is implied: ``N*m`` for a torsional stiffness, ``1/s`` for an angular speed).
+    """
 
     name: str
     described: str  # e.g. "force/length"
     si: str
     exponents: tuple[tuple[str, int], ...]
+    angle: int = 0
 
 
-def _dim(name: str, described: str, si: str, **exponents: int) -> Dimension:
-    return Dimension(name, described, si, tuple(sorted((f"[{k}]", v) for k, v in exponents.items())))
+def _dim(name: str, described: str, si: str, angle: int = 0, **exponents: int) -> Dimension:
+    return Dimension(name, described, si, tuple(sorted((f"[{k}]", v) for k, v in exponents.items())), angle)
 
 
-#: Each kind of quantity springnet reads or writes. Angles are dimensionless, as in SI.
+#: Each kind of quantity springnet reads or writes.
 DIMENSIONS: dict[str, Dimension] = {
     d.name: d
     for d in (
         _dim("stiffness", "force/length", "N/m", mass=1, time=-2),
-        _dim("torsional stiffness", "torque/angle", "N*m/rad", mass=1, length=2, time=-2),
+        _dim("torsional stiffness", "torque/angle", "N*m/rad", -1, mass=1, length=2, time=-2),
         _dim("mass", "mass", "kg", mass=1),
         _dim("length", "length", "m", length=1),
         _dim("moment of inertia", "mass·length²", "kg*m**2", mass=1, length=2),
         _dim("pressure", "force/area", "Pa", mass=1, length=-1, time=-2),
         _dim("damping coefficient", "force·time/length", "N*s/m", mass=1, time=-1),
-        _dim("torsional damping coefficient", "torque·time/angle", "N*m*s/rad", mass=1, length=2, time=-1),
+        _dim("torsional damping coefficient", "torque·time/angle", "N*m*s/rad", -1, mass=1, length=2, time=-1),
         _dim("acceleration", "length/time²", "m/s**2", length=1, time=-2),
         _dim("force", "force", "N", mass=1, length=1, time=-2),
         _dim("torque", "force·length", "N*m", mass=1, length=2, time=-2),
-        _dim("angle", "angle", "rad"),
-        _dim("angular velocity", "angle/time", "rad/s", time=-1),
+        _dim("angle", "angle", "rad", 1),
+        _dim("angular velocity", "angle/time", "rad/s", 1, time=-1),
         _dim("velocity", "length/time", "m/s", length=1, time=-1),
-        _dim("frequency", "cycles/time", "Hz", time=-1),
+        _dim("frequency", "cycles/time", "Hz", 1, time=-1),
         _dim("time", "time", "s", time=1),
         _dim("energy", "energy", "J", mass=1, length=2, time=-2),
     )
 }
 
-#: Names for dimensionalities, to say what a wrong unit was (first match wins).
-_NAMES = {d.exponents: d.name for d in reversed(list(DIMENSIONS.values()))}
-_NAMES[()] = "a plain number"
-_NAMES[(("[time]", -1),)] = "1/time"
-_NAMES[DIMENSIONS["stiffness"].exponents] = "force/length (a stiffness)"
-_NAMES[DIMENSIONS["torque"].exponents] = "torque or energy"
+#: Names for dimensionalities (and powers of angle), to say what a wrong unit was.
+_NAMES: dict[tuple[tuple[tuple[str, int], ...], int], str] = {
+    (d.exponents, d.angle): d.name for d in reversed(list(DIMENSIONS.values()))
+}
+_NAMES[((), 0)] = "a plain number"
+_NAMES[((("[time]", -1),), 0)] = "1/time"
+_NAMES[((("[time]", -1),), 1)] = "a frequency or an angular speed"
+_NAMES[(DIMENSIONS["stiffness"].exponents, 0)] = "force/length (a stiffness)"
+_NAMES[(DIMENSIONS["torque"].exponents, 0)] = "torque or energy"
+_NAMES[(DIMENSIONS["torque"].exponents, -1)] = "torque/angle (a torsional stiffness)"
+_NAMES[((("[length]", -1), ("[mass]", 1)), 0)] = "mass/length"
+_NAMES[((("[mass]", 1), ("[time]", -1)), 0)] = "force·time/length (a damping coefficient)"
 
 
 #: A quantity is a number and a unit: a longer text is refused unread.
@@ -67,11 +83,19 @@ class UnitError(ValueError):
     """A quantity that cannot be read, or of the wrong dimension; the loader adds where."""
 
 
+#: Units vibration engineers write that pint lacks or defines otherwise: a revolution
+#: and cycles per second or minute are turns (2π rad), not counts.
+_EXTRA_UNITS = ("rev = turn", "rps = turn / second", "cps = turn / second", "cpm = turn / minute")
+
+
 @cache
 def registry() -> Any:
     import pint
 
-    return pint.UnitRegistry()
+    ureg: Any = pint.UnitRegistry(on_redefinition="ignore")
+    for definition in _EXTRA_UNITS:
+        ureg.define(definition)
+    return ureg
 
 
 def _clean(text: str) -> str:
@@ -79,35 +103,111 @@ def _clean(text: str) -> str:
     return text.replace("·", "*").replace("×", "*").replace("²", "**2").replace("³", "**3").replace("µ", "u")
 
 
-def to_si(text: str, dimension: str) -> float:
-    """The magnitude in SI of a quantity written ``text``, which must have ``dimension``."""
-    want = DIMENSIONS[dimension]
+def _parse(text: str, what: str) -> Any:
+    """``text`` as a pint quantity (a bare number is a dimensionless one)."""
     if len(text) > MAX_TEXT:
-        raise UnitError(f"cannot read a text of {len(text)} characters as a quantity")
+        raise UnitError(f"cannot read a text of {len(text)} characters as {what}")
+    if not text.strip():
+        raise UnitError(f"cannot read an empty text as {what}")
     ureg = registry()
     try:
         quantity = ureg.Quantity(_clean(text))
     except Exception as exc:  # noqa: BLE001 - pint's parser fails in many ways (even assert) on bad text
-        raise UnitError(f"cannot read {text!r} as {_article(dimension)}: {_reason(exc)}") from None
+        raise UnitError(f"cannot read {text!r} as {what}: {_reason(exc)}") from None
     if isinstance(quantity, ureg.Quantity) and not isinstance(quantity.magnitude, (int, float)):
-        raise UnitError(f"cannot read {text!r} as {_article(dimension)}")
+        raise UnitError(f"cannot read {text!r} as {what}")
     if not isinstance(quantity, ureg.Quantity):  # a bare number in quotes
         quantity = ureg.Quantity(float(quantity), "")
+    return quantity
+
+
+def _cycles(quantity: Any) -> int:
+    """The power of hertz (kHz, MHz, …) in ``quantity``'s unit: each counts a cycle (2π rad)."""
+    return sum(int(power) for name, power in quantity.unit_items() if name.endswith("hertz"))
+
+
+def angle_power(quantity: Any) -> int:
+    """The power of angle in ``quantity``'s unit: radians, degrees, turns, and the cycles
+    of hertz (pint alone sees none in Hz)."""
+    _, root = registry().get_root_units(quantity.units)
+    return int(dict(root._units.items()).get("radian", 0)) + _cycles(quantity)
+
+
+def _described(quantity: Any) -> str:
     got = tuple(sorted((k, int(v)) for k, v in quantity.dimensionality.items() if v))
-    if got != want.exponents:
-        given = _NAMES.get(got, str(quantity.dimensionality))
-        raise UnitError(f"expected {_article(dimension)} ({want.described}), got {given} ({text!r})")
-    if dimension == "frequency":  # cycles per second: Hz, rpm as revolutions per minute
-        return (
-            float(quantity.to("revolution/second").magnitude)
-            if _is_angular(quantity)
-            else float(quantity.to("Hz").magnitude)
-        )
-    return float(quantity.to(want.si).magnitude)
+    power = angle_power(quantity)
+    name = _NAMES.get((got, power))
+    if name is None:
+        name = _NAMES.get((got, 0), str(quantity.dimensionality))
+        if power:
+            name += f" × angle{'' if power == 1 else f'^{power}'}"
+    return name
 
 
-def _is_angular(quantity: Any) -> bool:
-    return "revolution" in str(quantity.units) or "rpm" in str(quantity.units)
+def to_si(text: str, dimension: str) -> float:
+    """The magnitude in SI of a quantity written ``text``, which must have ``dimension``.
+
+    An angle is in rad, an angular speed in rad/s and a frequency in Hz (cycles per
+    second), each converted to the other through 2π: ``"3000 rpm"`` is 50 Hz as a
+    frequency and 314.16 rad/s as an angular speed; ``"5 Hz"`` is 31.416 rad/s.
+    """
+    return _magnitude(_parse(text, _article(dimension)), dimension, text)
+
+
+def _magnitude(quantity: Any, dimension: str, shown: str) -> float:
+    want = DIMENSIONS[dimension]
+    got = tuple(sorted((k, int(v)) for k, v in quantity.dimensionality.items() if v))
+    power = angle_power(quantity)
+    if got != want.exponents or power not in (0, want.angle):
+        given = f"{_described(quantity)} ({shown!r})"
+        raise UnitError(f"expected {_article(dimension)} ({want.described}), got {given}{_hint(quantity, want)}")
+    # pint has the radian a plain number and Hz a plain 1/s: in the unit without its angle,
+    # every angle is in radians, and each power of Hz lacks the 2π of its cycle.
+    magnitude = float(quantity.to(want.si if want.angle == 0 else _without_angle(dimension)).magnitude)
+    turns = _cycles(quantity) - (1 if dimension == "frequency" and power == 1 else 0)  # a frequency counts turns
+    return magnitude * (2.0 * math.pi) ** turns if turns else magnitude
+
+
+def _without_angle(dimension: str) -> str:
+    """The SI unit of ``dimension`` with the angle left out (pint's radian is 1 anyway)."""
+    return {
+        "torsional stiffness": "N*m",
+        "torsional damping coefficient": "N*m*s",
+        "angle": "",
+        "angular velocity": "1/s",
+        "frequency": "1/s",
+    }[dimension]
+
+
+def _hint(quantity: Any, want: Dimension) -> str:
+    """A likely slip: a mass unit (lb, kg) where a force was meant (lbf, kgf), or a force
+    where a mass was (a weight)."""
+    got = {k: int(v) for k, v in quantity.dimensionality.items() if v}
+    if want.name == "mass" and tuple(sorted(got.items())) == DIMENSIONS["force"].exponents:
+        return "; a weight? give it as 'weight:' instead of 'mass:' (m = W/g)"
+    if want.name == "force" and tuple(sorted(got.items())) == DIMENSIONS["mass"].exponents:
+        return "; a mass? give it as 'mass:', or write the force in lbf or kgf"
+    as_force = dict(got)
+    for key, step in (("[length]", 1), ("[time]", -2)):
+        as_force[key] = as_force.get(key, 0) + step
+    if tuple(sorted((k, v) for k, v in as_force.items() if v)) != want.exponents:
+        return ""
+    slips = (("pound", "lb", "lbf", "pound-force"), ("kilogram", "kg", "kgf", "kilogram-force"))
+    written = str(quantity.units)
+    for name, short, force, spoken in slips:
+        if re.search(rf"\b{name}\b", written):
+            return f"; did you mean {force} ({spoken}, a force) rather than {short} (a mass)?"
+    return ""
+
+
+def unit_only(text: str, dimension: str) -> str:
+    """``text`` if it is a unit alone of ``dimension`` (``kN/m``), as an output unit
+    option needs: a magnitude (``2 N/m``, ``0 N/m``) would scale every number silently."""
+    quantity = _parse(text, f"a unit of {dimension}")
+    if re.match(r"\s*[-+.\d]", _clean(text)) or quantity.magnitude != 1:
+        raise UnitError(f"give a unit alone (such as {DIMENSIONS[dimension].si!r}), not a quantity: got {text!r}")
+    _magnitude(quantity, dimension, text)
+    return text
 
 
 def _article(name: str) -> str:
@@ -121,7 +221,8 @@ def _reason(exc: Exception) -> str:
 
 # Output ------------------------------------------------------------------------------
 
-#: The quantity of each output key, by the kind of system (torsional keys differ).
+#: The quantity of each output key: (in a translational system, in a rotational one:
+#: torsional, or a pendulum, whose coordinate is an angle).
 OUTPUT_KEYS = {
     "keq": ("stiffness", "torsional stiffness"),
     "mass": ("mass", "mass"),
@@ -144,6 +245,26 @@ OUTPUT_KEYS = {
     "critical_damping": ("damping coefficient", "torsional damping coefficient"),
     "force": ("force", "torque"),
     "displacement": ("length", "angle"),
+    "amplitude": ("length", "angle"),
+    "phase": ("angle", "angle"),
+    "amplitude_angle": ("angle", "angle"),
+}
+
+#: The option that sets each dimension's output unit.
+OPTIONS = {
+    "stiffness": "--stiffness-unit",
+    "torsional stiffness": "--torsional-stiffness-unit",
+    "mass": "--mass-unit",
+    "moment of inertia": "--inertia-unit",
+    "length": "--length-unit",
+    "angle": "--angle-unit",
+    "frequency": "--frequency-unit",
+    "angular velocity": "--omega-unit",
+    "time": "--period-unit",
+    "force": "--force-unit",
+    "torque": "--torque-unit",
+    "damping coefficient": "--damping-unit",
+    "energy": "--energy-unit",
 }
 
 #: The US customary units of ``--units us``.
@@ -153,28 +274,48 @@ US = {
     "mass": "lb",
     "moment of inertia": "lb*in**2",
     "length": "in",
+    "velocity": "in/s",
     "damping coefficient": "lbf*s/in",
     "torsional damping coefficient": "lbf*in*s/rad",
     "acceleration": "ft/s**2",
     "force": "lbf",
     "torque": "lbf*in",
+    "energy": "lbf*in",
 }
 
 
+def unit_label(unit: str) -> str:
+    """A unit as a header writes it: ``N*m/rad`` → ``N·m/rad``, ``kg*m**2`` → ``kg·m²``."""
+    return unit.replace("**2", "²").replace("**3", "³").replace("*", "·")
+
+
+def quantity_text(value: float, dimension: str, units: OutputUnits | None = None) -> str:
+    """``value`` (SI) as a note writes it, in the chosen unit: ``0.0302 in``."""
+    if units is None:
+        return f"{value + 0.0:.6g} {unit_label(DIMENSIONS[dimension].si)}"
+    return f"{value * units.factor(dimension) + 0.0:.6g} {unit_label(units.unit(dimension))}"
+
+
+def _rotational(kind: str) -> bool:
+    return kind != "translational"
+
+
 class OutputUnits:
-    """The units results are written in: SI, US customary, and per-quantity choices."""
+    """The units results are written in: SI, US customary, and per-quantity choices.
+
+    A length unit chosen alone also sets the speed (``mm`` → ``mm/s``).
+    """
 
     def __init__(self, system: str = "si", overrides: dict[str, str] | None = None) -> None:
         chosen = dict(US) if system == "us" else {}
         for dimension, unit in (overrides or {}).items():
             try:
-                to_si(f"1 {unit}", dimension)  # a wrong unit fails here, before any output
+                unit_only(unit, dimension)  # a wrong unit fails here, before any output
             except UnitError as exc:
-                option = "--" + dimension.replace(" ", "-").replace("angular-velocity", "omega").replace(
-                    "time", "period"
-                )
-                raise UnitError(f"{option}-unit: {exc}") from None
+                raise UnitError(f"{OPTIONS.get(dimension, dimension)}: {exc}") from None
             chosen[dimension] = unit
+        if "length" in (overrides or {}) and "velocity" not in (overrides or {}):
+            chosen["velocity"] = f"{chosen['length']}/s"
         self.chosen = chosen
         self._factor: dict[str, float] = {}
 
@@ -192,27 +333,34 @@ class OutputUnits:
             self._factor[dimension] = 1.0 / to_si(f"1 {self.unit(dimension)}", dimension)
         return self._factor[dimension]
 
+    def sensitivity(self, kind: str) -> tuple[str, float]:
+        """The unit of ∂f/∂k (frequency per stiffness) and the factor from SI to it."""
+        stiffness = "torsional stiffness" if kind == "torsional" else "stiffness"
+        unit = f"{self.unit('frequency')}/({self.unit(stiffness)})"
+        return unit, self.factor("frequency") / self.factor(stiffness)
+
     def convert(self, obj: dict[str, Any], kind: str) -> dict[str, Any]:
         """A result object with its quantities in the chosen units, and a ``units`` map.
 
         The map names each converted key (``steps.k`` for the steps' stiffnesses, and so on);
-        keys it does not name (ζ, Q, β, phases) are as they always are.
+        keys it does not name (ζ, Q, β, log decrement, energy shares) are plain numbers.
         """
-        torsional = kind == "torsional"
+        rotational = _rotational(kind)
         units: dict[str, str] = {}
         out = dict(obj)
         for key, dims in OUTPUT_KEYS.items():
             if key in out and isinstance(out[key], float) and math.isfinite(out[key]):
-                dimension = dims[1] if torsional else dims[0]
+                dimension = dims[1] if rotational else dims[0]
                 out[key] = out[key] * self.factor(dimension)
                 units[key] = self.unit(dimension)
-        stiffness = "torsional stiffness" if torsional else "stiffness"
+        stiffness = "torsional stiffness" if kind == "torsional" else "stiffness"
         nested = {
             "steps": {"k": stiffness},
             "springs": {
                 "k": stiffness,
-                "deflection": "angle" if torsional else "length",
-                "force": "torque" if torsional else "force",
+                "deflection": "angle" if rotational else "length",
+                "force": "torque" if rotational else "force",
+                "energy": "energy",
             },
         }
         for key, fields in nested.items():
@@ -227,6 +375,17 @@ class OutputUnits:
                         units[f"{key}.{field}"] = self.unit(dimension)
                 rows.append(row)
             out[key] = rows
+        if isinstance(out.get("sensitivity"), dict):
+            unit, factor = self.sensitivity(kind)
+            out["sensitivity"] = {name: value * factor for name, value in out["sensitivity"].items()}
+            units["sensitivity"] = unit
+        constants = out.get("constants")
+        if isinstance(constants, dict):
+            coordinate = "angle" if rotational else "length"
+            scale = self.factor(coordinate)
+            out["constants"] = {k: (v * scale if k in ("C1", "C2") else v) for k, v in constants.items()}
+            units["constants.C1"] = self.unit(coordinate)
+            units["constants.C2"] = self.unit(coordinate) + ("/s" if "s" in constants else "")
         out["units"] = units
         return out
 

@@ -113,7 +113,10 @@ def messages(text: str, fast: bool = True, file: str = "fig.yaml") -> list[str]:
         ("mass: 1\nsprings: []\n", "fig.yaml:2: springs: the list is empty: the mass needs at least one spring"),
         ("mass: 1\nsprings: {a: 1}\n", "fig.yaml:2: springs: must be a list of springs, got a mapping"),
         ("mass: 1\n", "fig.yaml:1: springs: missing: list the springs, e.g. 'springs: [[mass, ground, 1000]]'"),
-        ("springs:\n" + GOOD, "fig.yaml:1: mass: missing: give the mass in kg, e.g. 'mass: 2.0'"),
+        (
+            "springs:\n" + GOOD,
+            "fig.yaml:1: mass: missing: give the mass in kg, e.g. 'mass: 2.0' (or its weight: 'weight: 19.6 N')",
+        ),
         ("mass: -2\nsprings:\n" + GOOD, "fig.yaml:1: mass: mass must be a positive finite number, got -2"),
         ("mass: 0.0\nsprings:\n" + GOOD, "fig.yaml:1: mass: mass must be a positive finite number, got 0.0"),
         (

@@ -171,11 +171,19 @@ def test_a_pendulum_over_the_top_has_no_period() -> None:
 
 
 @pytest.mark.parametrize(
-    "inertia", ["inertia_pivot: 1.0", "inertia_cm: 0.25", f"radius_of_gyration: {math.sqrt(1 / 3)!r}"]
+    "inertia",
+    [
+        "inertia_pivot: 1.0",
+        "inertia_cm: 0.25",
+        f"radius_of_gyration_pivot: {math.sqrt(1 / 3)!r}",
+        f"radius_of_gyration_cm: {math.sqrt(1 / 12)!r}",
+        "weight: 29.41995\ninertia_cm: 0.25",
+    ],
 )
-def test_compound_pendulum_three_ways(inertia: str, fast: bool) -> None:
+def test_compound_pendulum_four_ways(inertia: str, fast: bool) -> None:
     # A uniform 1 m rod of 3 kg pivoted at its end: J = m·L²/3 = 1 kg·m², r = 0.5 m.
-    r = one(f"kind: compound\nmass: 3.0\npivot_to_cm: 0.5\n{inertia}\n", fast)
+    mass = "" if "weight" in inertia else "mass: 3.0\n"  # a weight of 3 kg·g: m = W/g
+    r = one(f"kind: compound\n{mass}pivot_to_cm: 0.5\n{inertia}\n", fast)
     assert r.extra["inertia_pivot"] == pytest.approx(1.0, rel=1e-15)
     assert r.oscillation.omega == pytest.approx(math.sqrt(3.0 * G * 0.5 / 1.0), rel=1e-15)
     assert r.extra["center_of_percussion"] == pytest.approx(2 / 3, rel=1e-15)  # 2L/3 for a rod
@@ -192,11 +200,34 @@ def test_compound_pendulum_three_ways(inertia: str, fast: bool) -> None:
         ("kind: pendulum\nlength: -1\n", "k.yaml:2: length: length must be a positive finite number, got -1"),
         (
             "kind: compound\nmass: 1\npivot_to_cm: 0.5\n",
-            "k.yaml:1: give one of inertia_pivot, inertia_cm, radius_of_gyration",
+            "k.yaml:1: give one of inertia_pivot, inertia_cm, radius_of_gyration_pivot, radius_of_gyration_cm",
+        ),
+        (
+            "kind: compound\nmass: 1\npivot_to_cm: 0.5\nradius_of_gyration: 0.3\n",
+            "k.yaml:4: radius_of_gyration: say about which point: 'radius_of_gyration_cm' (about the centre of mass, "
+            "as most textbooks give k_G) or 'radius_of_gyration_pivot' (about the pivot)",
+        ),
+        (
+            "kind: compound\nmass: 1\nweight: 9.8\npivot_to_cm: 0.5\ninertia_cm: 1\n",
+            "k.yaml:3: weight: give 'mass' or 'weight', not both",
+        ),
+        (
+            "mass: 1\nweight: 9.8\nsprings: [[mass, ground, 5]]\n",
+            "k.yaml:2: weight: give 'mass' or 'weight', not both",
+        ),
+        (
+            'weight: "2 kg"\nsprings: [[mass, ground, 5]]\n',
+            "k.yaml:1: weight: expected a force (force), got mass ('2 kg'); a mass? give it as 'mass:', or write the force in lbf or kgf",
+        ),
+        (
+            'mass: 2\nsprings: [[mass, ground, "25 lb/in"]]\n',
+            "k.yaml:2: springs[0].k: expected a stiffness (force/length), got mass/length ('25 lb/in'); "
+            "did you mean lbf (pound-force, a force) rather than lb (a mass)?",
         ),
         (
             "kind: compound\nmass: 1\npivot_to_cm: 0.5\ninertia_cm: 1\ninertia_pivot: 2\n",
-            "k.yaml:4: inertia_cm: give one of inertia_pivot, inertia_cm, radius_of_gyration, not inertia_pivot and inertia_cm",
+            "k.yaml:4: inertia_cm: give one of inertia_pivot, inertia_cm, radius_of_gyration_pivot, radius_of_gyration_cm, "
+            "not inertia_pivot and inertia_cm",
         ),
         (
             "kind: compound\nmass: 2\npivot_to_cm: 0.5\ninertia_pivot: 0.1\n",

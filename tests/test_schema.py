@@ -62,7 +62,7 @@ def test_typical_mistakes_are_rejected(text: str) -> None:
     [
         'mass: "2 kg"\nsprings: [[mass, ground, "2 kN/m"], {between: [mass, ground], k: rigid}]\n',
         "systems:\n  - {mass: 1, springs: [[mass, ground, 1]]}\n  - {kind: pendulum, length: 1}\n",
-        "kind: compound\nmass: 1\npivot_to_cm: 0.5\nradius_of_gyration: 0.6\n",
+        "kind: compound\nmass: 1\npivot_to_cm: 0.5\nradius_of_gyration_pivot: 0.6\n",
     ],
 )
 def test_valid_files_pass(text: str) -> None:

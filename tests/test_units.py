@@ -105,7 +105,10 @@ def test_every_documented_unit_parses(text: str, dimension: str, si: float) -> N
             'mass: 1\nsprings: [[mass, ground, "5 kg"]]\n',
             "u.yaml:2: springs[0].k: expected a stiffness (force/length), got mass ('5 kg')",
         ),
-        ('mass: "2 N"\nsprings: [[mass, ground, 5]]\n', "u.yaml:1: mass: expected a mass (mass), got force ('2 N')"),
+        (
+            'mass: "2 N"\nsprings: [[mass, ground, 5]]\n',
+            "u.yaml:1: mass: expected a mass (mass), got force ('2 N'); a weight? give it as 'weight:' instead of 'mass:' (m = W/g)",
+        ),
         (
             'mass: 1\nsprings: [[mass, ground, "2 bananas"]]\n',
             "u.yaml:2: springs[0].k: cannot read '2 bananas' as a stiffness: 'bananas' is not defined in the unit registry",
@@ -121,7 +124,7 @@ def test_every_documented_unit_parses(text: str, dimension: str, si: float) -> N
         ('kind: pendulum\nlength: "1 s"\n', "u.yaml:2: length: expected a length (length), got time ('1 s')"),
         (
             'mass: 1\nsprings: [[mass, ground, 5]]\ninitial: {x0: "1 rad"}\n',
-            "u.yaml:3: initial.x0: expected a length (length), got a plain number ('1 rad')",
+            "u.yaml:3: initial.x0: expected a length (length), got angle ('1 rad')",
         ),
     ],
 )
