@@ -10,6 +10,7 @@ from __future__ import annotations
 import codecs
 import math
 import os
+import re
 import sys
 import tempfile
 from collections.abc import Callable, Iterable, Iterator
@@ -98,6 +99,63 @@ Output = Annotated[
         show_default=False,
     ),
 ]
+
+
+#: The output unit options, declared once: (parameter, dimension, option, help).
+UNIT_OPTIONS = (
+    ("stiffness_unit", "stiffness", "--stiffness-unit", "e.g. `kN/m`, `lbf/in`."),
+    ("torsional_stiffness_unit", "torsional stiffness", "--torsional-stiffness-unit", "e.g. `N*m/deg`, `lbf*ft/rad`."),
+    ("mass_unit", "mass", "--mass-unit", "e.g. `g`, `lb`."),
+    ("inertia_unit", "moment of inertia", "--inertia-unit", "e.g. `g*cm^2`, `lb*in^2`."),
+    ("length_unit", "length", "--length-unit", "e.g. `mm` (speeds follow: mm/s)."),
+    ("angle_unit", "angle", "--angle-unit", "e.g. `deg`."),
+    ("frequency_unit", "frequency", "--frequency-unit", "e.g. `rpm`, `kHz`, `rad/s` (f·2π)."),
+    ("omega_unit", "angular velocity", "--omega-unit", "e.g. `rpm`, `deg/s`, `Hz` (ω/2π)."),
+    ("period_unit", "time", "--period-unit", "e.g. `ms`."),
+    ("force_unit", "force", "--force-unit", "e.g. `kN`, `lbf`."),
+    ("torque_unit", "torque", "--torque-unit", "e.g. `N*mm`, `lbf*in`."),
+    ("damping_unit", "damping coefficient", "--damping-unit", "e.g. `N*s/mm`, `lbf*s/in`."),
+    ("energy_unit", "energy", "--energy-unit", "e.g. `mJ`, `lbf*in`."),
+)
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+def with_units(command: F) -> F:
+    """Give ``command`` the output unit options (``--units`` and one a quantity), read
+    into one ``units`` argument: an OutputUnits, or ``None`` for plain SI."""
+    import functools
+    import inspect
+
+    signature = inspect.signature(command, eval_str=True)
+    kept = [p for name, p in signature.parameters.items() if name != "units"]
+    keyword = inspect.Parameter.KEYWORD_ONLY
+    added = [
+        inspect.Parameter(
+            "units_system",
+            keyword,
+            default=UnitSystem.si,
+            annotation=Annotated[
+                UnitSystem, typer.Option("--units", help="Output units: si, or us (lbf/in, lb, in, lbf, …).")
+            ],
+        ),
+        *(
+            inspect.Parameter(
+                name, keyword, default=None, annotation=Annotated[str | None, typer.Option(flag, help=text)]
+            )
+            for name, _, flag, text in UNIT_OPTIONS
+        ),
+    ]
+
+    @functools.wraps(command)
+    def run(*args: Any, **kwargs: Any) -> Any:
+        system = kwargs.pop("units_system")
+        overrides = {dimension: kwargs.pop(name) for name, dimension, _, _ in UNIT_OPTIONS}
+        return command(*args, units=_output_units(system, overrides), **kwargs)
+
+    run.__signature__ = signature.replace(parameters=[*kept, *added])  # type: ignore[attr-defined]
+    run.__annotations__ = {p.name: p.annotation for p in [*kept, *added]}
+    return run  # type: ignore[return-value]
 
 
 @contextmanager
@@ -255,6 +313,7 @@ def _report(outcomes: Iterable[Outcome | System | Pendulum]) -> int:
 
 
 @app.command()
+@with_units
 def solve(
     files: Files = None,
     fmt: Annotated[
@@ -283,19 +342,7 @@ def solve(
             "series-parallel: the rules alone; nodal: nodal analysis of the whole network.",
         ),
     ] = Method.auto,
-    units: Annotated[
-        UnitSystem, typer.Option("--units", help="Output units: si, or us (lbf/in, lb, in, lbf, …).")
-    ] = UnitSystem.si,
-    stiffness_unit: Annotated[str | None, typer.Option("--stiffness-unit", help="e.g. kN/m.")] = None,
-    torsional_stiffness_unit: Annotated[
-        str | None, typer.Option("--torsional-stiffness-unit", help="e.g. N*m/deg, lbf*ft/rad.")
-    ] = None,
-    mass_unit: Annotated[str | None, typer.Option("--mass-unit", help="e.g. g, lb.")] = None,
-    length_unit: Annotated[str | None, typer.Option("--length-unit", help="e.g. mm.")] = None,
-    frequency_unit: Annotated[str | None, typer.Option("--frequency-unit", help="e.g. rpm, kHz.")] = None,
-    omega_unit: Annotated[str | None, typer.Option("--omega-unit", help="e.g. rpm, deg/s.")] = None,
-    period_unit: Annotated[str | None, typer.Option("--period-unit", help="e.g. ms.")] = None,
-    force_unit: Annotated[str | None, typer.Option("--force-unit", help="e.g. kN, lbf.")] = None,
+    units: Any = None,
     output: Output = None,
     jobs: Annotated[
         int,
@@ -311,19 +358,7 @@ def solve(
 
     Example: springnet solve examples/bridge.yaml --loads --formula
     """
-    chosen = _output_units(
-        units,
-        {
-            "stiffness": stiffness_unit,
-            "torsional stiffness": torsional_stiffness_unit,
-            "mass": mass_unit,
-            "length": length_unit,
-            "frequency": frequency_unit,
-            "angular velocity": omega_unit,
-            "time": period_unit,
-            "force": force_unit,
-        },
-    )
+    chosen = units
     sources = _sources(files)
     options = Options(method=method.value, loads=loads, sensitivity=sensitivity, formula=formula)
     if jobs > 1 and fmt is not Format.table:
@@ -618,50 +653,59 @@ def plot(
 
 
 @app.command()
+@with_units
 def sweep(
     files: Files = None,
     vary_spec: Annotated[
         str,
         typer.Option(
             "--vary",
-            help="PARAMETER=start:stop:step, the stop included: a spring's or damper's "
-            "name, mass, inertia, length, gravity, ….",
+            help="PARAMETER=start:stop:step, the stop included, in SI or with a unit ('k3=100:2000:50 N/m'): "
+            "a spring's or damper's name, mass, weight, inertia, length, gravity, pivot_to_cm, or the path "
+            "of any number (inertia.disc.radius, k1.shaft.d).",
         ),
     ] = "",
     fmt: Annotated[Format, typer.Option("--format", "-f", help="table, csv, json or ndjson.")] = Format.table,
     picture: Annotated[str | None, typer.Option("--output", "-o", help="Also plot f (and ζ) to this picture.")] = None,
     only: Annotated[str | None, typer.Option("--system", help="Only the system of this name.")] = None,
+    units: Any = None,
 ) -> None:
     """Solve each system across a range of one parameter: keq, f and ζ against it.
 
-    CSV columns: name, the parameter, keq, frequency, damping_ratio, error.
+    Each value is tried by building the system again from its input with that value, so
+    everything that follows from it (a pendulum's inertia about its pivot, a shaft's
+    stiffness) follows. CSV columns: name, the parameter, keq, frequency, damping_ratio, error.
 
     Example: springnet sweep examples/fig-2-8.yaml --vary k3=100:2000:50 --format csv
     """
-    from .design import Range
+    from .design import Range, RangeUnitError, Variation
     from .design import sweep as run_sweep
 
     if "=" not in vary_spec:
-        typer.echo("springnet: --vary PARAMETER=start:stop:step is required, e.g. --vary k3=100:2000:50", err=True)
-        raise typer.Exit(EXIT_USAGE)
+        _usage("--vary PARAMETER=start:stop:step is required, e.g. --vary k3=100:2000:50")
     parameter, _, spec = vary_spec.partition("=")
     try:
-        values = Range.parse(spec).values()
+        span = Range.parse(spec)
     except SpringnetError as exc:
-        typer.echo(f"springnet: --vary: {exc.message}", err=True)
-        raise typer.Exit(EXIT_USAGE) from None
+        _usage(f"--vary: {exc.message}")
     if picture is not None:
         _picture(picture)
     results, code = _chosen(*_solved(files), only)
     table: list[dict[str, Any]] = []
+    dimensions: dict[str, str] = {}
     for r in results:
         try:
+            dimension = Variation(r.system, parameter).parameter.dimension
+            values = span.values(dimension)
             points = list(_progress(run_sweep(r.system, parameter, values), len(values), f"{r.name}: {parameter}"))
+        except RangeUnitError as exc:
+            _usage(f"--vary: {exc.message}")
         except SpringnetError as exc:
             typer.echo(str(exc), err=True)
             code = EXIT_FAILED
             continue
-        rows = [{"name": r.name, **p.row(parameter)} for p in points]
+        dimensions[r.name] = dimension
+        rows = [{"name": r.name, **_in_units(p.row(parameter), r.kind, {parameter: dimension}, units)} for p in points]
         table.extend(rows)
         if picture is not None:
             from .draw import plot_sweep
@@ -669,71 +713,156 @@ def sweep(
             drawn = picture if len(results) == 1 else _per_system(picture, r.name)
             plot_sweep(r.name, parameter, rows, drawn)
             typer.echo(f"wrote {drawn}", err=True)
-    headers = {"frequency": "frequency (Hz)", "damping_ratio": "ζ"}
-    if results:
-        from .design import unit_of
-
-        units = {unit_of(r.system, parameter) for r in results}
-        headers[parameter] = f"{parameter} ({' or '.join(sorted(units))})"
-        kinds = {r.kind for r in results}
-        headers["keq"] = "κ (N·m/rad)" if kinds == {"torsional"} else "keq (N/m)" if "torsional" not in kinds else "keq"
-    _write_rows(table, ["name", parameter, "keq", "frequency", "damping_ratio", "error"], fmt, headers)
+    kinds = {r.kind for r in results}
+    stiffness = "torsional stiffness" if kinds == {"torsional"} else "stiffness"
+    labels = {
+        parameter: sorted(set(dimensions.values())),
+        "keq": [stiffness],
+        "frequency": ["frequency"],
+    }
+    columns = ["name", parameter, "keq", "frequency", "damping_ratio", "error"]
+    _write_rows(table, columns, fmt, _headers(labels, units, {"damping_ratio": "ζ"}), _tags(labels, units))
     raise typer.Exit(code)
 
 
+def _in_units(row: dict[str, Any], kind: str, dimensions: dict[str, str], units: Any) -> dict[str, Any]:
+    """A sweep's or design's row with its quantities in the output units (``dimensions``:
+    the dimension of each key beyond keq, frequency, target and achieved)."""
+    if units is None:
+        return row
+    stiffness = "torsional stiffness" if kind == "torsional" else "stiffness"
+    dims = {"keq": stiffness, "frequency": "frequency", **dimensions}
+    return {k: v * units.factor(dims[k]) if k in dims and isinstance(v, float) else v for k, v in row.items()}
+
+
+def _unit_shown(dimension: str, units: Any) -> str:
+    from .units import DIMENSIONS, unit_label
+
+    return unit_label(units.unit(dimension) if units is not None else DIMENSIONS[dimension].si)
+
+
+def _headers(labels: dict[str, list[str]], units: Any, extra: dict[str, str]) -> dict[str, str]:
+    """The table's headers: each column with its unit (``k3 (N/m)``)."""
+    headers = dict(extra)
+    for column, dims in labels.items():
+        if dims:
+            headers[column] = f"{column} ({' or '.join(_unit_shown(d, units) for d in dims)})"
+    return headers
+
+
+def _tags(labels: dict[str, list[str]], units: Any) -> dict[str, str] | None:
+    """The units of the machine formats' columns, when a unit option was given."""
+    if units is None:
+        return None
+    return {column: " or ".join(units.unit(d) for d in dims) for column, dims in labels.items() if dims}
+
+
+#: What ``--target`` may name besides a frequency or a period: ``zeta=0.7``.
+_RATIO = re.compile(r"\s*(?:ζ|zeta|ratio|damping[_ ]ratio)\s*[=:]?\s*(.+?)\s*", re.IGNORECASE)
+
+
+def _target(text: str) -> tuple[float, str]:
+    """``--target`` as (value, quantity): a frequency in Hz (a plain number, '12 Hz',
+    '720 rpm', '31.4 rad/s'), a period in s ('1.2 s', '800 ms'), or a damping ratio
+    ('zeta=0.7'). NaN, zero and negative targets are usage errors."""
+    from .units import UnitError, to_si
+
+    ratio = _RATIO.fullmatch(text)
+    try:
+        if ratio:
+            value, quantity = float(ratio.group(1)), "damping_ratio"
+        elif _is_number(text):
+            value, quantity = float(text), "frequency"
+        else:
+            try:
+                value, quantity = to_si(text, "frequency"), "frequency"
+            except UnitError as exc:
+                try:
+                    value, quantity = to_si(text, "time"), "period"
+                except UnitError:
+                    raise exc from None
+    except (UnitError, ValueError) as exc:
+        _usage(f"--target: {exc if isinstance(exc, UnitError) else f'cannot read {text!r} as a number'}")
+    if not (math.isfinite(value) and value > 0):
+        _usage(f"--target must be a positive finite frequency, period or damping ratio, got {text!r}")
+    return value, quantity
+
+
+def _usage(message: str) -> Any:
+    """A usage error: the message on stderr, exit code 2."""
+    typer.echo(f"springnet: {message}", err=True)
+    raise typer.Exit(EXIT_USAGE)
+
+
 @app.command()
+@with_units
 def design(
     files: Files = None,
-    vary_name: Annotated[str, typer.Option("--vary", help="The parameter to find: a spring's name, mass, ….")] = "",
+    vary_name: Annotated[
+        str,
+        typer.Option("--vary", help="The parameter to find: a spring's or damper's name, mass, pivot_to_cm, …"),
+    ] = "",
     target: Annotated[
-        str | None, typer.Option("--target", help="The natural frequency to reach: '12 Hz', '720 rpm'.")
+        str | None,
+        typer.Option(
+            "--target",
+            help="What to reach: a natural frequency ('12 Hz', '720 rpm', '31.4 rad/s'; a plain number is Hz), "
+            "a period ('1.2 s') or a damping ratio ('zeta=0.7').",
+        ),
     ] = None,
     target_ratio: Annotated[float | None, typer.Option("--target-ratio", help="The damping ratio ζ to reach.")] = None,
     fmt: Annotated[Format, typer.Option("--format", "-f", help="table, csv, json or ndjson.")] = Format.table,
     only: Annotated[str | None, typer.Option("--system", help="Only the system of this name.")] = None,
+    units: Any = None,
 ) -> None:
-    """Find the value of one parameter that gives a target frequency or damping ratio.
+    """Find every value of one parameter that gives a target frequency, period or damping ratio.
 
-    A bracketing root-finder over the parameter's physical range, to full precision; a
-    target out of reach says what range can be reached. JSON: name, parameter, value,
+    A bracketing root-finder over the parameter's physical range, to full precision;
+    where the frequency rises and falls with the parameter (a compound pendulum's r),
+    every root is reported, one row each. A target out of reach says what range can be
+    reached, or the extreme value and where it is reached. JSON: name, parameter, value,
     target, achieved, quantity.
 
     Example: springnet design examples/fig-2-8.yaml --target "5 Hz" --vary k3
     """
+    from .design import Variation
     from .design import design as find
 
     if not vary_name:
-        typer.echo("springnet: --vary PARAMETER is required: the spring, damper or quantity to find", err=True)
-        raise typer.Exit(EXIT_USAGE)
+        _usage("--vary PARAMETER is required: the spring, damper or quantity to find")
     if (target is None) == (target_ratio is None):
-        typer.echo("springnet: give --target (a frequency) or --target-ratio (a damping ratio)", err=True)
-        raise typer.Exit(EXIT_USAGE)
+        _usage("give --target (a frequency, a period or 'zeta=…') or --target-ratio (a damping ratio)")
     if target is not None:
-        try:
-            from .units import UnitError, to_si
-
-            goal = float(target) if _is_number(target) else to_si(target, "frequency")
-        except UnitError as exc:
-            typer.echo(f"springnet: --target: {exc}", err=True)
-            raise typer.Exit(EXIT_USAGE) from None
-        quantity = "frequency"
+        goal, quantity = _target(target)
     else:
         goal, quantity = float(target_ratio), "damping_ratio"  # type: ignore[arg-type]
+        if not (math.isfinite(goal) and goal > 0):
+            _usage(f"--target-ratio must be a positive finite number, got {target_ratio}")
     results, code = _chosen(*_solved(files), only)
-    rows = []
+    rows: list[dict[str, Any]] = []
+    dimensions: dict[str, str] = {}
     for r in _progress(results, len(results), "design"):
         try:
-            rows.append(find(r.system, vary_name, goal, quantity).to_dict())
+            dimension = Variation(r.system, vary_name).parameter.dimension
+            found = find(r.system, vary_name, goal, quantity)
         except SpringnetError as exc:
             typer.echo(f"{r.source}: {r.name}: {exc.message}", err=True)
             code = EXIT_FAILED
-    headers = {"target": "target (Hz)", "achieved": "achieved (Hz)"} if quantity == "frequency" else {}
-    if results:
-        from .design import unit_of
-
-        units = {unit_of(r.system, vary_name) for r in results}
-        headers["value"] = f"value ({' or '.join(sorted(units))})"
-    _write_rows(rows, ["name", "parameter", "value", "target", "achieved", "quantity"], fmt, headers)
+            continue
+        dimensions[r.name] = dimension
+        if len(found) > 1:
+            values = ", ".join(f"{d.value:.6g}" for d in found)
+            typer.echo(f"{r.source}: {r.name}: {len(found)} values of {vary_name} give the target: {values}", err=True)
+        goal_dimension = {"frequency": "frequency", "period": "time"}.get(quantity)
+        dims = {
+            "value": dimension,
+            **({"target": goal_dimension, "achieved": goal_dimension} if goal_dimension else {}),
+        }
+        rows.extend(_in_units(d.to_dict(), r.kind, dims, units) for d in found)
+    goal_dims = {"frequency": ["frequency"], "period": ["time"]}.get(quantity, [])
+    labels = {"value": sorted(set(dimensions.values())), "target": goal_dims, "achieved": goal_dims}
+    columns = ["name", "parameter", "value", "target", "achieved", "quantity"]
+    _write_rows(rows, columns, fmt, _headers(labels, units, {}), _tags(labels, units))
     raise typer.Exit(code)
 
 
@@ -759,21 +888,26 @@ def _is_number(text: str) -> bool:
 
 def _progress(items: Iterable[Any], total: int, label: str) -> Iterator[Any]:
     """``items``, with a progress bar on stderr when it is a terminal and the work is long."""
-    if total < 50 or not (sys.stderr.isatty() and sys.stdout.isatty()):  # none when piped
+    if total < 50 or not sys.stderr.isatty():
         yield from items
         return
+    from rich.console import Console
     from rich.progress import track
 
-    yield from track(items, total=total, description=label, console=None, transient=True)
+    yield from track(items, total=total, description=label, console=Console(stderr=True), transient=True)
 
 
 def _write_rows(
-    rows: list[dict[str, Any]], columns: list[str], fmt: Format, units: dict[str, str] | None = None
+    rows: list[dict[str, Any]],
+    columns: list[str],
+    fmt: Format,
+    headers: dict[str, str] | None = None,
+    tags: dict[str, str] | None = None,
 ) -> None:
     from .render import write_rows
 
     try:
-        write_rows(rows, columns, sys.stdout, fmt.value, terminal=sys.stdout.isatty(), units=units)
+        write_rows(rows, columns, sys.stdout, fmt.value, terminal=sys.stdout.isatty(), units=headers, tags=tags)
     except BrokenPipeError:
         raise typer.Exit(_reader_gone()) from None
 

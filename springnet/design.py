@@ -1,121 +1,388 @@
-"""Sweeps and design: a system's figures against one of its parameters, and the value of
-that parameter that gives a target frequency or damping ratio."""
+"""Sweeps and design: a system's figures against one of its parameters, and the values of
+that parameter that give a target frequency, period or damping ratio.
+
+A parameter is a value in the input as the user wrote it: a spring's or damper's name
+(its k or c), a top-level quantity (``mass``, ``weight``, ``length``, ``gravity``,
+``pivot_to_cm``, ``inertia_cm``, …) or the path of any number in the system
+(``inertia.disc.radius``, ``k1.shaft.d``, ``springs[2].k``). Each value is tried by
+building the system again from its input with that one value changed, so every derived
+quantity (the parallel-axis inertia, a shaft's stiffness, a shape's inertia, a mass from
+a weight) follows, with every check the loader makes.
+"""
 
 from __future__ import annotations
 
 import math
+import re
 import sys
-from collections.abc import Iterator
-from dataclasses import dataclass, replace
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from decimal import Decimal, InvalidOperation
 from typing import Any
 
 from .errors import InputError, SpringnetError, UnsolvableError
+from .loader import INERTIA_KEYS
 from .model import Pendulum, Result, System
 from .pipeline import solve_system
 
-#: The parameters of each kind besides its springs' and dampers' names.
-NAMED = {
-    "translational": ("mass", "gravity"),
-    "torsional": ("inertia",),
-    "pendulum": ("length", "gravity"),
-    "compound": ("mass", "pivot_to_cm", "inertia_pivot", "gravity"),
+Path = tuple[str | int, ...]
+
+#: The top-level quantities of each kind that can be varied, and their dimensions.
+NAMED: dict[str, dict[str, str]] = {
+    "translational": {"mass": "mass", "weight": "force", "gravity": "acceleration"},
+    "torsional": {"inertia": "moment of inertia"},
+    "pendulum": {"length": "length", "gravity": "acceleration"},
+    "compound": {
+        "mass": "mass",
+        "weight": "force",
+        "pivot_to_cm": "length",
+        "gravity": "acceleration",
+        "inertia_pivot": "moment of inertia",
+        "inertia_cm": "moment of inertia",
+        "radius_of_gyration_pivot": "length",
+        "radius_of_gyration_cm": "length",
+    },
+}
+
+#: The dimension of a number by its key, for a parameter given as a path.
+FIELD_DIMENSIONS = {
+    "G": "pressure",
+    "d": "length",
+    "d_inner": "length",
+    "length": "length",
+    "radius": "length",
+    "inner_radius": "length",
+    "mass": "mass",
+    "weight": "force",
+    "gravity": "acceleration",
+    "pivot_to_cm": "length",
+    "inertia_pivot": "moment of inertia",
+    "inertia_cm": "moment of inertia",
+    "radius_of_gyration_pivot": "length",
+    "radius_of_gyration_cm": "length",
+}
+
+#: The SI unit of each dimension a parameter can have, as tables write it.
+SI_UNITS = {
+    "stiffness": "N/m",
+    "torsional stiffness": "N·m/rad",
+    "damping coefficient": "N·s/m",
+    "torsional damping coefficient": "N·m·s/rad",
+    "mass": "kg",
+    "force": "N",
+    "moment of inertia": "kg·m²",
+    "length": "m",
+    "acceleration": "m/s²",
+    "pressure": "Pa",
 }
 
 
-def parameters(system: System | Pendulum) -> list[str]:
-    """What ``--vary`` can name in ``system``."""
-    names = list(NAMED[system.kind])
-    if isinstance(system, System):
-        names += [s.name for s in system.springs if math.isfinite(s.k)] + [d.name for d in system.dampers]
+@dataclass(frozen=True)
+class Parameter:
+    """What ``--vary`` names, resolved in a system's input: where its number is, and what
+    it is. ``edge`` is set for a spring or damper (its k or c, removed at 0)."""
+
+    name: str
+    path: Path
+    dimension: str
+    edge: str | None = None  # "springs" or "dampers"
+    monotonic: bool = True  # f (and ζ) move one way as it grows: one root at most
+
+
+def _edge_names(items: list[Any], prefix: str) -> list[str | None]:
+    """The name of each edge of a list, as the loader names it (``k3`` by position)."""
+    names: list[str | None] = []
+    for i, item in enumerate(items):
+        given = item.get("name") if isinstance(item, dict) else None
+        names.append(given if isinstance(given, str) else (f"{prefix}{i + 1}" if given is None else str(given)))
     return names
 
 
-def value_of(system: System | Pendulum, parameter: str) -> float:
-    """The parameter's value in ``system`` (SI)."""
-    _check(system, parameter)
+def parameters(system: System | Pendulum) -> list[str]:
+    """What ``--vary`` can name in ``system`` (paths to any number besides)."""
+    names = list(NAMED[system.kind])
     if isinstance(system, System):
-        for edge in (*system.springs, *system.dampers):
-            if edge.name == parameter:
-                return edge.k
-        attribute = "mass" if parameter == "inertia" else parameter
+        names += [s.name for s in system.springs if math.isfinite(s.k)] + [d.name for d in system.dampers]
+        if system.kind == "translational":
+            names.remove("weight" if "weight" not in _given(system) else "mass")
     else:
-        attribute = parameter
-    value = getattr(system, attribute)
-    if value is None:
-        raise InputError(f"{system.name}: {parameter} is not given, so it cannot be varied", file=system.file)
-    return float(value)
+        given = _given(system)
+        names = [n for n in names if n not in (*INERTIA_KEYS, "weight", "mass") or n in given]
+    return names
+
+
+def _given(system: System | Pendulum) -> set[str]:
+    if system.origin is None:
+        return set()
+    data = system.origin.data()
+    return set(data) if isinstance(data, dict) else set()
+
+
+def _unknown(system: System | Pendulum, name: str) -> InputError:
+    import difflib
+
+    names = parameters(system)
+    close = difflib.get_close_matches(name, names, n=1)
+    hint = f"; did you mean {close[0]!r}?" if close else ""
+    return InputError(
+        f"{system.name} has no parameter {name!r} to vary{hint}; it has: {', '.join(names)} "
+        "(or the path of any number in it, such as springs[0].k)",
+        file=system.file,
+        line=system.line,
+    )
+
+
+_STEP = re.compile(r"\.?([A-Za-z_][A-Za-z0-9_\-]*)|\[(\d+)\]")
+
+
+def _split(name: str) -> list[str | int] | None:
+    """``k1.shaft.d`` → ['k1', 'shaft', 'd']; ``springs[2].k`` → ['springs', 2, 'k']."""
+    parts: list[str | int] = []
+    at = 0
+    while at < len(name):
+        match = _STEP.match(name, at)
+        if match is None or (at == 0 and name.startswith(".")):
+            return None
+        parts.append(match.group(1) if match.group(1) is not None else int(match.group(2)))
+        at = match.end()
+    return parts
+
+
+def resolve(system: System | Pendulum, data: Any, name: str) -> Parameter:
+    """Where ``name`` is in the system's input ``data``; an :class:`InputError` otherwise."""
+    kind = system.kind
+    torsional = kind == "torsional"
+    if not isinstance(data, dict):
+        raise _unknown(system, name)
+    for key, prefix in (("springs", "k"), ("dampers", "c")):
+        items = data.get(key)
+        if isinstance(items, list) and name in _edge_names(items, prefix):
+            i = _edge_names(items, prefix).index(name)
+            value_key = 2 if isinstance(items[i], list) else prefix
+            if isinstance(items[i], dict) and "shaft" in items[i]:
+                value_key = "k"  # the shaft's κ itself: the shaft is replaced by it
+            elif _value_at(items[i], value_key) == "rigid":
+                raise InputError(f"{system.name}: {name} is a rigid link: it has no stiffness to vary")
+            dims = {
+                "springs": "torsional stiffness" if torsional else "stiffness",
+                "dampers": "torsional damping coefficient" if torsional else "damping coefficient",
+            }
+            return Parameter(name, (key, i, value_key), dims[key], edge=key)
+    if name in NAMED[kind]:
+        dimension = NAMED[kind][name]
+        top = data.get(name)
+        path: Path = (name, "value") if isinstance(top, dict) and name != "inertia" else (name,)
+        # A compound pendulum's f rises and falls with r and k_G (its maximum is at r = k_G).
+        monotonic = kind != "compound" or name in ("gravity", "inertia_pivot")
+        return Parameter(name, path, dimension, monotonic=monotonic)
+    parts = _split(name)
+    if parts and parts[0] not in data:  # an edge's name first: k1.shaft.d
+        for key, prefix in (("springs", "k"), ("dampers", "c")):
+            items = data.get(key)
+            if isinstance(items, list) and parts[0] in _edge_names(items, prefix):
+                parts = [key, _edge_names(items, prefix).index(str(parts[0])), *parts[1:]]
+                break
+    if (
+        parts
+        and isinstance(_value_at(data, tuple(parts)), (int, float, str))
+        and not isinstance(_value_at(data, tuple(parts)), bool)
+    ):
+        last = parts[-1]
+        if last == "value":
+            parent = parts[-2] if len(parts) > 1 else ""
+            dimension = {"mass": "mass", "weight": "force", "inertia": "moment of inertia"}.get(str(parent), "")
+        elif last in ("k", 2) and parts[0] == "springs":
+            dimension = "torsional stiffness" if torsional else "stiffness"
+        elif last in ("c", 2) and parts[0] == "dampers":
+            dimension = "torsional damping coefficient" if torsional else "damping coefficient"
+        else:
+            dimension = FIELD_DIMENSIONS.get(str(last), "")
+        if dimension:
+            edge = str(parts[0]) if parts[0] in ("springs", "dampers") and len(parts) == 3 else None
+            return Parameter(name, tuple(parts), dimension, edge=edge, monotonic=kind != "compound")
+    raise _unknown(system, name)
+
+
+def _value_at(data: Any, path: Path | str | int) -> Any:
+    parts = path if isinstance(path, tuple) else (path,)
+    for part in parts:
+        if isinstance(data, dict) and isinstance(part, str) and part in data:
+            data = data[part]
+        elif isinstance(data, list) and isinstance(part, int) and part < len(data):
+            data = data[part]
+        else:
+            return None
+    return data
+
+
+class Variation:
+    """A system built again from its input with one parameter set to a value.
+
+    ``start`` is the parameter's value as the input gives it (SI); ``at(value)`` builds
+    the system with the value changed (0 removes a spring or damper: an absent edge).
+    """
+
+    def __init__(self, system: System | Pendulum, name: str) -> None:
+        if system.origin is None:
+            raise InputError(f"{system.name} was not read from an input, so it cannot be varied")
+        self.system = system
+        self._origin = system.origin
+        self._data = system.origin.data()
+        self.parameter = resolve(system, self._data, name)
+        self.start = self._current()
+        self._named_edges()
+
+    def _current(self) -> float:
+        p, system = self.parameter, self.system
+        if p.edge is not None:
+            edges = system.springs if p.edge == "springs" else system.dampers  # type: ignore[union-attr]
+            for e in edges:
+                if e.name == _edge_names(self._data[p.edge], "k" if p.edge == "springs" else "c")[int(p.path[1])]:
+                    return float(e.k)
+        if p.name in ("mass", "inertia") and len(p.path) <= 2 and p.path[0] in ("mass", "inertia", "weight"):
+            return float(system.mass)  # type: ignore[arg-type]
+        value = _value_at(self._data, p.path)
+        if p.name == "mass" and value is None:  # given as a weight
+            return float(system.mass)  # type: ignore[arg-type]
+        if p.name == "weight" and value is None:  # given as a mass: W = m·g
+            from .loader import STANDARD_GRAVITY
+
+            g = system.gravity if system.gravity is not None else STANDARD_GRAVITY
+            return float(system.mass) * g  # type: ignore[arg-type]
+        if isinstance(value, str):
+            from .units import UnitError, to_si
+
+            try:
+                return to_si(value, p.dimension)
+            except UnitError as exc:
+                raise InputError(f"{p.name}: {exc}") from None
+        if not isinstance(value, (int, float)):
+            raise InputError(f"{self.system.name}: {p.name} is not given, so it cannot be varied")
+        return float(value)
+
+    def _named_edges(self) -> None:
+        """Every spring and damper given its name in the input, so that removing one (at
+        0) leaves the others' names as they were."""
+        for key, prefix in (("springs", "k"), ("dampers", "c")):
+            items = self._data.get(key) if isinstance(self._data, dict) else None
+            if not isinstance(items, list):
+                continue
+            for i, (item, name) in enumerate(zip(items, _edge_names(items, prefix), strict=True)):
+                if isinstance(item, list) and len(item) == 3:
+                    items[i] = {"name": name, "between": [item[0], item[1]], prefix: item[2]}
+                elif isinstance(item, dict) and "name" not in item:
+                    item["name"] = name
+        p = self.parameter
+        if p.edge is not None and p.path[2] == 2:
+            prefix = "k" if p.edge == "springs" else "c"
+            self.parameter = Parameter(p.name, (p.edge, p.path[1], prefix), p.dimension, p.edge, p.monotonic)
+
+    def at(self, value: float) -> System | Pendulum:
+        """The system with the parameter at ``value`` (SI), checked as the loader checks it."""
+        p = self.parameter
+        data = self._copy()
+        if p.edge is not None and value == 0.0:
+            del data[p.edge][int(p.path[1])]
+            if p.edge == "dampers" and not data["dampers"]:
+                del data["dampers"]
+            return self._origin.build(data)
+        if p.edge is not None and isinstance(data[p.edge][int(p.path[1])], dict):
+            data[p.edge][int(p.path[1])].pop("shaft", None)
+        if p.name == "mass" and "weight" in data:
+            weight = data.pop("weight")
+            data["mass"] = {**weight, "value": value} if isinstance(weight, dict) else value
+            return self._origin.build(data)
+        if p.name == "weight" and "mass" in data:
+            mass = data.pop("mass")
+            data["weight"] = {**mass, "value": value} if isinstance(mass, dict) else value
+            return self._origin.build(data)
+        if p.name in INERTIA_KEYS:
+            for other in INERTIA_KEYS:
+                data.pop(other, None)
+        if p.name == "inertia" and isinstance(data.get("inertia"), dict):
+            at = data["inertia"].get("at")
+            data["inertia"] = {"value": value, **({"at": at} if at is not None else {})}
+            return self._origin.build(data)
+        _set(data, p.path, value)
+        return self._origin.build(data)
+
+    def _copy(self) -> Any:
+        import copy
+
+        return copy.deepcopy(self._data)
 
 
 def vary(system: System | Pendulum, parameter: str, value: float) -> System | Pendulum:
-    """``system`` with ``parameter`` set to ``value`` (SI)."""
-    _check(system, parameter)
-    if isinstance(system, System):
-        springs = tuple(s._replace(k=value) if s.name == parameter else s for s in system.springs)
-        dampers = tuple(d._replace(k=value) if d.name == parameter else d for d in system.dampers)
-        changes: dict[str, Any] = {"springs": springs, "dampers": dampers}
-        if parameter in ("mass", "inertia"):
-            changes["mass"] = value
-        elif parameter == "gravity":
-            changes["gravity"] = value
-        return replace(system, **changes)
-    changed: dict[str, Any] = {parameter: value}
-    return replace(system, **changed)
+    """``system`` built again from its input with ``parameter`` at ``value`` (SI)."""
+    return Variation(system, parameter).at(value)
 
 
-def _check(system: System | Pendulum, parameter: str) -> None:
-    names = parameters(system)
-    if parameter not in names:
-        import difflib
-
-        close = difflib.get_close_matches(parameter, names, n=1)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
-        raise InputError(
-            f"{system.name} has no parameter {parameter!r} to vary{hint}; it has: {', '.join(names)}",
-            file=system.file,
-            line=system.line,
-        )
+def _set(data: Any, path: Path, value: float) -> None:
+    for part in path[:-1]:
+        data = data[part]
+    data[path[-1]] = value
 
 
 def unit_of(system: System | Pendulum, parameter: str) -> str:
     """The SI unit a parameter is given and varied in."""
-    torsional = system.kind == "torsional"
-    if isinstance(system, System):
-        if any(s.name == parameter for s in system.springs):
-            return "N·m/rad" if torsional else "N/m"
-        if any(d.name == parameter for d in system.dampers):
-            return "N·m·s/rad" if torsional else "N·s/m"
-    units = {
-        "mass": "kg",
-        "inertia": "kg·m²",
-        "inertia_pivot": "kg·m²",
-        "gravity": "m/s²",
-        "length": "m",
-        "pivot_to_cm": "m",
-    }
-    return units.get(parameter, "SI")
+    try:
+        return SI_UNITS.get(Variation(system, parameter).parameter.dimension, "SI")
+    except SpringnetError:
+        return "SI"
+
+
+class RangeUnitError(InputError):
+    """The unit given with a range does not fit the parameter."""
 
 
 @dataclass(frozen=True)
 class Range:
-    """``start:stop:step``, the stop included."""
+    """``start:stop:step``, the stop included, optionally with a unit: ``100:2000:50 N/m``.
 
-    start: float
-    stop: float
-    step: float
+    The values are start + i·step in decimal arithmetic, as written: 0.1:0.3:0.1 gives
+    0.1, 0.2 and 0.3 exactly (not 0.30000000000000004).
+    """
+
+    start: Decimal
+    stop: Decimal
+    step: Decimal
+    unit: str = ""
+
+    #: The most values one range may give.
+    LIMIT = 10_000_000
 
     @classmethod
     def parse(cls, text: str) -> Range:
+        number = r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*"
+        match = re.fullmatch(f"{number}:{number}:{number}(.*?)\\s*", text)
         try:
-            start, stop, step = (float(x) for x in text.split(":"))
-        except ValueError:
-            raise InputError(f"a range is start:stop:step, e.g. 100:2000:50, got {text!r}") from None
-        if not all(math.isfinite(x) for x in (start, stop, step)) or step <= 0 or stop < start:
+            if match is None:
+                raise InvalidOperation
+            start, stop, step = (Decimal(match.group(i)) for i in (1, 2, 3))
+        except InvalidOperation:
+            raise InputError(
+                f"a range is start:stop:step, e.g. 100:2000:50 (or '100:2000:50 N/m'), got {text!r}"
+            ) from None
+        if not all(x.is_finite() for x in (start, stop, step)) or step <= 0 or stop < start:
             raise InputError(f"a range needs start <= stop and a step > 0, got {text!r}")
-        return cls(start, stop, step)
+        count = (stop - start) // step + 1
+        if count > cls.LIMIT:
+            raise InputError(f"the range {text!r} has {count:,} values; at most {cls.LIMIT:,} are allowed")
+        return cls(start, stop, step, match.group(4) if match else "")
 
-    def values(self) -> list[float]:
-        count = math.floor((self.stop - self.start) / self.step * (1 + 1e-12) + 1e-9) + 1
-        return [self.start + i * self.step for i in range(count)]
+    def values(self, dimension: str | None = None) -> list[float]:
+        """The values in SI: a unit given with the range is converted by ``dimension``."""
+        count = int((self.stop - self.start) // self.step) + 1
+        numbers = [float(self.start + i * self.step) for i in range(count)]
+        if not self.unit:
+            return numbers
+        from .units import UnitError, to_si, unit_only
+
+        try:
+            factor = to_si(f"1 {unit_only(self.unit, dimension or '')}", dimension or "")
+        except UnitError as exc:
+            raise RangeUnitError(f"the range's unit: {exc}") from None
+        return [x * factor for x in numbers]
 
 
 @dataclass(frozen=True)
@@ -125,15 +392,33 @@ class Point:
     value: float
     result: Result | None
     error: str | None = None
+    undamped: bool = False  # a damper swept to 0 left no damping: ζ = 0
 
     def row(self, parameter: str) -> dict[str, Any]:
         out: dict[str, Any] = {parameter: self.value}
         r = self.result
         out["keq"] = r.reduction.keq if r is not None and r.reduction is not None else None
         out["frequency"] = r.oscillation.frequency if r is not None else None
-        out["damping_ratio"] = r.damping.ratio if r is not None and r.damping is not None else None
+        if r is not None and r.damping is not None:
+            out["damping_ratio"] = r.damping.ratio
+        else:
+            out["damping_ratio"] = 0.0 if self.undamped else None
         out["error"] = self.error
         return out
+
+
+def _solve(variation: Variation, value: float) -> Result:
+    """The system solved at ``value``; a damper removed (at 0) that left the others
+    unable to join the mass to a support leaves no damping at all."""
+    try:
+        return solve_system(variation.at(value))
+    except UnsolvableError as exc:
+        p = variation.parameter
+        if p.edge != "dampers" or value != 0.0 or exc.field != "dampers":
+            raise
+        data = variation._copy()
+        del data["dampers"]
+        return solve_system(variation._origin.build(data))
 
 
 def sweep(system: System | Pendulum, parameter: str, values: list[float]) -> Iterator[Point]:
@@ -141,30 +426,33 @@ def sweep(system: System | Pendulum, parameter: str, values: list[float]) -> Ite
 
     Raises :class:`InputError` at once when the system has no such parameter.
     """
-    _check(system, parameter)
-    return _sweep(system, parameter, values)
+    variation = Variation(system, parameter)
+    return _sweep(variation, values)
 
 
-def _sweep(system: System | Pendulum, parameter: str, values: list[float]) -> Iterator[Point]:
+def _sweep(variation: Variation, values: list[float]) -> Iterator[Point]:
     for value in values:
         try:
-            if not value > 0:
-                raise UnsolvableError(f"{parameter} must be positive, got {value!r}")
-            yield Point(value, solve_system(vary(system, parameter, value)))
+            result = _solve(variation, value)
         except SpringnetError as exc:
             yield Point(value, None, exc.message)
+            continue
+        yield Point(value, result, undamped=result.damping is None and variation.parameter.edge == "dampers")
+
+
+QUANTITIES = ("frequency", "period", "damping_ratio")
 
 
 @dataclass(frozen=True)
 class Design:
-    """The parameter's value that meets the target, and what it achieves."""
+    """A value of the parameter that meets the target, and what it achieves."""
 
     name: str
     parameter: str
     value: float
     target: float
     achieved: float
-    quantity: str  # frequency (Hz) or damping_ratio
+    quantity: str  # frequency (Hz), period (s) or damping_ratio
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -177,26 +465,42 @@ class Design:
         }
 
 
-#: The bracket search goes this many factors of 2 each way from the present value.
+#: The search goes this many factors of 2 each way from the present value.
 SEARCH_OCTAVES = 200
+#: Points an octave where f may rise and fall (a compound pendulum's r): every root found.
+SCAN_PER_OCTAVE = 4
 
 
-def design(system: System | Pendulum, parameter: str, target: float, quantity: str = "frequency") -> Design:
-    """The value of ``parameter`` that gives ``target`` (Hz, or a damping ratio).
+def design(system: System | Pendulum, parameter: str, target: float, quantity: str = "frequency") -> list[Design]:
+    """Every value of ``parameter`` that gives ``target`` (Hz, s, or a damping ratio).
 
     A bracketing root-finder (SciPy's brentq, on the logarithm of the parameter) to full
-    precision; :class:`UnsolvableError` with the reachable range when no value reaches it.
+    precision. Where the quantity moves one way with the parameter (a spring, a damper,
+    a mass), there is one root at most; where it may rise and fall (a compound
+    pendulum's r or k_G), the whole range is scanned and every root reported. Raises
+    :class:`UnsolvableError` with the reachable range when no value reaches the target.
     """
+    if quantity not in QUANTITIES:
+        raise ValueError(f"quantity must be one of {', '.join(QUANTITIES)}, not {quantity!r}")
+    if not (math.isfinite(target) and target > 0):
+        raise InputError(f"the target must be a positive finite number, got {target!r}")
     from scipy.optimize import brentq
 
-    start = value_of(system, parameter)
+    variation = Variation(system, parameter)
+    p = variation.parameter
+    start = variation.start
+    if not start > 0:
+        raise InputError(f"{system.name}: {parameter} is {start!r}; the search needs a positive value to start from")
+    # A period is met as the frequency 1/T: the same roots, better conditioned.
+    goal = 1.0 / target if quantity == "period" else target
+    measured = "damping_ratio" if quantity == "damping_ratio" else "frequency"
 
     def measure(u: float) -> float | None:
         try:
-            r = solve_system(vary(system, parameter, math.exp(u)))
+            r = solve_system(variation.at(math.exp(u)))
         except SpringnetError:
             return None
-        if quantity == "frequency":
+        if measured == "frequency":
             return r.oscillation.frequency
         if r.damping is None:
             raise InputError(f"{system.name} has no dampers: it has no damping ratio to design for")
@@ -206,45 +510,121 @@ def design(system: System | Pendulum, parameter: str, target: float, quantity: s
     f0 = measure(u0)
     if f0 is None:
         raise UnsolvableError(f"{system.name} cannot be solved as it is, so it cannot be designed from")
-    if f0 == target:
-        return Design(system.name, parameter, start, target, f0, quantity)
     seen = [(u0, f0)]
-    bracket = None
+    brackets: list[tuple[float, float]] = []
+    exact: list[float] = [u0] if f0 == goal else []
+    if p.monotonic:
+        if not exact:
+            bracket = _expand(measure, u0, f0, goal, seen)
+            if bracket is not None:
+                brackets.append(bracket)
+    else:
+        _scan(measure, u0, seen)
+        seen.sort()
+        for (ua, fa), (ub, fb) in zip(seen, seen[1:], strict=False):
+            if fb == goal:
+                exact.append(ub)
+            elif (fa - goal) * (fb - goal) < 0:
+                brackets.append((ua, ub))
+        if seen[0][1] == goal:
+            exact.append(seen[0][0])
+    roots = sorted(set(exact) | {_root(brentq, measure, goal, a, b) for a, b in brackets})
+    if not roots:
+        raise UnsolvableError(_out_of_reach(measure, seen, goal, target, quantity, p, f0))
+    out = []
+    for u in roots:
+        achieved = measure(u)
+        assert achieved is not None
+        shown = 1.0 / achieved if quantity == "period" else achieved
+        out.append(Design(system.name, parameter, math.exp(u), target, shown, quantity))
+    return out
+
+
+def _expand(
+    measure: Callable[[float], float | None], u0: float, f0: float, goal: float, seen: list[tuple[float, float]]
+) -> tuple[float, float] | None:
+    """From ``u0`` outward an octave at a time each way, until the target is passed."""
     for octave in range(1, SEARCH_OCTAVES):
         for u in (u0 + octave * math.log(2), u0 - octave * math.log(2)):
             f = measure(u)
             if f is None or not math.isfinite(f):
                 continue
             seen.append((u, f))
-            if (f - target) * (f0 - target) <= 0:
-                bracket = (min(u, u0), max(u, u0))
-                break
-        if bracket:
-            break
-    if bracket is None:
-        ends = sorted(seen)  # by the parameter: its smallest value tried first
-        small, large = ends[0][1], ends[-1][1]
-        what = " Hz" if quantity == "frequency" else ""
+            if (f - goal) * (f0 - goal) <= 0:
+                return (min(u, u0), max(u, u0))
+    return None
 
-        def end(value: float, toward: str) -> str:
-            if value > 1e9 * abs(f0):
-                return f"grows without bound as {parameter} → {toward}"
-            return f"tends to {value:.6g}{what} as {parameter} → {toward}"
 
-        name = "f" if quantity == "frequency" else "ζ"
-        raise UnsolvableError(
-            f"the target {target:.6g}{what} cannot be reached by varying {parameter}: {name} "
-            f"{end(small, '0')} and {end(large, '∞')}"
-        )
-    a, b = bracket
+def _scan(measure: Callable[[float], float | None], u0: float, seen: list[tuple[float, float]]) -> None:
+    """The whole range at ``SCAN_PER_OCTAVE`` points an octave (cheap systems only)."""
+    step = math.log(2) / SCAN_PER_OCTAVE
+    for i in range(-SEARCH_OCTAVES * SCAN_PER_OCTAVE, SEARCH_OCTAVES * SCAN_PER_OCTAVE + 1):
+        if i == 0:
+            continue
+        u = u0 + i * step
+        f = measure(u)
+        if f is not None and math.isfinite(f):
+            seen.append((u, f))
+
+
+def _root(brentq: Any, measure: Callable[[float], float | None], goal: float, a: float, b: float) -> float:
     fa = measure(a)
-    if fa is not None and fa == target:
-        root = a
-    else:
-        root = brentq(
-            lambda u: (measure(u) or math.nan) - target, a, b, xtol=1e-15, rtol=4 * sys.float_info.epsilon, maxiter=500
+    if fa is not None and fa == goal:
+        return a
+    fb = measure(b)
+    if fb is not None and fb == goal:
+        return b
+    return float(
+        brentq(
+            lambda u: (measure(u) or math.nan) - goal, a, b, xtol=1e-15, rtol=4 * sys.float_info.epsilon, maxiter=500
         )
-    value = math.exp(root)
-    achieved = measure(root)
-    assert achieved is not None
-    return Design(system.name, parameter, value, target, achieved, quantity)
+    )
+
+
+def _out_of_reach(
+    measure: Callable[[float], float | None],
+    seen: list[tuple[float, float]],
+    goal: float,
+    target: float,
+    quantity: str,
+    p: Parameter,
+    f0: float,
+) -> str:
+    """Why no value reaches the target: the range it can reach, and where its ends are."""
+    seen.sort()
+    unit = {"frequency": " Hz", "period": " s", "damping_ratio": ""}[quantity]
+    symbol = {"frequency": "f", "period": "T", "damping_ratio": "ζ"}[quantity]
+
+    def shown(f: float) -> float:
+        return 1.0 / f if quantity == "period" else f
+
+    head = f"the target {target:.6g}{unit} cannot be reached by varying {p.name}"
+    values = [f for _, f in seen]
+    inner = max(range(len(seen)), key=lambda i: values[i] if goal > max(values) else -values[i])
+    if 0 < inner < len(seen) - 1:  # an extreme inside the range: refine it, and say where it is
+        from scipy.optimize import minimize_scalar
+
+        sign = -1.0 if goal > values[inner] else 1.0
+        found = minimize_scalar(
+            lambda u: sign * (measure(u) or (-sign * math.inf)),
+            bounds=(seen[inner - 1][0], seen[inner + 1][0]),
+            method="bounded",
+            options={"xatol": 1e-12},
+        )
+        extreme = measure(float(found.x)) or values[inner]
+        which = "at most" if (sign < 0) != (quantity == "period") else "at least"
+        return (
+            f"{head}: {symbol} is {which} {shown(extreme):.6g}{unit}, "
+            f"at {p.name} = {math.exp(float(found.x)):.6g} {SI_UNITS.get(p.dimension, '')}".rstrip()
+        )
+    small, large = seen[0][1], seen[-1][1]
+
+    def end(value: float, toward: str) -> str:
+        if value > 1e9 * abs(f0):
+            grows = "grows without bound" if quantity != "period" else "tends to 0 s"
+            return f"{grows} as {p.name} → {toward}"
+        if quantity == "period" and value < abs(f0) * 1e-9:
+            return f"grows without bound as {p.name} → {toward}"
+        return f"tends to {shown(value):.6g}{unit} as {p.name} → {toward}"
+
+    return f"{head}: {symbol} {end(small, '0')} and {end(large, '∞')}"

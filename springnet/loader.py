@@ -110,6 +110,32 @@ class _Document:
         return raw if raw is not None else str(value)
 
 
+@dataclass(frozen=True)
+class Origin:
+    """How a system was written, so that it can be built again with a value changed.
+
+    ``data()`` reads the system's part of the input afresh (plain data, the caller's to
+    change); ``build(data)`` checks and builds it as the loader built the system, with
+    every derived quantity and every check. Sweeps and designs vary a system this way.
+    """
+
+    doc: _Document
+    number: int
+
+    def data(self) -> Any:
+        document = yamlio.Document(self.doc.doc.text, self.doc.file, self.doc.doc.offset)
+        document._load(yamlio.fast_loader())
+        if document.error is not None:
+            raise document.error
+        data = document.data
+        for part in self.doc.prefix:
+            data = data[part]
+        return data
+
+    def build(self, data: Any) -> System | Pendulum:
+        return _system(self.doc, data, self.number)
+
+
 def _check_keys(doc: _Document, path: Path, mapping: dict[str, Any], allowed: tuple[str, ...]) -> None:
     for key in mapping:
         if not isinstance(key, str):
@@ -499,6 +525,7 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum:
         "line": sub.line() if not sub.prefix else None,
         # The line of any part of the system: a second parse, made only if an error needs it.
         "locate": sub.line,
+        "origin": Origin(sub, number),
     }
     if kind in ("pendulum", "compound"):
         return _pendulum(sub, data, name, kind, where)

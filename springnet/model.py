@@ -50,6 +50,7 @@ class System:
     initial: tuple[float, float] | None = None
     gravity: float | None = None
     locate: Callable[..., int | None] | None = field(default=None, compare=False, repr=False)
+    origin: Any = field(default=None, compare=False, repr=False)  # loader.Origin: to build it anew
 
 
 @dataclass(frozen=True, slots=True)
@@ -74,6 +75,7 @@ class Pendulum:
     file: str | None = None
     line: int | None = None
     locate: Callable[..., int | None] | None = field(default=None, compare=False, repr=False)
+    origin: Any = field(default=None, compare=False, repr=False)  # loader.Origin: to build it anew
 
     @property
     def restoring(self) -> float:

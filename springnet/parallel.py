@@ -67,7 +67,7 @@ def _solve(file: str, items: list[tuple[str, int, int]], options: Options | None
         for item in document_systems(document, number - 1):
             outcome = solve_item(item, options)
             if isinstance(outcome, Result):  # its loader's hook to the text stays behind
-                outcome = replace(outcome, system=replace(outcome.system, locate=None))
+                outcome = replace(outcome, system=replace(outcome.system, locate=None, origin=None))
             out.append(outcome)
     return out
 

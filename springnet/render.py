@@ -623,17 +623,22 @@ def write_rows(
     *,
     terminal: bool = False,
     units: dict[str, str] | None = None,
+    tags: dict[str, str] | None = None,
 ) -> None:
-    """Plain records (a sweep, a design) as a table, CSV, JSON or NDJSON; ``units`` gives
-    the table's headers with their units (CSV and JSON keep the plain names)."""
+    """Plain records (a sweep, a design) as a table, CSV, JSON or NDJSON. ``units`` gives
+    the table's headers with their units; ``tags``, where output units were asked for,
+    the units of the machine formats' columns (CSV ``k3[lbf/in]``, a JSON ``units`` map)."""
     if fmt == "csv":
         writer = csv.writer(out, lineterminator="\n")
-        writer.writerow(columns)
+        writer.writerow([f"{c}[{tags[c]}]" if tags and c in tags else c for c in columns])
         writer.writerows([["" if row.get(c) is None else row[c] for c in columns] for row in rows])
-    elif fmt == "json":
-        out.write("[" + ",".join("\n  " + _dumps(row) for row in rows) + ("\n]\n" if rows else "]\n"))
-    elif fmt == "ndjson":
-        out.writelines(_dumps(row) + "\n" for row in rows)
+    elif fmt in ("json", "ndjson"):
+        if tags:
+            rows = [{**row, "units": {c: u for c, u in tags.items() if row.get(c) is not None}} for row in rows]
+        if fmt == "json":
+            out.write("[" + ",".join("\n  " + _dumps(row) for row in rows) + ("\n]\n" if rows else "]\n"))
+        else:
+            out.writelines(_dumps(row) + "\n" for row in rows)
     else:
         shown = [c for c in columns if any(row.get(c) is not None for row in rows)]
         cells = [

@@ -65,7 +65,8 @@ def test_plot_one_figure_or_one_per_system(tmp_path: Path) -> None:
 def test_range_includes_its_stop() -> None:
     assert Range.parse("100:2000:50").values()[-1] == 2000.0
     assert len(Range.parse("100:2000:50").values()) == 39
-    assert Range.parse("0.1:0.3:0.1").values() == pytest.approx([0.1, 0.2, 0.3])
+    assert Range.parse("0.1:0.3:0.1").values() == [0.1, 0.2, 0.3]  # decimal steps: no 0.30000000000000004
+    assert Range.parse("0:1:0.1").values()[3] == 0.3
 
 
 def test_sweep_values_equal_single_solves(tmp_path: Path) -> None:
@@ -96,7 +97,7 @@ def test_sweep_damping_and_unknown_parameters() -> None:
 @pytest.mark.parametrize(("parameter", "target"), [("k3", 5.0), ("mass", 3.0), ("k1", 4.7), ("k5", 6.0)])
 def test_design_meets_a_target_frequency(parameter: str, target: float) -> None:
     (system,) = load(Path(FIG).read_text())
-    found = design(system, parameter, target)
+    (found,) = design(system, parameter, target)
     check = solve_system(vary(system, parameter, found.value))
     assert check.oscillation.frequency == pytest.approx(target, rel=1e-9)
     assert found.achieved == pytest.approx(target, rel=1e-9)
@@ -104,10 +105,10 @@ def test_design_meets_a_target_frequency(parameter: str, target: float) -> None:
 
 def test_design_by_hand_and_damping_ratio() -> None:
     (system,) = load(Path(FIG).read_text())
-    k3 = design(system, "k3", 5.0).value
+    k3 = design(system, "k3", 5.0)[0].value
     assert k3 == pytest.approx(2.0 * (2 * math.pi * 5.0) ** 2 - 1100.0, rel=1e-12)  # keq = m ω² = 500 + k3 + 600
     (underdamped, *_) = load(Path(DAMPED).read_text())
-    c = design(underdamped, "c1", 0.7, "damping_ratio").value
+    c = design(underdamped, "c1", 0.7, "damping_ratio")[0].value
     assert c == pytest.approx(0.7 * 2 * math.sqrt(400 * 1.0), rel=1e-12)
 
 
