@@ -158,6 +158,16 @@ def with_units(command: F) -> F:
     return run  # type: ignore[return-value]
 
 
+Strict = Annotated[
+    bool,
+    typer.Option(
+        "--strict",
+        help="Fail a system over what is otherwise a warning: springs or dampers that carry no load "
+        "(a misspelled support, a node missing from ground).",
+    ),
+]
+
+
 @contextmanager
 def _destination(output: str | None, inputs: list[str]) -> Iterator[IO[str]]:
     """Standard output, or a temporary file beside ``output`` renamed onto it at the end."""
@@ -302,10 +312,14 @@ def _decoded(raw: IO[bytes], name: str, *, close: bool, read: Callable[[int], No
 
 def _report(outcomes: Iterable[Outcome | System | Pendulum]) -> int:
     """Pass over ``outcomes``, telling stderr of each failure; the exit code."""
+    from .render import diagnostics
+
     code = EXIT_OK
     for outcome in outcomes:
+        if isinstance(outcome, (Result, Failure)):
+            for message in diagnostics(outcome):
+                typer.echo(message, err=True)
         if isinstance(outcome, Failure):
-            typer.echo(str(outcome.error), err=True)
             code = EXIT_FAILED
         del outcome  # not held while the next system is read
         collected()
@@ -344,6 +358,7 @@ def solve(
     ] = Method.auto,
     units: Any = None,
     output: Output = None,
+    strict: Strict = False,
     jobs: Annotated[
         int,
         typer.Option("--jobs", "-j", min=1, help="Solve a batch on this many processes; results stay in input order."),
@@ -360,7 +375,7 @@ def solve(
     """
     chosen = units
     sources = _sources(files)
-    options = Options(method=method.value, loads=loads, sensitivity=sensitivity, formula=formula)
+    options = Options(method=method.value, loads=loads, sensitivity=sensitivity, formula=formula, strict=strict)
     if jobs > 1 and fmt is not Format.table:
         _solve_on(jobs, sources, options, fmt.value, chosen, output)
     with _destination(output, sources) as out:
@@ -401,29 +416,31 @@ def solve(
 def _solve_on(jobs: int, sources: list[str], options: Options, fmt: str, units: Any, output: str | None) -> None:
     """A batch on ``jobs`` processes, rendered by the workers; exits."""
     from .parallel import solve_parallel
-    from .render import render_one, write_rendered
+    from .render import rendered as render_outcome
+    from .render import write_rendered
 
     progress = None  # set below when shown; items() reads it as it runs
 
-    def items() -> Iterator[tuple[str, str | None]]:
+    def items() -> Iterator[Any]:
         for path in sources:
             try:
                 name, text = _read(path, progress)
             except SpringnetError as exc:
-                yield render_one(Failure(name=None, source=path, error=exc), fmt, units), str(exc)
+                yield render_outcome(Failure(name=None, source=path, error=exc), fmt, units)
                 continue
             yield from solve_parallel(text, name, options, jobs=jobs, fmt=fmt, units=units)
 
     code = EXIT_OK
     with _destination(output, sources) as out:
-        rendered: Iterable[tuple[str, str | None]] = items()
+        rendered: Iterable[Any] = items()
         if _shows_progress(out):
             progress = ProgressCount(PROGRESS_AFTER, _size(sources))
             rendered = _counting(rendered, progress)
         try:
-            for error in write_rendered(rendered, out, fmt, units):
-                if error is not None:
-                    typer.echo(error, err=True)
+            for _, messages, failed in write_rendered(rendered, out, fmt, units):
+                for message in messages:
+                    typer.echo(message, err=True)
+                if failed:
                     code = EXIT_FAILED
         except BrokenPipeError:
             code = _reader_gone()
@@ -928,25 +945,34 @@ def schema() -> None:
 
 
 @app.command()
-def check(files: Files = None) -> None:
-    """Check each system's input without solving it; one line per system on stdout.
+def check(files: Files = None, strict: Strict = False) -> None:
+    """Check each system as `solve` would, without printing its figures: one line per
+    system on stdout (ok, or failed), its error or warnings on stderr.
 
-    Exit code 0 when every system is valid, 1 when any is not.
+    The verdict is solve's: a free mass, a mass fixed rigidly to a support, a network
+    beyond the float range fail here too. Exit code 0 when every system is valid, 1 when
+    any is not.
 
     Example: springnet check examples/*.yaml
     """
+    options = Options(strict=strict)
 
-    def checked() -> Iterator[System | Pendulum | Failure]:
-        for outcome in _each_file(_sources(files), iter_systems):
-            if isinstance(outcome, System):
-                dampers = f", {_count(len(outcome.dampers), 'damper')}" if outcome.dampers else ""
-                typer.echo(f"ok {outcome.source} {outcome.name}: {_count(len(outcome.springs), 'spring')}{dampers}")
-            elif isinstance(outcome, Pendulum):
-                what = "simple pendulum" if outcome.kind == "pendulum" else "compound pendulum"
-                typer.echo(f"ok {outcome.source} {outcome.name}: {what}")
+    def checked() -> Iterator[Outcome]:
+        for outcome in _each_file(_sources(files), lambda text, name: solve_text(text, name, options)):
+            if isinstance(outcome, Result):
+                system = outcome.system
+                if isinstance(system, System):
+                    dampers = f", {_count(len(system.dampers), 'damper')}" if system.dampers else ""
+                    what = f"{_count(len(system.springs), 'spring')}{dampers}"
+                else:
+                    what = "simple pendulum" if system.kind == "pendulum" else "compound pendulum"
+                warned = f" ({_count(len(outcome.warnings), 'warning')})" if outcome.warnings else ""
+                typer.echo(f"ok {outcome.source} {outcome.name}: {what}{warned}")
+            else:
+                typer.echo(f"failed {outcome.source} {outcome.name or ''}".rstrip())
             yield outcome
 
-    raise typer.Exit(_report(checked()))
+    raise typer.Exit(_report_quietly(checked()))
 
 
 def main() -> None:

@@ -78,6 +78,10 @@ class FieldError(InputError):
     """A field is missing, unknown, or has a value springnet cannot use."""
 
 
+class StrictError(InputError):
+    """With ``--strict``: what would be a warning (springs that carry no load) fails."""
+
+
 class SourceError(SpringnetError, OSError):
     """A file cannot be opened or read."""
 

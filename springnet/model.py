@@ -242,6 +242,7 @@ class Result:
     motion: Motion | None = None
     extra: dict[str, Any] = field(default_factory=dict)
     notes: tuple[Note | str, ...] = ()
+    warnings: tuple[str, ...] = ()  # likely mistakes: springs that carry no load, and why
     ok: bool = field(default=True, init=False)
 
     @property
@@ -282,6 +283,8 @@ class Result:
             out.update(self.motion.to_dict())
         if self.notes:
             out["notes"] = [note_text(n) for n in self.notes]
+        if self.warnings:
+            out["warnings"] = list(self.warnings)
         if self.reduction is None:
             return out
         out["method"] = self.reduction.method

@@ -16,7 +16,7 @@ from typing import Any
 
 from . import yamlio
 from .loader import document_systems
-from .model import Failure, Outcome, Result
+from .model import Outcome, Result
 from .perf import collected
 from .pipeline import Options, solve_item, solve_text
 
@@ -53,9 +53,9 @@ def _work(job: tuple[str, list[tuple[str, int, int]], Options | None, bool, str 
     collected(len(outcomes))
     if fmt is None:
         return outcomes
-    from .render import render_one
+    from .render import rendered
 
-    return [(render_one(o, fmt, units), str(o.error) if isinstance(o, Failure) else None) for o in outcomes]
+    return [rendered(o, fmt, units) for o in outcomes]
 
 
 def _solve(file: str, items: list[tuple[str, int, int]], options: Options | None, fast: bool) -> list[Outcome]:
@@ -109,7 +109,7 @@ def _rendered(outcomes: Iterator[Outcome], fmt: str | None, units: Any) -> Itera
     if fmt is None:
         yield from outcomes
         return
-    from .render import render_one
+    from .render import rendered
 
     for o in outcomes:
-        yield render_one(o, fmt, units), str(o.error) if isinstance(o, Failure) else None
+        yield rendered(o, fmt, units)

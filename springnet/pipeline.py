@@ -8,7 +8,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from .dynamics import damping, free_motion, natural, pendulum_amplitude, period_at_amplitude, sample
-from .errors import FreeBodyError, InputError, SpringnetError, UnsolvableError
+from .errors import FreeBodyError, InputError, SpringnetError, StrictError, UnsolvableError
 from .loader import iter_systems
 from .model import Damping, Failure, Note, Oscillation, Outcome, Pendulum, Reduction, Result, System
 from .reduce import GROUND, node_map, reduce_system
@@ -22,6 +22,7 @@ class Options:
     loads: bool = False  # each spring's deflection, force and energy, and the sensitivities
     sensitivity: bool = False  # the sensitivities alone
     formula: bool = False  # keq as a formula in the springs' names
+    strict: bool = False  # a warning (springs that carry no load) fails the system
 
 
 _DEFAULTS = Options()
@@ -50,6 +51,7 @@ def solve_system(system: System | Pendulum, options: Options | None = None) -> R
         extra["static_deflection"] = delta
         notes.append(Note("under gravity the mass settles {0} lower; ω = √(g/δ)", ((delta, "length"),)))
     damped = _damping(system, reduction) if system.dampers else None
+    warnings = _warnings(system, reduction, damped) if reduction.unused or (damped and damped.unused) else ()
     motion = None
     if system.initial is not None:
         motion = free_motion(oscillation.omega, *system.initial, damped)
@@ -73,7 +75,50 @@ def solve_system(system: System | Pendulum, options: Options | None = None) -> R
         motion=motion,
         extra=extra,
         notes=tuple(notes),
+        warnings=warnings,
     )
+
+
+def _warnings(system: System, reduction: Reduction, damped: Damping | None) -> tuple[str, ...]:
+    """What looks like a mistake: springs (or dampers) that carry no load and are left
+    out, each node at their ends that looks like a misspelled support or mass named."""
+    import difflib
+
+    supports = set(system.ground)
+    known = [*system.ground, system.mass_node]
+    out = []
+    for what, edges, unused in (
+        ("spring", system.springs, reduction.unused),
+        ("damper", system.dampers, damped.unused if damped is not None else ()),
+    ):
+        if not unused:
+            continue
+        idle = set(unused)
+        degree: dict[str, int] = {}
+        for e in edges:
+            for n in {e.a, e.b}:
+                degree[n] = degree.get(n, 0) + 1
+        hints: list[str] = []
+        seen: set[str] = set()
+        for e in edges:
+            if e.name not in idle:
+                continue
+            for n in dict.fromkeys((e.a, e.b)):
+                if n in supports or n == system.mass_node or n in seen:
+                    continue
+                seen.add(n)
+                close = difflib.get_close_matches(n, known, n=1, cutoff=0.6)
+                if close:
+                    hints.append(f"node {n!r} is not a support or the mass: did you mean {close[0]!r}?")
+                elif degree.get(n) == 1:
+                    hints.append(f"node {n!r} holds only {e.name}: if it is fixed, list it in 'ground'")
+        names = ", ".join(unused) if len(unused) <= 8 else ", ".join(unused[:8]) + f" and {len(unused) - 8} more"
+        plural = f"{len(unused)} {what}s carry" if len(unused) > 1 else f"{what} {names} carries"
+        head = f"{plural} no load and {'are' if len(unused) > 1 else 'is'} left out" + (
+            f": {names}" if len(unused) > 1 else ""
+        )
+        out.append("; ".join([head, *hints[:4]]))
+    return tuple(out)
 
 
 def _line_of(system: System, path: tuple[str | int, ...]) -> int | None:
@@ -189,14 +234,24 @@ def solve_item(item: System | Pendulum | Failure, options: Options | None = None
     if isinstance(item, Failure):
         return item
     try:
-        return solve_system(item, options)
+        result = solve_system(item, options)
+        if result.warnings and options is not None and options.strict:
+            raise StrictError("; ".join(result.warnings) + " (--strict)", field="springs")
+        return result
     except SpringnetError as exc:
-        # Errors from deep in the solve know nothing of the file: say where the system is.
-        if exc.file is None:
-            exc.file = item.file
-        if exc.line is None:
-            exc.line = item.line if item.line is not None else item.locate() if item.locate else None
-        return Failure(name=item.name, source=item.source, error=exc)
+        error = exc
+    except Exception as exc:  # noqa: BLE001 - a bug must cost this system alone, never the batch
+        error = UnsolvableError(f"internal error ({type(exc).__name__}: {_clip(str(exc))}); please report it")
+    # Errors from deep in the solve know nothing of the file: say where the system is.
+    if error.file is None:
+        error.file = item.file
+    if error.line is None:
+        error.line = item.line if item.line is not None else item.locate() if item.locate else None
+    return Failure(name=item.name, source=item.source, error=error)
+
+
+def _clip(text: str, limit: int = 120) -> str:
+    return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
 @dataclass(frozen=True)

@@ -660,6 +660,27 @@ def write_rows(
     out.flush()
 
 
+def diagnostics(outcome: Outcome) -> tuple[str, ...]:
+    """The lines standard error gets for ``outcome``: its error, or its warnings."""
+    if not isinstance(outcome, Result):
+        return (str(outcome.error),)
+    if not outcome.warnings:
+        return ()
+    system = outcome.system
+    line = system.line if system.line is not None else system.locate() if system.locate is not None else None
+    where = f"{system.file}:{line}" if system.file is not None and line is not None else system.file or outcome.source
+    return tuple(f"{where}: warning: {outcome.name}: {w}" for w in outcome.warnings)
+
+
+#: What a rendered outcome carries besides its text: its lines for stderr, and whether it failed.
+Rendered = tuple[str, tuple[str, ...], bool]
+
+
+def rendered(outcome: Outcome, fmt: str, units: Any = None) -> Rendered:
+    """``outcome`` rendered (as :func:`render_one`), with its diagnostics and verdict."""
+    return render_one(outcome, fmt, units), diagnostics(outcome), not outcome.ok
+
+
 def render_one(outcome: Outcome, fmt: str, units: Any = None) -> str:
     """One outcome as its JSON object (json, ndjson) or CSV row (csv), without a newline."""
     if fmt == "csv":
@@ -670,18 +691,17 @@ def render_one(outcome: Outcome, fmt: str, units: Any = None) -> str:
     return _dumps(_object(outcome, units))
 
 
-def write_rendered(
-    items: Iterable[tuple[str, str | None]], out: IO[str], fmt: str, units: Any = None
-) -> Iterator[str | None]:
-    """Outcomes already rendered by :func:`render_one`, framed as ``fmt`` wants; passes on
-    each one's error message (``None`` when it was solved)."""
+def write_rendered(items: Iterable[Rendered], out: IO[str], fmt: str, units: Any = None) -> Iterator[Rendered]:
+    """Outcomes already rendered by :func:`rendered`, framed as ``fmt`` wants; passes
+    each one on as it is written."""
     if fmt == "csv":
         plain = units is None or units.plain
         out.write(",".join(CSV_COLUMNS if plain else [units.csv_header(c) for c in CSV_COLUMNS]) + "\n")
     first = True
     if fmt == "json":
         out.write("[")
-    for text, error in items:
+    for item in items:
+        text = item[0]
         if fmt == "json":
             out.write(("\n  " if first else ",\n  ") + text)
         else:
@@ -689,7 +709,7 @@ def write_rendered(
             if fmt == "ndjson":
                 out.flush()
         first = False
-        yield error
+        yield item
     if fmt == "json":
         out.write("]\n" if first else "\n]\n")
     out.flush()

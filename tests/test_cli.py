@@ -147,9 +147,40 @@ def test_check_validates_without_solving() -> None:
     bad = run("check", "-", stdin=BAD_BATCH)
     assert bad.exit_code == 1
     assert bad.stderr == "<stdin>:7: springs[0].k: stiffness must be a positive finite number, got -5\n"
-    # check reads; it does not solve: a free mass is valid input.
-    free = run("check", "-", stdin="mass: 1\nsprings: [[a, ground, 1]]\n")
-    assert free.exit_code == 0
+    # check reaches solve's verdict: a free mass, or one rigidly fixed, fails there too.
+    for text in (
+        "mass: 1\nsprings: [[a, ground, 1]]\n",
+        "mass: 1\nsprings: [[mass, ground, rigid], [mass, ground, 2]]\n",
+    ):
+        checked, solved = run("check", "-", stdin=text), run("solve", "-", stdin=text)
+        assert checked.exit_code == solved.exit_code == 1
+        assert checked.stdout == "failed <stdin>#1 <stdin>#1\n"
+        assert checked.stderr == solved.stderr
+
+
+def test_dropped_springs_are_warned_of_and_strict_fails_them() -> None:
+    text = "name: t\nmass: 2\nsprings:\n  - [ground, mass, 1000]\n  - [mass, grond, 500]\n  - [floor, mass, 300]\n"
+    warning = (
+        "<stdin>:1: warning: t: 2 springs carry no load and are left out: k2, k3; "
+        "node 'grond' is not a support or the mass: did you mean 'ground'?; "
+        "node 'floor' holds only k3: if it is fixed, list it in 'ground'\n"
+    )
+    solved = run("solve", "-", "-f", "json", stdin=text)
+    assert solved.exit_code == 0 and solved.stderr == warning
+    (obj,) = json.loads(solved.stdout)
+    assert obj["keq"] == 1000.0 and obj["warnings"] == [warning.split("t: ", 1)[1].strip()]
+    assert run("check", "-", stdin=text).stderr == warning
+    strict = run("solve", "-", "--strict", "-f", "json", stdin=text)
+    assert strict.exit_code == 1 and "error" in json.loads(strict.stdout)[0]
+    assert strict.stderr.startswith("<stdin>:1: springs: 2 springs carry no load") and strict.stderr.endswith(
+        "(--strict)\n"
+    )
+    assert run("check", "-", "--strict", stdin=text).exit_code == 1
+    assert run(
+        "solve", "-", "-j", "2", "-f", "ndjson", stdin=text + "---\n" + text
+    ).stderr == warning + warning.replace(":1:", ":8:")
+    clean = run("solve", FIG, "-f", "json")
+    assert clean.stderr == "" and "warnings" not in json.loads(clean.stdout)[0]
 
 
 def test_usage_errors_exit_2() -> None:

@@ -47,7 +47,8 @@ def test_console_command_runs(command: str, tmp_path: Path) -> None:
     )
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip(), "the command printed nothing"
-    assert done.stderr == ""
+    # Nothing on stderr but the warnings an example shows on purpose (springs that carry no load).
+    assert all(": warning: " in line for line in done.stderr.splitlines()), done.stderr
 
 
 def test_python_example_runs(capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
