@@ -449,7 +449,7 @@ def _solve_on(jobs: int, sources: list[str], options: Options, fmt: str, units: 
 
 def _output_units(system: UnitSystem, overrides: dict[str, str | None]) -> Any:
     """The output units asked for, or ``None`` for plain SI (pint is not even imported)."""
-    given = {dimension: unit for dimension, unit in overrides.items() if unit}
+    given = {dimension: unit for dimension, unit in overrides.items() if unit is not None}
     if system is UnitSystem.si and not given:
         return None
     from .units import OutputUnits, UnitError

@@ -196,3 +196,30 @@ def test_every_unit_in_the_readme_list_parses() -> None:
             except UnitError:
                 pass
         assert fits, unit
+
+
+def test_every_number_shown_follows_the_unit_options(monkeypatch: pytest.MonkeyPatch) -> None:
+    from pathlib import Path
+
+    monkeypatch.chdir(Path(__file__).resolve().parent.parent)
+    runner = CliRunner()
+    text = "name: g\nmass: 2\ngravity: 9.80665\nsprings: [[mass, ground, 1000]]\ninitial: {x0: 0.01, v0: 0}\n"
+    delta_in = 2 * 9.80665 / 1000 / 0.0254  # m·g/k, in inches
+    table = runner.invoke(app, ["solve", "-", "--units", "us"], input=text).stdout
+    assert f"under gravity the mass settles {delta_in:.6g} in lower" in table
+    assert f"x = {0.01 / 0.0254:.6g} in·cos(" in table
+    (obj,) = json.loads(runner.invoke(app, ["solve", "-", "--length-unit", "mm", "-f", "json"], input=text).stdout)
+    assert obj["notes"] == [f"under gravity the mass settles {2 * 9.80665:.6g} mm lower; ω = √(g/δ)"]
+    assert obj["amplitude"] == pytest.approx(10.0, rel=1e-12) and obj["units"]["amplitude"] == "mm"
+    loads = runner.invoke(app, ["solve", "examples/fig-2-8.yaml", "--loads", "--units", "us"]).stdout
+    assert "deflection (in)" in loads and "force (lbf)" in loads and "energy (lbf·in)" in loads
+    assert "∂f/∂k (Hz per lbf/in)" in loads
+    # 1 N at the mass moves it F/keq = 1/1600 m: in inches in the title.
+    assert f"{1 / 4.4482216152605:.6g} lbf at the mass; it moves {1 / 1600 / 0.0254:.6g} in" in loads
+    (sens,) = json.loads(
+        runner.invoke(app, ["solve", "examples/fig-2-8.yaml", "--sensitivity", "-f", "json", "--units", "us"]).stdout
+    )
+    (si,) = json.loads(runner.invoke(app, ["solve", "examples/fig-2-8.yaml", "--sensitivity", "-f", "json"]).stdout)
+    lbf_in = 4.4482216152605 / 0.0254
+    assert sens["sensitivity"]["k3"] == pytest.approx(si["sensitivity"]["k3"] * lbf_in, rel=1e-12)
+    assert sens["units"]["sensitivity"] == "Hz/(lbf/in)"
