@@ -62,21 +62,6 @@ FIELD_DIMENSIONS = {
     "radius_of_gyration_cm": "length",
 }
 
-#: The SI unit of each dimension a parameter can have, as tables write it.
-SI_UNITS = {
-    "stiffness": "N/m",
-    "torsional stiffness": "N·m/rad",
-    "damping coefficient": "N·s/m",
-    "torsional damping coefficient": "N·m·s/rad",
-    "mass": "kg",
-    "force": "N",
-    "moment of inertia": "kg·m²",
-    "length": "m",
-    "acceleration": "m/s²",
-    "pressure": "Pa",
-}
-
-
 @dataclass(frozen=True)
 class Parameter:
     """What ``--vary`` names, resolved in a system's input: where its number is, and what
@@ -321,14 +306,6 @@ def _set(data: Any, path: Path, value: float) -> None:
     for part in path[:-1]:
         data = data[part]
     data[path[-1]] = value
-
-
-def unit_of(system: System | Pendulum, parameter: str) -> str:
-    """The SI unit a parameter is given and varied in."""
-    try:
-        return SI_UNITS.get(Variation(system, parameter).parameter.dimension, "SI")
-    except SpringnetError:
-        return "SI"
 
 
 class RangeUnitError(InputError):
@@ -604,6 +581,8 @@ def _out_of_reach(
     if 0 < inner < len(seen) - 1:  # an extreme inside the range: refine it, and say where it is
         from scipy.optimize import minimize_scalar
 
+        from .units import quantity_text
+
         sign = -1.0 if goal > values[inner] else 1.0
         found = minimize_scalar(
             lambda u: sign * (measure(u) or (-sign * math.inf)),
@@ -615,7 +594,7 @@ def _out_of_reach(
         which = "at most" if (sign < 0) != (quantity == "period") else "at least"
         return (
             f"{head}: {symbol} is {which} {shown(extreme):.6g}{unit}, "
-            f"at {p.name} = {math.exp(float(found.x)):.6g} {SI_UNITS.get(p.dimension, '')}".rstrip()
+            f"at {p.name} = {quantity_text(math.exp(float(found.x)), p.dimension)}"
         )
     small, large = seen[0][1], seen[-1][1]
 
