@@ -224,7 +224,8 @@ def draw(results: list[Result], path: str, *, steps: bool = False) -> None:
 
 
 def plot_motion(trajectories: list[Any], results: list[Result], path: str) -> None:
-    """x(t) of each system, with the decaying envelope ±A·e^(−βt) of the underdamped ones."""
+    """x(t) of each system, with the decaying envelope ±A·e^(−βt) of the underdamped ones;
+    the legend says how each motion was found (closed form, or integrated)."""
     import numpy as np
 
     plt = _pyplot()
@@ -233,7 +234,9 @@ def plot_motion(trajectories: list[Any], results: list[Result], path: str) -> No
     for trajectory, r in zip(trajectories, results, strict=True):
         unit = "m" if r.kind == "translational" else "rad"
         units.add(unit)
-        (line,) = ax.plot(trajectory.t, trajectory.x, label=f"{trajectory.name} ({unit})")
+        how = getattr(trajectory, "motion", "")
+        label = f"{trajectory.name} ({unit})" + (f": {how}" if how else "")
+        (line,) = ax.plot(trajectory.t, trajectory.x, label=label)
         m = r.motion
         if m is not None and m.regime == "underdamped" and m.amplitude is not None:
             envelope = m.amplitude * np.exp(-m.decay_rate * trajectory.t)

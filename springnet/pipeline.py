@@ -50,6 +50,7 @@ def solve_system(system: System | Pendulum, options: Options | None = None) -> R
         delta = system.mass * system.gravity / reduction.keq
         extra["static_deflection"] = delta
         notes.append(Note("under gravity the mass settles {0} lower; ω = √(g/δ)", ((delta, "length"),)))
+        _representable(system, extra)
     damped = _damping(system, reduction) if system.dampers else None
     warnings = _warnings(system, reduction, damped) if reduction.unused or (damped and damped.unused) else ()
     motion = None
@@ -200,13 +201,26 @@ def _pendulum(p: Pendulum) -> Result:
         except UnsolvableError as exc:
             raise UnsolvableError(exc.message, file=p.file, line=p.line, field="initial") from None
         extra["amplitude_angle"] = theta
-        extra["period_at_amplitude"] = period_at_amplitude(oscillation.omega, theta)
+        extra["period_at_amplitude"] = period_at_amplitude(oscillation.omega, theta, *p.initial)
         notes.append(
             f"period is the small-angle approximation; at the amplitude the motion reaches, "
             f"{math.degrees(theta):.4g}°, the exact period is {extra['period_at_amplitude']:.6g} s"
         )
         motion = free_motion(oscillation.omega, *p.initial)
+    _representable(p, extra)
     return Result(system=p, reduction=None, oscillation=oscillation, motion=motion, extra=extra, notes=tuple(notes))
+
+
+def _representable(system: System | Pendulum, extra: dict[str, float]) -> None:
+    """Each derived figure a float can hold, or an error saying which is not (never an
+    ``inf`` that JSON would write as null)."""
+    for key, value in extra.items():
+        if not math.isfinite(value):
+            raise UnsolvableError(
+                f"{key.replace('_', ' ')} is beyond the range of floating-point numbers ({value!r})",
+                file=system.file,
+                line=system.line,
+            )
 
 
 def solve_text(
@@ -256,7 +270,12 @@ def _clip(text: str, limit: int = 120) -> str:
 
 @dataclass(frozen=True)
 class Trajectory:
-    """A system's free motion sampled in time: t (s), x, v and a (NumPy arrays)."""
+    """A system's free motion sampled in time: t (s), x, v and a (NumPy arrays).
+
+    ``motion`` says how it was found: ``linear, closed form (<regime>)`` for a spring
+    network, and for a pendulum ``nonlinear: θ'' = −ω₀² sin θ, integrated (DOP853)`` or,
+    for a swing too small for that to show, ``linear (small-angle), closed form``.
+    """
 
     name: str
     source: str
@@ -265,22 +284,37 @@ class Trajectory:
     x: Any
     v: Any
     a: Any
+    motion: str = "linear, closed form"
 
     def to_dict(self) -> dict[str, Any]:
-        return {"name": self.name, "source": self.source, "t": self.t, "x": self.x, "v": self.v, "a": self.a}
+        return {
+            "name": self.name,
+            "source": self.source,
+            "motion": self.motion,
+            "t": self.t,
+            "x": self.x,
+            "v": self.v,
+            "a": self.a,
+        }
 
 
-#: Without --duration, a response runs this many natural periods.
+#: Without --duration, a response runs this many periods (a pendulum's, at its amplitude).
 DEFAULT_PERIODS = 5
 
 
 def response(result: Result, duration: float | None = None, points: int = 500) -> Trajectory:
-    """x(t), v(t), a(t) of a solved system from its initial conditions, in closed form.
+    """x(t), v(t), a(t) of a solved system from its initial conditions.
 
-    ``duration`` defaults to five natural periods. A pendulum follows its small-angle
-    (linear) motion. Raises :class:`InputError` for a system without initial conditions.
+    A spring network follows its closed form, in any damping regime. A pendulum swings by
+    θ'' = −ω₀² sin θ, integrated (:func:`springnet.dynamics.pendulum_motion`), unless its
+    swing is so small that the small-angle closed form is as exact over the duration
+    (:func:`springnet.dynamics.small_angle_enough`); ``Trajectory.motion`` says which.
+    ``duration`` defaults to five periods: a pendulum's exact period at its amplitude.
+    Raises :class:`InputError` for a system without initial conditions.
     """
     import numpy as np
+
+    from . import dynamics
 
     system = result.system
     if result.motion is None:
@@ -290,7 +324,22 @@ def response(result: Result, duration: float | None = None, points: int = 500) -
             line=system.line,
             field="initial",
         )
-    span = DEFAULT_PERIODS * result.oscillation.period if duration is None else duration
+    if not isinstance(system, Pendulum):
+        span = DEFAULT_PERIODS * result.oscillation.period if duration is None else duration
+        t = np.linspace(0.0, span, points)
+        x, v, a = sample(result.motion, t)
+        motion = f"linear, closed form ({result.motion.regime})"
+        return Trajectory(system.name, system.source, result.kind, t, x, v, a, motion)
+    omega, theta0, rate0 = result.oscillation.omega, result.motion.x0, result.motion.v0
+    period = result.extra.get("period_at_amplitude", result.oscillation.period)
+    span = DEFAULT_PERIODS * period if duration is None else duration
     t = np.linspace(0.0, span, points)
-    x, v, a = sample(result.motion, t)
-    return Trajectory(system.name, system.source, result.kind, t, x, v, a)
+    if abs(theta0) == math.pi and rate0 == 0.0:
+        motion = dynamics.MOTION_UPSIDE_DOWN
+    elif dynamics.small_angle_enough(dynamics.pendulum_amplitude(omega, theta0, rate0), omega, span):
+        x, v, a = sample(result.motion, t)
+        return Trajectory(system.name, system.source, result.kind, t, x, v, a, dynamics.MOTION_SMALL_ANGLE)
+    else:
+        motion = dynamics.MOTION_NONLINEAR
+    x, v, a = dynamics.pendulum_motion(omega, theta0, rate0, t)
+    return Trajectory(system.name, system.source, result.kind, t, x, v, a, motion)

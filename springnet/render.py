@@ -535,7 +535,9 @@ def write_response(items: Iterable[Any], out: IO[str], fmt: str, *, terminal: bo
     """Trajectories (or failures, passed on untouched) as CSV, JSON, NDJSON or tables.
 
     CSV has the columns ``name,t,x,v,a``, one row a sample; JSON a list of
-    ``{name, source, t, x, v, a}`` with arrays; the table, a table of samples per system.
+    ``{name, source, motion, t, x, v, a}`` with arrays (``motion`` says how the motion was
+    found: closed form, or integrated); the table, a table of samples per system, its
+    title saying the same.
     """
     from .model import Failure
 
@@ -580,7 +582,7 @@ def _response_table(out: IO[str], item: Any, terminal: bool) -> None:
         [_num(c) for c in row]
         for row in zip(item.t.tolist(), item.x.tolist(), item.v.tolist(), item.a.tolist(), strict=True)
     ]
-    title = f"{item.name}: free motion ({item.source})"
+    title = f"{item.name}: free motion ({item.source}), {item.motion}"
     if terminal:
         from rich import box
         from rich.console import Console

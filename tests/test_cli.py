@@ -302,7 +302,7 @@ def test_response_csv_json_and_exit_codes() -> None:
     assert len(rows) == 33 and rows[0]["name"] == "underdamped" and float(rows[10]["t"]) == 1.0
     assert float(rows[0]["x"]) == 0.01 and float(rows[0]["v"]) == 0.0
     (first, *_) = json.loads(run("response", DAMPED, "--points", "5", "-f", "json").stdout)
-    assert set(first) == {"name", "source", "t", "x", "v", "a"} and len(first["x"]) == 5
+    assert set(first) == {"name", "source", "motion", "t", "x", "v", "a"} and len(first["x"]) == 5
     assert first["t"][-1] == pytest.approx(5 * 2 * 3.141592653589793 / 20)  # five natural periods
     lines = run("response", DAMPED, "--points", "3", "-f", "ndjson").stdout.splitlines()
     assert [json.loads(line)["name"] for line in lines] == ["underdamped", "critically-damped", "overdamped"]
