@@ -528,24 +528,38 @@ def _reader_gone() -> int:
     return EXIT_BROKEN_PIPE
 
 
+#: The most samples a response or plot may ask for.
+MAX_POINTS = 10_000_000
+
+Duration = Annotated[
+    float | None,
+    typer.Option(
+        "--duration", min=0.0, help="How long to follow the motion, in s. Default: five periods (at the amplitude)."
+    ),
+]
+Points = Annotated[
+    int, typer.Option("--points", min=2, max=MAX_POINTS, help="How many samples, evenly spaced from t = 0.")
+]
+
+
 @app.command()
+@with_units
 def response(
     files: Files = None,
-    duration: Annotated[
-        float | None,
-        typer.Option("--duration", min=0.0, help="How long to follow the motion, in s. Default: five natural periods."),
-    ] = None,
-    points: Annotated[int, typer.Option("--points", min=2, help="How many samples, evenly spaced from t = 0.")] = 500,
+    duration: Duration = None,
+    points: Points = 500,
     fmt: Annotated[
         Format, typer.Option("--format", "-f", help="csv (name,t,x,v,a), json, ndjson, or table.")
     ] = Format.csv,
     output: Output = None,
+    units: Any = None,
 ) -> None:
     """Sample each system's free motion from its initial conditions: t, x, v and a.
 
-    The motion is the closed-form solution from `initial: {x0, v0}` (an angle and an angular
-    speed for rotors and pendulums; a pendulum's is the small-angle motion), undamped or in
-    any damping regime. Exit code 1 when any system failed or has no initial conditions.
+    From `initial: {x0, v0}` (an angle and an angular speed for rotors and pendulums): a
+    spring network follows its closed form, undamped or in any damping regime; a pendulum
+    swings by the nonlinear θ'' = −ω₀² sin θ, integrated (the small-angle closed form only
+    where that is as exact). Exit code 1 when any system failed or has no initial conditions.
 
     Example: springnet response examples/damped.yaml --duration 1 --points 200 --format csv
     """
@@ -566,7 +580,7 @@ def response(
 
     sources = _sources(files)
     with _destination(output, sources) as out:
-        written = write_response(_each_file(sources, trajectories), out, fmt.value, terminal=out.isatty())
+        written = write_response(_each_file(sources, trajectories), out, fmt.value, terminal=out.isatty(), units=units)
         code = _report_quietly(written)
     raise typer.Exit(code)
 
@@ -637,10 +651,8 @@ def plot(
     each: Annotated[
         bool, typer.Option("--each", help="One picture per system: NAME is added to the file's name.")
     ] = False,
-    duration: Annotated[
-        float | None, typer.Option("--duration", min=0.0, help="Seconds; default five periods.")
-    ] = None,
-    points: Annotated[int, typer.Option("--points", min=2)] = 1000,
+    duration: Duration = None,
+    points: Points = 1000,
 ) -> None:
     """Plot x(t) from the initial conditions, with the decaying envelope when underdamped.
 
@@ -655,9 +667,17 @@ def plot(
         if r.motion is None:
             typer.echo(f"{r.source}: {r.name}: no initial conditions: not plotted", err=True)
             code = EXIT_FAILED
+    tracks, plotted = [], []
+    for r in moving:
+        try:
+            tracks.append(trajectory(r, duration, points))
+            plotted.append(r)
+        except SpringnetError as exc:
+            typer.echo(str(exc), err=True)
+            code = EXIT_FAILED
+    moving = plotted
     if not moving:
         raise typer.Exit(EXIT_FAILED)
-    tracks = [trajectory(r, duration, points) for r in moving]
     if each:
         for track, r in zip(tracks, moving, strict=True):
             path = _per_system(output, r.name)

@@ -531,7 +531,26 @@ WRITERS = {"json": write_json, "ndjson": write_ndjson, "csv": write_csv}
 RESPONSE_COLUMNS = ("name", "t", "x", "v", "a")
 
 
-def write_response(items: Iterable[Any], out: IO[str], fmt: str, *, terminal: bool = False) -> Iterator[Any]:
+def _response_units(kind: str, units: Any) -> tuple[tuple[str, ...], tuple[float, ...]]:
+    """The units of t, x, v and a of a trajectory, and the factors from SI to them."""
+    time, ft = _in("time", units)
+    coordinate, fx = _in("length" if kind == "translational" else "angle", units)
+    return (time, coordinate, f"{coordinate}/{time}", f"{coordinate}/{time}²"), (ft, fx, fx / ft, fx / ft / ft)
+
+
+def _trajectory_in(item: Any, units: Any) -> Any:
+    """A trajectory with its samples in the output units (itself when there are none)."""
+    if units is None or units.plain:
+        return item
+    from dataclasses import replace
+
+    _, (ft, fx, fv, fa) = _response_units(item.kind, units)
+    return replace(item, t=item.t * ft, x=item.x * fx, v=item.v * fv, a=item.a * fa)
+
+
+def write_response(
+    items: Iterable[Any], out: IO[str], fmt: str, *, terminal: bool = False, units: Any = None
+) -> Iterator[Any]:
     """Trajectories (or failures, passed on untouched) as CSV, JSON, NDJSON or tables.
 
     CSV has the columns ``name,t,x,v,a``, one row a sample; JSON a list of
@@ -541,9 +560,23 @@ def write_response(items: Iterable[Any], out: IO[str], fmt: str, *, terminal: bo
     """
     from .model import Failure
 
+    plain = units is None or units.plain
     if fmt == "csv":
         writer = csv.writer(out, lineterminator="\n")
-        writer.writerow(RESPONSE_COLUMNS)
+        if plain:
+            writer.writerow(RESPONSE_COLUMNS)
+        else:
+            straight, _ = _response_units("translational", units)
+            turning, _ = _response_units("torsional", units)
+            writer.writerow(
+                [
+                    "name",
+                    *(
+                        f"{c}[{a}]" if a == b else f"{c}[{a}; rotational {b}]"
+                        for c, a, b in zip(RESPONSE_COLUMNS[1:], straight, turning, strict=True)
+                    ),
+                ]
+            )
     elif fmt == "json":
         out.write("[")
     first = True
@@ -555,29 +588,32 @@ def write_response(items: Iterable[Any], out: IO[str], fmt: str, *, terminal: bo
                 first = False
             yield item
             continue
+        solved, item = item, _trajectory_in(item, units)
         if fmt == "csv":
             name = item.name
             writer.writerows(
                 (name, t, x, v, a)
                 for t, x, v, a in zip(item.t.tolist(), item.x.tolist(), item.v.tolist(), item.a.tolist(), strict=True)
             )
-        elif fmt == "ndjson":
-            out.write(_dumps(item.to_dict()) + "\n")
-        elif fmt == "json":
-            out.write(("\n  " if first else ",\n  ") + _dumps(item.to_dict()))
+        elif fmt in ("json", "ndjson"):
+            obj = item.to_dict()
+            if not plain:
+                obj["units"] = dict(zip(RESPONSE_COLUMNS[1:], _response_units(item.kind, units)[0], strict=True))
+            text = _dumps(obj)
+            out.write(text + "\n" if fmt == "ndjson" else ("\n  " if first else ",\n  ") + text)
         else:
-            _response_table(out, item, terminal)
+            _response_table(out, item, terminal, units)
         first = False
         out.flush()
-        yield item
+        yield solved
     if fmt == "json":
         out.write("]\n" if first else "\n]\n")
     out.flush()
 
 
-def _response_table(out: IO[str], item: Any, terminal: bool) -> None:
-    unit = "rad" if item.kind != "translational" else "m"
-    headers = ("t (s)", f"x ({unit})", f"v ({unit}/s)", f"a ({unit}/s²)")
+def _response_table(out: IO[str], item: Any, terminal: bool, units: Any = None) -> None:
+    shown, _ = _response_units(item.kind, units)
+    headers = tuple(f"{c} ({u})" for c, u in zip(("t", "x", "v", "a"), shown, strict=True))
     rows = [
         [_num(c) for c in row]
         for row in zip(item.t.tolist(), item.x.tolist(), item.v.tolist(), item.a.tolist(), strict=True)

@@ -223,3 +223,14 @@ def test_every_number_shown_follows_the_unit_options(monkeypatch: pytest.MonkeyP
     lbf_in = 4.4482216152605 / 0.0254
     assert sens["sensitivity"]["k3"] == pytest.approx(si["sensitivity"]["k3"] * lbf_in, rel=1e-12)
     assert sens["units"]["sensitivity"] == "Hz/(lbf/in)"
+
+
+def test_response_samples_follow_the_unit_options() -> None:
+    text = "mass: 1\nsprings: [[mass, ground, 100]]\ninitial: {x0: 0.0254, v0: 0}\n"
+    done = CliRunner().invoke(app, ["response", "-", "--points", "3", "--duration", "0.1", "--units", "us"], input=text)
+    rows = done.stdout.splitlines()
+    assert rows[0] == "name,t[s],x[in; rotational rad],v[in/s; rotational rad/s],a[in/s²; rotational rad/s²]"
+    t, x, v, a = (float(c) for c in rows[2].split(",")[1:])
+    # x = x0·cos(ωt), ω = 10 rad/s: in inches, x0 = 1 in.
+    assert (t, x) == (0.05, pytest.approx(math.cos(0.5), rel=1e-14))
+    assert v == pytest.approx(-10 * math.sin(0.5), rel=1e-14) and a == pytest.approx(-100 * math.cos(0.5), rel=1e-14)
