@@ -59,10 +59,19 @@ def test_python_example_runs(capsys: pytest.CaptureFixture[str], monkeypatch: py
 
 
 def test_the_error_examples_are_what_springnet_says() -> None:
-    units_block, block = sorted(blocks("text"), key=lambda b: "expected a" not in b)
+    (units_block,) = [b for b in blocks("text") if "expected a" in b]
+    (warning_block,) = [b for b in blocks("text") if ": warning: " in b]
+    (block,) = [b for b in blocks("text") if b not in (units_block, warning_block)]
     shown = block.strip().splitlines()
-    wrong_unit = "mass: 1\nsprings:\n  - [mass, ground, '5 kg']\n"
-    assert [str(next(iter(solve_text(wrong_unit, "fig.yaml"))).error)] == units_block.strip().splitlines()
+    wrong_unit = "mass: 1\nsprings:\n  - [mass, ground, '5 kg']\n  - [mass, ground, '25 lb/in']\n"
+    assert [
+        str(e.error) for e in solve_text(wrong_unit.replace("  - [mass, ground, '25 lb/in']\n", ""), "fig.yaml")
+    ] + [
+        str(e.error) for e in solve_text(wrong_unit.replace("'5 kg'", "1"), "fig.yaml")
+    ] == units_block.strip().splitlines()
+    typo = "name: fig\nmass: 2\nsprings:\n  - [ground, mass, 1000]\n  - [mass, grond, 500]\n  - [floor, mass, 300]\n"
+    (solved,) = solve_text(typo, "fig.yaml")
+    assert [f"fig.yaml:1: warning: fig: {w}" for w in solved.warnings] == warning_block.strip().splitlines()
     fig = (ROOT / "examples" / "fig-2-8.yaml").read_text().splitlines()
     # The schema line and one comment fewer, so that springs[3] sits on line 9 as in the README.
     negative = "\n".join(fig[2:10] + ["  - {name: k4, between: [mass, floor], k: -5}"]) + "\n"
