@@ -738,7 +738,7 @@ def sweep(
         except RangeUnitError as exc:
             _usage(f"--vary: {exc.message}")
         except SpringnetError as exc:
-            typer.echo(str(exc), err=True)
+            typer.echo(_about(r, exc), err=True)
             code = EXIT_FAILED
             continue
         dimensions[r.name] = dimension
@@ -760,6 +760,16 @@ def sweep(
     columns = ["name", parameter, "keq", "frequency", "damping_ratio", "error"]
     _write_rows(table, columns, fmt, _headers(labels, units, {"damping_ratio": "ζ"}), _tags(labels, units))
     raise typer.Exit(code)
+
+
+def _about(r: Result, exc: SpringnetError) -> str:
+    """A sweep's or design's failure for one system: ``file:line: name: message``."""
+    system = r.system
+    line = exc.line if exc.line is not None else system.line
+    if line is None and system.locate is not None:
+        line = system.locate()
+    where = f"{exc.file or system.file}:{line}" if line is not None else (exc.file or system.file or r.source)
+    return f"{where}: {r.name}: {exc.message}"
 
 
 def _in_units(row: dict[str, Any], kind: str, dimensions: dict[str, str], units: Any) -> dict[str, Any]:
@@ -881,15 +891,18 @@ def design(
     for r in _progress(results, len(results), "design"):
         try:
             dimension = Variation(r.system, vary_name).parameter.dimension
-            found = find(r.system, vary_name, goal, quantity)
+            found = find(r.system, vary_name, goal, quantity, units)
         except SpringnetError as exc:
-            typer.echo(f"{r.source}: {r.name}: {exc.message}", err=True)
+            typer.echo(_about(r, exc), err=True)
             code = EXIT_FAILED
             continue
         dimensions[r.name] = dimension
         if len(found) > 1:
-            values = ", ".join(f"{d.value:.6g}" for d in found)
-            typer.echo(f"{r.source}: {r.name}: {len(found)} values of {vary_name} give the target: {values}", err=True)
+            from .units import quantity_text
+
+            values = ", ".join(quantity_text(d.value, dimension, units) for d in found)
+            where = _about(r, SpringnetError(f"{len(found)} values of {vary_name} give the target: {values}"))
+            typer.echo(where, err=True)
         goal_dimension = {"frequency": "frequency", "period": "time"}.get(quantity)
         dims = {
             "value": dimension,

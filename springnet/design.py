@@ -62,6 +62,7 @@ FIELD_DIMENSIONS = {
     "radius_of_gyration_cm": "length",
 }
 
+
 @dataclass(frozen=True)
 class Parameter:
     """What ``--vary`` names, resolved in a system's input: where its number is, and what
@@ -103,17 +104,22 @@ def _given(system: System | Pendulum) -> set[str]:
     return set(data) if isinstance(data, dict) else set()
 
 
+def _error(system: System | Pendulum, message: str) -> InputError:
+    """An error about varying ``system``, at the system's line."""
+    line = system.line if system.line is not None else system.locate() if system.locate is not None else None
+    return InputError(message, file=system.file, line=line)
+
+
 def _unknown(system: System | Pendulum, name: str) -> InputError:
     import difflib
 
     names = parameters(system)
     close = difflib.get_close_matches(name, names, n=1)
     hint = f"; did you mean {close[0]!r}?" if close else ""
-    return InputError(
-        f"{system.name} has no parameter {name!r} to vary{hint}; it has: {', '.join(names)} "
+    return _error(
+        system,
+        f"no parameter {name!r} to vary{hint}; it has: {', '.join(names)} "
         "(or the path of any number in it, such as springs[0].k)",
-        file=system.file,
-        line=system.line,
     )
 
 
@@ -139,20 +145,29 @@ def resolve(system: System | Pendulum, data: Any, name: str) -> Parameter:
     torsional = kind == "torsional"
     if not isinstance(data, dict):
         raise _unknown(system, name)
+    edge = None
     for key, prefix in (("springs", "k"), ("dampers", "c")):
         items = data.get(key)
         if isinstance(items, list) and name in _edge_names(items, prefix):
-            i = _edge_names(items, prefix).index(name)
-            value_key = 2 if isinstance(items[i], list) else prefix
-            if isinstance(items[i], dict) and "shaft" in items[i]:
-                value_key = "k"  # the shaft's κ itself: the shaft is replaced by it
-            elif _value_at(items[i], value_key) == "rigid":
-                raise InputError(f"{system.name}: {name} is a rigid link: it has no stiffness to vary")
-            dims = {
-                "springs": "torsional stiffness" if torsional else "stiffness",
-                "dampers": "torsional damping coefficient" if torsional else "damping coefficient",
-            }
-            return Parameter(name, (key, i, value_key), dims[key], edge=key)
+            edge = (key, _edge_names(items, prefix).index(name))
+            break
+    if edge is not None and (name in NAMED[kind] or "." in name or "[" in name):
+        key, i = edge
+        raise _error(system, f"{name!r} names both {key}[{i}] and a quantity of the system: say {key}[{i}].k")
+    if edge is not None:
+        key, i = edge
+        item = data[key][i]
+        prefix = "k" if key == "springs" else "c"
+        value_key: str | int = 2 if isinstance(item, list) else prefix
+        if isinstance(item, dict) and "shaft" in item:
+            value_key = "k"  # the shaft's κ itself: the shaft is replaced by it
+        elif _value_at(item, value_key) == "rigid":
+            raise _error(system, f"{name} is a rigid link: it has no stiffness to vary")
+        dims = {
+            "springs": "torsional stiffness" if torsional else "stiffness",
+            "dampers": "torsional damping coefficient" if torsional else "damping coefficient",
+        }
+        return Parameter(name, (key, i, value_key), dims[key], edge=key)
     if name in NAMED[kind]:
         dimension = NAMED[kind][name]
         top = data.get(name)
@@ -183,8 +198,8 @@ def resolve(system: System | Pendulum, data: Any, name: str) -> Parameter:
         else:
             dimension = FIELD_DIMENSIONS.get(str(last), "")
         if dimension:
-            edge = str(parts[0]) if parts[0] in ("springs", "dampers") and len(parts) == 3 else None
-            return Parameter(name, tuple(parts), dimension, edge=edge, monotonic=kind != "compound")
+            on = str(parts[0]) if parts[0] in ("springs", "dampers") and len(parts) == 3 else None
+            return Parameter(name, tuple(parts), dimension, edge=on, monotonic=kind != "compound")
     raise _unknown(system, name)
 
 
@@ -209,7 +224,7 @@ class Variation:
 
     def __init__(self, system: System | Pendulum, name: str) -> None:
         if system.origin is None:
-            raise InputError(f"{system.name} was not read from an input, so it cannot be varied")
+            raise _error(system, f"{system.name} was not read from an input, so it cannot be varied")
         self.system = system
         self._origin = system.origin
         self._data = system.origin.data()
@@ -229,6 +244,8 @@ class Variation:
         value = _value_at(self._data, p.path)
         if p.name == "mass" and value is None:  # given as a weight
             return float(system.mass)  # type: ignore[arg-type]
+        if p.name == "gravity" and value is None and system.gravity is not None:  # a pendulum's default g
+            return float(system.gravity)
         if p.name == "weight" and value is None:  # given as a mass: W = m·g
             from .loader import STANDARD_GRAVITY
 
@@ -240,9 +257,9 @@ class Variation:
             try:
                 return to_si(value, p.dimension)
             except UnitError as exc:
-                raise InputError(f"{p.name}: {exc}") from None
+                raise _error(system, f"{p.name}: {exc}") from None
         if not isinstance(value, (int, float)):
-            raise InputError(f"{self.system.name}: {p.name} is not given, so it cannot be varied")
+            raise _error(system, f"{p.name} is not given, so it cannot be varied")
         return float(value)
 
     def _named_edges(self) -> None:
@@ -342,9 +359,10 @@ class Range:
             ) from None
         if not all(x.is_finite() for x in (start, stop, step)) or step <= 0 or stop < start:
             raise InputError(f"a range needs start <= stop and a step > 0, got {text!r}")
-        count = (stop - start) // step + 1
-        if count > cls.LIMIT:
-            raise InputError(f"the range {text!r} has {count:,} values; at most {cls.LIMIT:,} are allowed")
+        estimate = float(stop - start) / float(step)  # Decimal's // refuses a quotient of 10^28 or more
+        if not estimate < cls.LIMIT:
+            shown = f"{estimate + 1:,.0f}" if estimate < 1e18 else f"about {estimate:.3g}"
+            raise InputError(f"the range {text!r} has {shown} values; at most {cls.LIMIT:,} are allowed")
         return cls(start, stop, step, match.group(4) if match else "")
 
     def values(self, dimension: str | None = None) -> list[float]:
@@ -442,20 +460,26 @@ class Design:
         }
 
 
-#: The search goes this many factors of 2 each way from the present value.
-SEARCH_OCTAVES = 200
-#: Points an octave where f may rise and fall (a compound pendulum's r): every root found.
+#: A monotonic search goes up to this many factors of 2 each way from the present value
+#: (the whole float range), stopping where the system can no longer be solved.
+SEARCH_OCTAVES = 1100
+#: Where f may rise and fall (a compound pendulum's r), the scan spans this many octaves
+#: each way, at ``SCAN_PER_OCTAVE`` points an octave, and refines each extreme it passes.
+SCAN_OCTAVES = 200
 SCAN_PER_OCTAVE = 4
 
 
-def design(system: System | Pendulum, parameter: str, target: float, quantity: str = "frequency") -> list[Design]:
+def design(
+    system: System | Pendulum, parameter: str, target: float, quantity: str = "frequency", units: Any = None
+) -> list[Design]:
     """Every value of ``parameter`` that gives ``target`` (Hz, s, or a damping ratio).
 
     A bracketing root-finder (SciPy's brentq, on the logarithm of the parameter) to full
     precision. Where the quantity moves one way with the parameter (a spring, a damper,
     a mass), there is one root at most; where it may rise and fall (a compound
-    pendulum's r or k_G), the whole range is scanned and every root reported. Raises
-    :class:`UnsolvableError` with the reachable range when no value reaches the target.
+    pendulum's r or k_G), the whole range is scanned, each extreme refined, and every
+    root reported. Raises :class:`UnsolvableError` with the reachable range (in ``units``,
+    an OutputUnits, where given) when no value reaches the target.
     """
     if quantity not in QUANTITIES:
         raise ValueError(f"quantity must be one of {', '.join(QUANTITIES)}, not {quantity!r}")
@@ -467,7 +491,7 @@ def design(system: System | Pendulum, parameter: str, target: float, quantity: s
     p = variation.parameter
     start = variation.start
     if not start > 0:
-        raise InputError(f"{system.name}: {parameter} is {start!r}; the search needs a positive value to start from")
+        raise _error(system, f"{parameter} is {start!r}; the search needs a positive value to start from")
     # A period is met as the frequency 1/T: the same roots, better conditioned.
     goal = 1.0 / target if quantity == "period" else target
     measured = "damping_ratio" if quantity == "damping_ratio" else "frequency"
@@ -475,39 +499,33 @@ def design(system: System | Pendulum, parameter: str, target: float, quantity: s
     def measure(u: float) -> float | None:
         try:
             r = solve_system(variation.at(math.exp(u)))
-        except SpringnetError:
+        except (SpringnetError, OverflowError):
             return None
         if measured == "frequency":
             return r.oscillation.frequency
         if r.damping is None:
-            raise InputError(f"{system.name} has no dampers: it has no damping ratio to design for")
+            raise _error(system, "it has no dampers: it has no damping ratio to design for")
         return r.damping.ratio
 
     u0 = math.log(start)
     f0 = measure(u0)
     if f0 is None:
-        raise UnsolvableError(f"{system.name} cannot be solved as it is, so it cannot be designed from")
+        raise UnsolvableError("it cannot be solved as it is, so it cannot be designed from", file=system.file)
     seen = [(u0, f0)]
-    brackets: list[tuple[float, float]] = []
-    exact: list[float] = [u0] if f0 == goal else []
     if p.monotonic:
-        if not exact:
-            bracket = _expand(measure, u0, f0, goal, seen)
-            if bracket is not None:
-                brackets.append(bracket)
+        if f0 != goal:
+            _expand(measure, u0, f0, goal, seen)
     else:
         _scan(measure, u0, seen)
-        seen.sort()
-        for (ua, fa), (ub, fb) in zip(seen, seen[1:], strict=False):
-            if fb == goal:
-                exact.append(ub)
-            elif (fa - goal) * (fb - goal) < 0:
-                brackets.append((ua, ub))
-        if seen[0][1] == goal:
-            exact.append(seen[0][0])
+        _refine_extremes(measure, seen)
+    seen.sort()
+    exact = [u for u, f in seen if f == goal]
+    # Sides compared, not a product of differences: near 1e-300 the product underflows to 0.
+    brackets = [(ua, ub) for (ua, fa), (ub, fb) in zip(seen, seen[1:], strict=False) if (fa < goal) != (fb < goal)]
+    brackets = [(a, b) for a, b in brackets if goal not in (measure(a), measure(b))]
     roots = sorted(set(exact) | {_root(brentq, measure, goal, a, b) for a, b in brackets})
     if not roots:
-        raise UnsolvableError(_out_of_reach(measure, seen, goal, target, quantity, p, f0))
+        raise UnsolvableError(_out_of_reach(seen, target, quantity, p, units), file=system.file)
     out = []
     for u in roots:
         achieved = measure(u)
@@ -519,29 +537,57 @@ def design(system: System | Pendulum, parameter: str, target: float, quantity: s
 
 def _expand(
     measure: Callable[[float], float | None], u0: float, f0: float, goal: float, seen: list[tuple[float, float]]
-) -> tuple[float, float] | None:
-    """From ``u0`` outward an octave at a time each way, until the target is passed."""
+) -> None:
+    """From ``u0`` outward an octave at a time each way, until the target is passed or the
+    system can no longer be solved (the ends of the float range) on both sides."""
+    open_sides = {1.0, -1.0}
     for octave in range(1, SEARCH_OCTAVES):
-        for u in (u0 + octave * math.log(2), u0 - octave * math.log(2)):
-            f = measure(u)
+        for side in sorted(open_sides):
+            u = u0 + side * octave * math.log(2)
+            f = measure(u) if abs(u) < 745 else None
             if f is None or not math.isfinite(f):
+                open_sides.discard(side)
                 continue
             seen.append((u, f))
-            if (f - goal) * (f0 - goal) <= 0:
-                return (min(u, u0), max(u, u0))
-    return None
+            if f == goal or (f < goal) != (f0 < goal):
+                return
+        if not open_sides:
+            return
 
 
 def _scan(measure: Callable[[float], float | None], u0: float, seen: list[tuple[float, float]]) -> None:
     """The whole range at ``SCAN_PER_OCTAVE`` points an octave (cheap systems only)."""
     step = math.log(2) / SCAN_PER_OCTAVE
-    for i in range(-SEARCH_OCTAVES * SCAN_PER_OCTAVE, SEARCH_OCTAVES * SCAN_PER_OCTAVE + 1):
+    for i in range(-SCAN_OCTAVES * SCAN_PER_OCTAVE, SCAN_OCTAVES * SCAN_PER_OCTAVE + 1):
         if i == 0:
             continue
         u = u0 + i * step
         f = measure(u)
         if f is not None and math.isfinite(f):
             seen.append((u, f))
+
+
+def _refine_extremes(measure: Callable[[float], float | None], seen: list[tuple[float, float]]) -> None:
+    """Each maximum and minimum between the scan's points, found and added to them: a
+    target just below a peak has two roots the points alone may straddle."""
+    from scipy.optimize import minimize_scalar
+
+    seen.sort()
+    found = []
+    for (ua, fa), (_, fm), (ub, fb) in zip(seen, seen[1:], seen[2:], strict=False):
+        if (fm - fa) * (fm - fb) <= 0 or fm in (fa, fb):
+            continue
+        sign = -1.0 if fm > fa else 1.0  # a peak is a minimum of −f
+        best = minimize_scalar(
+            lambda u, s=sign: s * (measure(u) or -s * math.inf),
+            bounds=(ua, ub),
+            method="bounded",
+            options={"xatol": 1e-13},
+        )
+        f = measure(float(best.x))
+        if f is not None and math.isfinite(f):
+            found.append((float(best.x), f))
+    seen.extend(found)
 
 
 def _root(brentq: Any, measure: Callable[[float], float | None], goal: float, a: float, b: float) -> float:
@@ -558,52 +604,43 @@ def _root(brentq: Any, measure: Callable[[float], float | None], goal: float, a:
     )
 
 
-def _out_of_reach(
-    measure: Callable[[float], float | None],
-    seen: list[tuple[float, float]],
-    goal: float,
-    target: float,
-    quantity: str,
-    p: Parameter,
-    f0: float,
-) -> str:
+def _out_of_reach(seen: list[tuple[float, float]], target: float, quantity: str, p: Parameter, units: Any) -> str:
     """Why no value reaches the target: the range it can reach, and where its ends are."""
-    seen.sort()
-    unit = {"frequency": " Hz", "period": " s", "damping_ratio": ""}[quantity]
+    from .units import quantity_text
+
+    dimension = {"frequency": "frequency", "period": "time"}.get(quantity)
+
+    def shown(f: float) -> str:
+        value = 1.0 / f if quantity == "period" else f
+        return quantity_text(value, dimension, units) if dimension else f"{value:.6g}"
+
+    def at(u: float) -> str:
+        return f"{p.name} = {quantity_text(math.exp(u), p.dimension, units)}"
+
     symbol = {"frequency": "f", "period": "T", "damping_ratio": "ζ"}[quantity]
-
-    def shown(f: float) -> float:
-        return 1.0 / f if quantity == "period" else f
-
-    head = f"the target {target:.6g}{unit} cannot be reached by varying {p.name}"
+    head = f"the target {shown(1.0 / target if quantity == 'period' else target)} cannot be reached by varying {p.name}"
     values = [f for _, f in seen]
-    inner = max(range(len(seen)), key=lambda i: values[i] if goal > max(values) else -values[i])
-    if 0 < inner < len(seen) - 1:  # an extreme inside the range: refine it, and say where it is
-        from scipy.optimize import minimize_scalar
+    low, high = min(values), max(values)
+    if high - low <= 1e-12 * high:
+        return f"{head}: {symbol} does not depend on {p.name} ({shown(values[0])})"
+    goal = 1.0 / target if quantity == "period" else target
+    inner = values.index(high if goal > high else low)
+    if 0 < inner < len(seen) - 1:  # an extreme inside the range
+        is_max = (values[inner] == high) != (quantity == "period")
+        bound = "at most" if is_max else "at least"
+        return f"{head}: {symbol} is {bound} {shown(values[inner])}, at {at(seen[inner][0])}"
 
-        from .units import quantity_text
+    middle = values[len(values) // 2]
 
-        sign = -1.0 if goal > values[inner] else 1.0
-        found = minimize_scalar(
-            lambda u: sign * (measure(u) or (-sign * math.inf)),
-            bounds=(seen[inner - 1][0], seen[inner + 1][0]),
-            method="bounded",
-            options={"xatol": 1e-12},
-        )
-        extreme = measure(float(found.x)) or values[inner]
-        which = "at most" if (sign < 0) != (quantity == "period") else "at least"
-        return (
-            f"{head}: {symbol} is {which} {shown(extreme):.6g}{unit}, "
-            f"at {p.name} = {quantity_text(math.exp(float(found.x)), p.dimension)}"
-        )
-    small, large = seen[0][1], seen[-1][1]
+    def end(i: int, j: int, toward: str) -> str:
+        f, g = values[i], values[j]
+        if f > 1e9 * middle:  # f, 1/T or ζ: a period then tends to 0
+            return f"{'tends to 0' if quantity == 'period' else 'grows without bound'} as {p.name} → {toward}"
+        if f < 1e-9 * middle:
+            return f"{'grows without bound' if quantity == 'period' else 'tends to 0'} as {p.name} → {toward}"
+        if abs(f - g) > 1e-6 * max(abs(f), abs(g)):  # still moving where the solves stop
+            edge = "smallest" if toward == "0" else "largest"
+            return f"is {shown(f)} at the {edge} {p.name} that can be solved ({at(seen[i][0])})"
+        return f"tends to {shown(f)} as {p.name} → {toward}"
 
-    def end(value: float, toward: str) -> str:
-        if value > 1e9 * abs(f0):
-            grows = "grows without bound" if quantity != "period" else "tends to 0 s"
-            return f"{grows} as {p.name} → {toward}"
-        if quantity == "period" and value < abs(f0) * 1e-9:
-            return f"grows without bound as {p.name} → {toward}"
-        return f"tends to {shown(value):.6g}{unit} as {p.name} → {toward}"
-
-    return f"{head}: {symbol} {end(small, '0')} and {end(large, '∞')}"
+    return f"{head}: {symbol} {end(0, 1, '0')} and {end(-1, -2, '∞')}"

@@ -447,7 +447,7 @@ def period_at_amplitude(
 #: the other is invisible in any output, CSV and JSON's full digits included.
 SMALL_ANGLE_TOLERANCE = 1e-12
 #: The integration's relative tolerance (DOP853 takes no less than 100 ε ≈ 2.2e-14).
-RTOL = 1e-13
+RTOL = 3e-14
 
 MOTION_NONLINEAR = "nonlinear: θ'' = −ω₀² sin θ, integrated (DOP853)"
 MOTION_SMALL_ANGLE = "linear (small-angle), closed form"
@@ -500,7 +500,7 @@ def pendulum_motion(omega0: float, theta0: float, rate0: float, t: Any) -> tuple
     """θ, θ' and θ'' of a pendulum from θ(0) = ``theta0``, θ'(0) = ``rate0`` at the times
     ``t`` (a NumPy array), by θ'' = −ω₀² sin θ.
 
-    One quarter of the swing is integrated (SciPy's DOP853, relative tolerance 1e-13),
+    One quarter of the swing is integrated (SciPy's DOP853, relative tolerance 3e-14),
     from the turning point to the bottom; the rest of the motion is that quarter mirrored
     and repeated with the exact period T = 4K/ω₀, started at the phase F(χ | m) of the
     initial state (see :class:`Swing`). So the cost does not grow with the duration, and

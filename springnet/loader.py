@@ -80,6 +80,7 @@ class _Document:
 
     doc: yamlio.Document
     prefix: Path = ()  # where the system is in the document, e.g. ("systems", 2)
+    rebuilt: bool = False  # built again with values changed (a sweep): quote values, not the text
 
     @property
     def file(self) -> str:
@@ -101,6 +102,8 @@ class _Document:
         """A scalar used as a name, as written in the file: ``1.50`` stays ``1.50``."""
         if isinstance(value, str):
             return value
+        if self.rebuilt and isinstance(value, float):
+            return repr(value)
         if type(value) is int and value.bit_length() < 10_000:  # str() refuses 4,300 digits or more
             if self.doc.odd_ints is None:  # once a document, however many systems it lists
                 self.doc.odd_ints = bool(_ODD_INT.search(self.doc.text))
@@ -133,7 +136,9 @@ class Origin:
         return data
 
     def build(self, data: Any) -> System | Pendulum:
-        return _system(self.doc, data, self.number)
+        from dataclasses import replace
+
+        return _system(replace(self.doc, rebuilt=True), data, self.number)
 
 
 def _check_keys(doc: _Document, path: Path, mapping: dict[str, Any], allowed: tuple[str, ...]) -> None:

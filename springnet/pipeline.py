@@ -104,6 +104,8 @@ def _warnings(system: System, reduction: Reduction, damped: Damping | None) -> t
         for e in edges:
             if e.name not in idle:
                 continue
+            if len(hints) >= 4 or len(seen) >= 64:  # a few hints say enough; more would cost
+                break
             for n in dict.fromkeys((e.a, e.b)):
                 if n in supports or n == system.mass_node or n in seen:
                     continue
@@ -118,7 +120,7 @@ def _warnings(system: System, reduction: Reduction, damped: Damping | None) -> t
         head = f"{plural} no load and {'are' if len(unused) > 1 else 'is'} left out" + (
             f": {names}" if len(unused) > 1 else ""
         )
-        out.append("; ".join([head, *hints[:4]]))
+        out.append("; ".join([head, *hints]))
     return tuple(out)
 
 
@@ -250,7 +252,7 @@ def solve_item(item: System | Pendulum | Failure, options: Options | None = None
     try:
         result = solve_system(item, options)
         if result.warnings and options is not None and options.strict:
-            raise StrictError("; ".join(result.warnings) + " (--strict)", field="springs")
+            raise _strict(item, result)
         return result
     except SpringnetError as exc:
         error = exc
@@ -262,6 +264,20 @@ def solve_item(item: System | Pendulum | Failure, options: Options | None = None
     if error.line is None:
         error.line = item.line if item.line is not None else item.locate() if item.locate else None
     return Failure(name=item.name, source=item.source, error=error)
+
+
+def _strict(system: System | Pendulum, result: Result) -> StrictError:
+    """With --strict, a system's warnings as its error, at the first spring (or damper)
+    they name."""
+    assert isinstance(system, System) and result.reduction is not None
+    key, unused = ("springs", result.reduction.unused) if result.reduction.unused else ("dampers", ())
+    if key == "dampers" and result.damping is not None:
+        unused = result.damping.unused
+    edges = system.springs if key == "springs" else system.dampers
+    index = next((i for i, e in enumerate(edges) if unused and e.name == unused[0]), None)
+    line = system.locate((key, index)) if system.locate is not None and index is not None else None
+    field = f"{key}[{index}]" if index is not None else key
+    return StrictError("; ".join(result.warnings) + " (--strict)", file=system.file, line=line, field=field)
 
 
 def _clip(text: str, limit: int = 120) -> str:

@@ -724,8 +724,10 @@ def render_one(outcome: Outcome, fmt: str, units: Any = None) -> str:
     if fmt == "csv":
         row = _object(outcome, units, steps=False)
         buffer = io.StringIO()
-        csv.writer(buffer, lineterminator="").writerow(["" if row.get(c) is None else row[c] for c in CSV_COLUMNS])
-        return buffer.getvalue()
+        # A real line terminator, so that a field with a line break in it is quoted as
+        # write_csv quotes it; the framer adds the newline back.
+        csv.writer(buffer, lineterminator="\n").writerow(["" if row.get(c) is None else row[c] for c in CSV_COLUMNS])
+        return buffer.getvalue()[:-1]
     return _dumps(_object(outcome, units))
 
 

@@ -103,22 +103,79 @@ def _clean(text: str) -> str:
     return text.replace("·", "*").replace("×", "*").replace("²", "**2").replace("³", "**3").replace("µ", "u")
 
 
-def _parse(text: str, what: str) -> Any:
-    """``text`` as a pint quantity (a bare number is a dimensionless one)."""
+#: A quantity as springnet reads it: one number (a point for decimals), then a unit.
+_QUANTITY = re.compile(r"\s*[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?\s*(?P<unit>(?:[A-Za-z_%°µu(/1]|$).*)\Z", re.S)
+#: An exponent springnet takes: a small number, or a fraction of two, never an expression.
+_POWER = re.compile(
+    r"(?:\*\*|\^)\s*(?P<p>[-+]?\d{1,2}(?:\.\d+)?(?![\d.])|\(\s*[-+]?\d{1,2}(?:\.\d+)?(?:\s*/\s*\d{1,2})?\s*\))"
+)
+
+
+def _parse(text: str, what: str, *, unit: bool = False) -> Any:
+    """``text`` as a pint quantity (a bare number is a dimensionless one); ``unit``: a
+    unit alone, with no number before it.
+
+    Only what an engineer writes is handed to pint: a number, then a unit whose powers are
+    small numbers (``m^2``, ``s**-1``). Anything else (``1,5 N/m``, ``1.5.5 N/m``,
+    ``9**9**9 N/m``, ``2*3 N``) is refused unread, so no text can make pint compute for
+    long or read a decimal comma as a product.
+    """
     if len(text) > MAX_TEXT:
         raise UnitError(f"cannot read a text of {len(text)} characters as {what}")
     if not text.strip():
         raise UnitError(f"cannot read an empty text as {what}")
+    cleaned = _clean(text)
+    if "," in cleaned:
+        raise UnitError(f"cannot read {text!r} as {what}: write decimals with a point, not a comma")
+    written = _QUANTITY.fullmatch(f"1 {cleaned}" if unit else cleaned)
+    rest = written.group("unit") if written else ""
+    powers = _POWER.sub("", rest)
+    if written is None or "*" * 2 in powers or "^" in powers or re.search(r"(?<![\w)])\d", powers.replace("1/", "")):
+        raise UnitError(
+            f"cannot read {text!r} as {what}: {'not a unit' if unit else 'not a number followed by a unit'}"
+        )
     ureg = registry()
     try:
-        quantity = ureg.Quantity(_clean(text))
+        quantity = ureg.Quantity(cleaned if not unit else f"1 {cleaned}")
+        if not isinstance(quantity, ureg.Quantity):  # a bare number in quotes
+            quantity = ureg.Quantity(float(quantity), "")
+        if not isinstance(quantity.magnitude, (int, float)) or not math.isfinite(float(quantity.magnitude)):
+            raise UnitError(f"cannot read {text!r} as {what}: the number is not finite")
+        _check_powers(quantity, text, what)
+    except UnitError:
+        raise
     except Exception as exc:  # noqa: BLE001 - pint's parser fails in many ways (even assert) on bad text
-        raise UnitError(f"cannot read {text!r} as {what}: {_reason(exc)}") from None
-    if isinstance(quantity, ureg.Quantity) and not isinstance(quantity.magnitude, (int, float)):
-        raise UnitError(f"cannot read {text!r} as {what}")
-    if not isinstance(quantity, ureg.Quantity):  # a bare number in quotes
-        quantity = ureg.Quantity(float(quantity), "")
+        raise UnitError(f"cannot read {text!r} as {what}: {_reason(exc, unit)}") from None
     return quantity
+
+
+#: Units that are plain numbers but not angles: a quantity with one is refused.
+_NOT_ANGLES = ("percent", "permille", "ppm", "count", "dimensionless", "bit", "decibel", "neper", "bel", "octave")
+
+
+def _check_powers(quantity: Any, text: str, what: str) -> None:
+    """Whole powers of each dimension and of angle, and no plain number disguised as a unit."""
+    for name, _ in quantity.unit_items():
+        if any(name == n or name.endswith(n) for n in _NOT_ANGLES) or (
+            not quantity._REGISTRY.get_dimensionality(name) and name not in _ANGLES and not name.endswith("hertz")
+        ):
+            raise UnitError(f"cannot read {text!r} as {what}: {name!r} is a plain number, not a unit of it")
+    powers = [*quantity.dimensionality.values(), _angle_power_raw(quantity)]
+    if any(float(p) != int(p) for p in powers):
+        raise UnitError(f"cannot read {text!r} as {what}: a unit with a fractional power")
+    if any(abs(p) > 12 for p in powers):
+        raise UnitError(f"cannot read {text!r} as {what}: a unit with a power beyond 12")
+
+
+#: pint's units of angle (a plain number to pint, an angle to springnet).
+_ANGLES = ("radian", "degree", "turn", "rev", "arcminute", "arcsecond", "gradian", "milliradian", "microradian")
+
+
+def _angle_power_raw(quantity: Any) -> float:
+    _, root = registry().get_root_units(quantity.units)
+    return float(dict(root._units.items()).get("radian", 0)) + sum(
+        float(power) for name, power in quantity.unit_items() if name.endswith("hertz")
+    )
 
 
 def _cycles(quantity: Any) -> int:
@@ -129,8 +186,7 @@ def _cycles(quantity: Any) -> int:
 def angle_power(quantity: Any) -> int:
     """The power of angle in ``quantity``'s unit: radians, degrees, turns, and the cycles
     of hertz (pint alone sees none in Hz)."""
-    _, root = registry().get_root_units(quantity.units)
-    return int(dict(root._units.items()).get("radian", 0)) + _cycles(quantity)
+    return int(_angle_power_raw(quantity))
 
 
 def _described(quantity: Any) -> str:
@@ -138,10 +194,21 @@ def _described(quantity: Any) -> str:
     power = angle_power(quantity)
     name = _NAMES.get((got, power))
     if name is None:
-        name = _NAMES.get((got, 0), str(quantity.dimensionality))
+        name = _NAMES.get((got, 0), _spoken(got))
         if power:
             name += f" × angle{'' if power == 1 else f'^{power}'}"
     return name
+
+
+def _spoken(exponents: tuple[tuple[str, int], ...]) -> str:
+    """A dimensionality as words: ``current·time``, ``1/time²``."""
+    up = [f"{k.strip('[]')}{_SUPERSCRIPT.get(v, f'^{v}')}" for k, v in exponents if v > 0]
+    down = [f"{k.strip('[]')}{_SUPERSCRIPT.get(-v, f'^{-v}')}" for k, v in exponents if v < 0]
+    text = "·".join(up) or "1"
+    return f"{text}/{'·'.join(down)}" if down else text
+
+
+_SUPERSCRIPT = {1: "", 2: "²", 3: "³"}
 
 
 def to_si(text: str, dimension: str) -> float:
@@ -203,10 +270,17 @@ def _hint(quantity: Any, want: Dimension) -> str:
 def unit_only(text: str, dimension: str) -> str:
     """``text`` if it is a unit alone of ``dimension`` (``kN/m``), as an output unit
     option needs: a magnitude (``2 N/m``, ``0 N/m``) would scale every number silently."""
-    quantity = _parse(text, f"a unit of {dimension}")
-    if re.match(r"\s*[-+.\d]", _clean(text)) or quantity.magnitude != 1:
+    alone = re.sub(r"^\s*1\s*/", "/", text)  # 1/s is a unit
+    if re.match(r"\s*[-+.\d]", _clean(alone)):
         raise UnitError(f"give a unit alone (such as {DIMENSIONS[dimension].si!r}), not a quantity: got {text!r}")
+    quantity = _parse(alone, f"a unit of {dimension}", unit=True)
+    if quantity.magnitude != 1:
+        raise UnitError(f"give a unit alone (such as {DIMENSIONS[dimension].si!r}), not a quantity: got {text!r}")
+    want = DIMENSIONS[dimension]
+    if dimension == "angle" and angle_power(quantity) != 1:
+        raise UnitError(f"an angle is written in rad, deg or rev, got {text!r}")
     _magnitude(quantity, dimension, text)
+    del want
     return text
 
 
@@ -214,9 +288,14 @@ def _article(name: str) -> str:
     return ("an " if name[0] in "aeiou" else "a ") + name
 
 
-def _reason(exc: Exception) -> str:
-    text = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
-    return text[:80] if text and not isinstance(exc, AssertionError) else "not a number followed by a unit"
+def _reason(exc: Exception, unit: bool = False) -> str:
+    """What pint's complaint means, in words: only its 'not defined' is passed on."""
+    name = type(exc).__name__
+    if name == "UndefinedUnitError":
+        return str(exc).strip().splitlines()[0][:80]
+    if "Offset" in name:
+        return "units with an offset (degC, degF) are not quantities springnet reads"
+    return "not a unit" if unit else "not a number followed by a unit"
 
 
 # Output ------------------------------------------------------------------------------

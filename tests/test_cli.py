@@ -172,7 +172,7 @@ def test_dropped_springs_are_warned_of_and_strict_fails_them() -> None:
     assert run("check", "-", stdin=text).stderr == warning
     strict = run("solve", "-", "--strict", "-f", "json", stdin=text)
     assert strict.exit_code == 1 and "error" in json.loads(strict.stdout)[0]
-    assert strict.stderr.startswith("<stdin>:1: springs: 2 springs carry no load") and strict.stderr.endswith(
+    assert strict.stderr.startswith("<stdin>:5: springs[1]: 2 springs carry no load") and strict.stderr.endswith(
         "(--strict)\n"
     )
     assert run("check", "-", "--strict", stdin=text).exit_code == 1

@@ -90,7 +90,7 @@ def test_sweep_damping_and_unknown_parameters() -> None:
     first = [r for r in rows if r["name"] == "underdamped"]
     assert [r["damping_ratio"] for r in first] == pytest.approx([10 / 40, 20 / 40, 30 / 40])
     assert result.exit_code == 1  # the other systems have no damper c1
-    assert "has no parameter 'c1' to vary; it has: mass, gravity, k1, dashpot" in result.stderr
+    assert "no parameter 'c1' to vary; it has: mass, gravity, k1, dashpot" in result.stderr
     assert runner.invoke(app, ["sweep", FIG, "--vary", "k3=5:1"]).exit_code == 2
 
 

@@ -64,7 +64,7 @@ def test_a_target_above_the_maximum_says_where_the_maximum_is() -> None:
     with pytest.raises(UnsolvableError) as caught:
         design(rod, "pivot_to_cm", 0.7)
     kg = math.sqrt(0.25 / 3.0)  # f is greatest at r = k_G: f = √(g / 2k_G) / 2π
-    assert str(caught.value) == (
+    assert caught.value.message == (
         f"the target 0.7 Hz cannot be reached by varying pivot_to_cm: f is at most "
         f"{math.sqrt(G / (2 * kg)) / TAU:.6g} Hz, at pivot_to_cm = {kg:.6g} m"
     )
@@ -123,7 +123,7 @@ def test_unknown_and_rigid_parameters() -> None:
     (s,) = load("mass: 1\nsprings: [[mass, n, rigid], [n, ground, 5]]\n")
     with pytest.raises(InputError, match="k1 is a rigid link"):
         vary(s, "k1", 3.0)
-    with pytest.raises(InputError, match=r"has no parameter 'k9' to vary; it has: mass, gravity, k2"):
+    with pytest.raises(InputError, match=r"no parameter 'k9' to vary; it has: mass, gravity, k2"):
         vary(s, "k9", 3.0)
 
 
