@@ -585,29 +585,53 @@ def response(
     raise typer.Exit(code)
 
 
-def _solved(files: list[str] | None) -> tuple[list[Result], int]:
-    """Every system solved, failures told on stderr: (results, exit code so far)."""
+def _solved(files: list[str] | None, only: str | None = None) -> tuple[list[Result], int]:
+    """Every system solved (only the one named ``only``, if given), failures told on
+    stderr: (results, exit code so far). A failed system that was not asked for is not
+    told of, and does not fail the run."""
     # Pictures and sweeps keep every result, and matplotlib's figures are full of cycles:
     # the collector runs by itself again here (the batch speed-up does not apply).
     collect_automatically()
     results: list[Result] = []
-    code = EXIT_OK
+    failed: list[Failure] = []
     for outcome in _each_file(_sources(files), solve_text):
         if isinstance(outcome, Failure):
-            typer.echo(str(outcome.error), err=True)
-            code = EXIT_FAILED
+            failed.append(outcome)
         else:
             results.append(outcome)
-    return results, code
+    if only is not None:
+        chosen = [r for r in results if r.name == only]
+        failed = [f for f in failed if f.name == only or f.name is None]
+        if not chosen and not failed:
+            names = ", ".join(r.name for r in results)
+            _usage(f"--system {only}: no system of that name (there are: {names})")
+        results = chosen
+    for failure in failed:
+        typer.echo(str(failure.error), err=True)
+    return results, EXIT_FAILED if failed else EXIT_OK
 
 
 PictureOutput = Annotated[str, typer.Option("--output", "-o", help="The picture: .svg, .png or .pdf.")]
 
 
-def _picture(path: str) -> None:
+def _picture(path: str, files: list[str] | None = None) -> None:
+    """A picture's path: .svg, .png or .pdf, and not one of the inputs."""
     if not path.lower().endswith((".svg", ".png", ".pdf")):
-        typer.echo(f"springnet: --output {path}: a picture is .svg, .png or .pdf", err=True)
-        raise typer.Exit(EXIT_USAGE)
+        _usage(f"--output {path}: a picture is .svg, .png or .pdf")
+    target = os.path.realpath(path)
+    for source in files or ():
+        if source != STDIN and os.path.exists(source) and os.path.realpath(source) == target:
+            _usage(f"--output {path} is one of the inputs: refusing to write over it")
+
+
+@contextmanager
+def _drawing() -> Iterator[None]:
+    """A picture being written: a file that cannot be written is a message and exit 1."""
+    try:
+        yield
+    except SpringnetError as exc:
+        typer.echo(str(exc), err=True)
+        raise typer.Exit(EXIT_FAILED) from None
 
 
 @app.command()
@@ -622,10 +646,11 @@ def draw(
     """
     from .draw import draw as draw_networks
 
-    _picture(output)
+    _picture(output, files)
     results, code = _solved(files)
     try:
-        draw_networks(results, output, steps=steps)
+        with _drawing():
+            draw_networks(results, output, steps=steps)
     except ValueError as exc:
         typer.echo(f"springnet: {exc}", err=True)
         raise typer.Exit(EXIT_FAILED) from None
@@ -641,7 +666,7 @@ def _per_system(path: str, name: str) -> str:
 
 
 def _wrote(path: str) -> None:
-    typer.echo(f"wrote {path} ({os.path.getsize(path):,} bytes)")
+    typer.echo(f"wrote {path} ({os.path.getsize(path):,} bytes)", err=True)
 
 
 @app.command()
@@ -660,7 +685,7 @@ def plot(
     """
     from .draw import plot_motion
 
-    _picture(output)
+    _picture(output, files)
     results, code = _solved(files)
     moving = [r for r in results if r.motion is not None]
     for r in results:
@@ -681,10 +706,12 @@ def plot(
     if each:
         for track, r in zip(tracks, moving, strict=True):
             path = _per_system(output, r.name)
-            plot_motion([track], [r], path)
+            with _drawing():
+                plot_motion([track], [r], path)
             _wrote(path)
     else:
-        plot_motion(tracks, moving, output)
+        with _drawing():
+            plot_motion(tracks, moving, output)
         _wrote(output)
     raise typer.Exit(code)
 
@@ -726,8 +753,8 @@ def sweep(
     except SpringnetError as exc:
         _usage(f"--vary: {exc.message}")
     if picture is not None:
-        _picture(picture)
-    results, code = _chosen(*_solved(files), only)
+        _picture(picture, files)
+    results, code = _solved(files, only)
     table: list[dict[str, Any]] = []
     dimensions: dict[str, str] = {}
     for r in results:
@@ -742,19 +769,23 @@ def sweep(
             code = EXIT_FAILED
             continue
         dimensions[r.name] = dimension
-        rows = [{"name": r.name, **_in_units(p.row(parameter), r.kind, {parameter: dimension}, units)} for p in points]
+        tags = _row_units(r.kind, {parameter: dimension}, units)
+        rows = [
+            {"name": r.name, **_in_units(p.row(parameter), r.kind, {parameter: dimension}, units), **tags}
+            for p in points
+        ]
         table.extend(rows)
         if picture is not None:
             from .draw import plot_sweep
 
             drawn = picture if len(results) == 1 else _per_system(picture, r.name)
-            plot_sweep(r.name, parameter, rows, drawn)
+            with _drawing():
+                plot_sweep(r.name, parameter, rows, drawn)
             typer.echo(f"wrote {drawn}", err=True)
-    kinds = {r.kind for r in results}
-    stiffness = "torsional stiffness" if kinds == {"torsional"} else "stiffness"
+    stiffnesses = sorted({"torsional stiffness" if r.kind == "torsional" else "stiffness" for r in results})
     labels = {
         parameter: sorted(set(dimensions.values())),
-        "keq": [stiffness],
+        "keq": stiffnesses,
         "frequency": ["frequency"],
     }
     columns = ["name", parameter, "keq", "frequency", "damping_ratio", "error"]
@@ -770,6 +801,16 @@ def _about(r: Result, exc: SpringnetError) -> str:
         line = system.locate()
     where = f"{exc.file or system.file}:{line}" if line is not None else (exc.file or system.file or r.source)
     return f"{where}: {r.name}: {exc.message}"
+
+
+def _row_units(kind: str, dimensions: dict[str, str], units: Any) -> dict[str, Any]:
+    """A sweep's or design's row's ``units`` map for the machine formats, where output
+    units were asked for (each row its own: a torsional κ is not in N/m)."""
+    if units is None:
+        return {}
+    stiffness = "torsional stiffness" if kind == "torsional" else "stiffness"
+    dims = {"keq": stiffness, "frequency": "frequency", **dimensions}
+    return {"units": {key: units.unit(d) for key, d in dims.items()}}
 
 
 def _in_units(row: dict[str, Any], kind: str, dimensions: dict[str, str], units: Any) -> dict[str, Any]:
@@ -885,7 +926,7 @@ def design(
         goal, quantity = float(target_ratio), "damping_ratio"  # type: ignore[arg-type]
         if not (math.isfinite(goal) and goal > 0):
             _usage(f"--target-ratio must be a positive finite number, got {target_ratio}")
-    results, code = _chosen(*_solved(files), only)
+    results, code = _solved(files, only)
     rows: list[dict[str, Any]] = []
     dimensions: dict[str, str] = {}
     for r in _progress(results, len(results), "design"):
@@ -908,24 +949,13 @@ def design(
             "value": dimension,
             **({"target": goal_dimension, "achieved": goal_dimension} if goal_dimension else {}),
         }
-        rows.extend(_in_units(d.to_dict(), r.kind, dims, units) for d in found)
+        tags = _row_units(r.kind, dims, units)
+        rows.extend({**_in_units(d.to_dict(), r.kind, dims, units), **tags} for d in found)
     goal_dims = {"frequency": ["frequency"], "period": ["time"]}.get(quantity, [])
     labels = {"value": sorted(set(dimensions.values())), "target": goal_dims, "achieved": goal_dims}
     columns = ["name", "parameter", "value", "target", "achieved", "quantity"]
     _write_rows(rows, columns, fmt, _headers(labels, units, {}), _tags(labels, units))
     raise typer.Exit(code)
-
-
-def _chosen(results: list[Result], code: int, name: str | None) -> tuple[list[Result], int]:
-    """The results of the system named ``name`` (all of them without a name)."""
-    if name is None:
-        return results, code
-    chosen = [r for r in results if r.name == name]
-    if not chosen:
-        names = ", ".join(r.name for r in results)
-        typer.echo(f"springnet: --system {name}: no system of that name (there are: {names})", err=True)
-        raise typer.Exit(EXIT_USAGE)
-    return chosen, code
 
 
 def _is_number(text: str) -> bool:

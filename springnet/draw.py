@@ -7,6 +7,7 @@ Kamada–Kawai layout placing the nodes; both are imported only here. The file's
 
 from __future__ import annotations
 
+import contextlib
 import math
 from typing import Any
 
@@ -25,6 +26,39 @@ def _pyplot() -> Any:
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def _save(fig: Any, path: str) -> None:
+    """``fig`` written to ``path`` atomically: to a temporary file beside it, renamed into
+    place when whole; an :class:`OutputError` (and nothing left behind) when it cannot be."""
+    import os
+    import tempfile
+
+    from .errors import OutputError
+
+    plt = _pyplot()
+    folder = os.path.dirname(os.path.abspath(path))
+    suffix = os.path.splitext(path)[1]
+    temporary = None
+    try:
+        handle, temporary = tempfile.mkstemp(prefix=".springnet-", suffix=suffix, dir=folder)
+        with os.fdopen(handle, "wb") as stream:
+            fig.savefig(stream, format=suffix.lstrip(".").lower())
+        if os.path.exists(path):
+            os.chmod(temporary, os.stat(path).st_mode & 0o7777)
+        else:
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(temporary, 0o666 & ~umask)
+        os.replace(temporary, path)
+        temporary = None
+    except OSError as exc:
+        raise OutputError(f"cannot write the picture: {exc.strerror or exc}", file=path) from None
+    finally:
+        plt.close(fig)
+        if temporary is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(temporary)
 
 
 def _zigzag(p: Any, q: Any, offset: float, turns: int = 6) -> tuple[list[float], list[float]]:
@@ -219,8 +253,7 @@ def draw(results: list[Result], path: str, *, steps: bool = False) -> None:
         for ax in list(axes.flat)[len(networks) :]:
             ax.axis("off")
     fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def plot_motion(trajectories: list[Any], results: list[Result], path: str) -> None:
@@ -249,8 +282,7 @@ def plot_motion(trajectories: list[Any], results: list[Result], path: str) -> No
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def plot_sweep(name: str, parameter: str, rows: list[dict[str, Any]], path: str) -> None:
@@ -275,5 +307,4 @@ def plot_sweep(name: str, parameter: str, rows: list[dict[str, Any]], path: str)
     ax.set_title(f"{name}: f against {parameter}")
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    _save(fig, path)

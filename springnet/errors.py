@@ -86,6 +86,10 @@ class SourceError(SpringnetError, OSError):
     """A file cannot be opened or read."""
 
 
+class OutputError(SpringnetError, OSError):
+    """A file springnet writes cannot be written."""
+
+
 class UnsolvableError(SpringnetError, ArithmeticError):
     """A valid system that has no natural frequency, or none springnet can find."""
 

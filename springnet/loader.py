@@ -601,7 +601,10 @@ def _pendulum(sub: _Document, data: dict[str, Any], name: str, kind: str, where:
         )
     (which,) = given
     dimension = "length" if which.startswith("radius_of_gyration") else "moment of inertia"
-    value = _positive(sub, (which,), data[which], which.replace("_", " "), dimension=dimension)
+    if which in ("inertia_cm", "radius_of_gyration_cm") and data[which] == 0 and not isinstance(data[which], bool):
+        value = 0.0  # about its centre of mass, a point mass has none: J = m·r²
+    else:
+        value = _positive(sub, (which,), data[which], which.replace("_", " "), dimension=dimension)
     if which == "inertia_pivot":
         j = value
     elif which == "inertia_cm":
@@ -614,12 +617,18 @@ def _pendulum(sub: _Document, data: dict[str, Any], name: str, kind: str, where:
     if j < mass * r * r * (1.0 - 1e-12):
         raise sub.error(
             (which,),
-            f"the inertia about the pivot, {j!r} kg·m², is less than m·r² = {mass * r * r!r}: "
+            f"the inertia about the pivot, {_short(j, mass * r * r)} kg·m², is less than "
+            f"m·r² = {_short(mass * r * r, j)}: "
             "no body has that (J about the pivot = J about the centre of mass + m·r²)",
         )
     return Pendulum(
         name=name, kind=kind, gravity=gravity, mass=mass, pivot_to_cm=r, inertia_pivot=j, initial=initial, **where
     )
+
+
+def _short(x: float, other: float) -> str:
+    """``x`` in six figures, or in full where six would not tell it from ``other``."""
+    return f"{x:.6g}" if f"{x:.6g}" != f"{other:.6g}" else repr(x)
 
 
 def _stem(file: str) -> str:

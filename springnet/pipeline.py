@@ -190,7 +190,7 @@ def _pendulum(p: Pendulum) -> Result:
     """A simple or compound pendulum: ω = √(m·g·r / J), and its exact period at amplitude."""
     oscillation = _natural(p, p.restoring, p.inertia, "gravity")
     extra: dict[str, float] = {}
-    notes: list[str] = []
+    notes: list[Note | str] = []
     if p.kind == "compound":
         assert p.mass is not None and p.pivot_to_cm is not None and p.inertia_pivot is not None
         extra["inertia_pivot"] = p.inertia_pivot
@@ -205,8 +205,11 @@ def _pendulum(p: Pendulum) -> Result:
         extra["amplitude_angle"] = theta
         extra["period_at_amplitude"] = period_at_amplitude(oscillation.omega, theta, *p.initial)
         notes.append(
-            f"period is the small-angle approximation; at the amplitude the motion reaches, "
-            f"{math.degrees(theta):.4g}°, the exact period is {extra['period_at_amplitude']:.6g} s"
+            Note(
+                "period is the small-angle approximation; at the amplitude the motion reaches, "
+                "{0}, the exact period is {1}",
+                ((theta, "angle"), (extra["period_at_amplitude"], "time")),
+            )
         )
         motion = free_motion(oscillation.omega, *p.initial)
     _representable(p, extra)

@@ -646,8 +646,11 @@ def render(
     """Write ``outcomes`` to ``out`` in format ``fmt``, passing each one on as it is written.
 
     ``units`` (a :class:`springnet.units.OutputUnits`) converts what is written; without
-    it, everything is in SI.
+    it, everything is in SI. A result that cannot be written in them is passed on as a
+    failure.
     """
+    if units is not None and not units.plain:
+        outcomes = (writable(o, units) for o in outcomes)
     if fmt == "table":
         return write_table(outcomes, out, terminal=terminal, max_steps=max_steps, units=units)
     return WRITERS[fmt](outcomes, out, units)
@@ -671,8 +674,8 @@ def write_rows(
         writer.writerow([f"{c}[{tags[c]}]" if tags and c in tags else c for c in columns])
         writer.writerows([["" if row.get(c) is None else row[c] for c in columns] for row in rows])
     elif fmt in ("json", "ndjson"):
-        if tags:
-            rows = [{**row, "units": {c: u for c, u in tags.items() if row.get(c) is not None}} for row in rows]
+        if tags:  # each row's own units, for the keys the row has
+            rows = [{**row, "units": {c: u for c, u in row.get("units", tags).items() if c in row}} for row in rows]
         if fmt == "json":
             out.write("[" + ",".join("\n  " + _dumps(row) for row in rows) + ("\n]\n" if rows else "]\n"))
         else:
@@ -716,7 +719,23 @@ Rendered = tuple[str, tuple[str, ...], bool]
 
 def rendered(outcome: Outcome, fmt: str, units: Any = None) -> Rendered:
     """``outcome`` rendered (as :func:`render_one`), with its diagnostics and verdict."""
+    outcome = writable(outcome, units)
     return render_one(outcome, fmt, units), diagnostics(outcome), not outcome.ok
+
+
+def writable(outcome: Outcome, units: Any) -> Outcome:
+    """``outcome``, or its failure when a number of it overflows in the output units."""
+    if units is None or units.plain or not isinstance(outcome, Result):
+        return outcome
+    problem = units.unrepresentable(outcome.to_dict(), outcome.kind)
+    if problem is None:
+        return outcome
+    from .errors import UnsolvableError
+    from .model import Failure
+
+    system = outcome.system
+    line = system.line if system.line is not None else system.locate() if system.locate is not None else None
+    return Failure(outcome.name, outcome.source, UnsolvableError(problem, file=system.file, line=line))
 
 
 def render_one(outcome: Outcome, fmt: str, units: Any = None) -> str:

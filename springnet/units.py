@@ -369,7 +369,10 @@ def unit_label(unit: str) -> str:
 
 
 def quantity_text(value: float, dimension: str, units: OutputUnits | None = None) -> str:
-    """``value`` (SI) as a note writes it, in the chosen unit: ``0.0302 in``."""
+    """``value`` (SI) as a note writes it, in the chosen unit: ``0.0302 in``. An angle
+    with no unit chosen is in degrees, as people read angles (``30°``)."""
+    if dimension == "angle" and (units is None or "angle" not in units.chosen):
+        return f"{math.degrees(value) + 0.0:.4g}°"
     if units is None:
         return f"{value + 0.0:.6g} {unit_label(DIMENSIONS[dimension].si)}"
     return f"{value * units.factor(dimension) + 0.0:.6g} {unit_label(units.unit(dimension))}"
@@ -467,6 +470,35 @@ class OutputUnits:
             units["constants.C2"] = self.unit(coordinate) + ("/s" if "s" in constants else "")
         out["units"] = units
         return out
+
+    def unrepresentable(self, obj: dict[str, Any], kind: str) -> str | None:
+        """What of a result cannot be written in the chosen units (a finite SI value that
+        overflows in them: 1e308 N/m in yN/m), or ``None``."""
+        converted = self.convert(obj, kind)
+        units = converted["units"]
+
+        def first(before: Any, after: Any, key: str) -> str | None:
+            if isinstance(before, float) and isinstance(after, float):
+                if math.isfinite(before) and not math.isfinite(after):
+                    return key
+            elif isinstance(before, dict) and isinstance(after, dict):
+                for k in before:
+                    found = first(before[k], after.get(k), f"{key}.{k}" if key else k)
+                    if found:
+                        return found
+            elif isinstance(before, list) and isinstance(after, list):
+                for b, a in zip(before, after, strict=False):
+                    found = first(b, a, key)
+                    if found:
+                        return found
+            return None
+
+        key = first(obj, converted, "")
+        if key is None:
+            return None
+        top = key.split(".")[0]
+        unit = units.get(key) or units.get(top) or next((u for k, u in units.items() if k.startswith(top)), "")
+        return f"{key} cannot be written in {unit}: it is beyond the range of floating-point numbers there"
 
     def csv_header(self, column: str) -> str:
         """A CSV column's name with its unit, ``keq[lbf/in]``; where a torsional system's unit

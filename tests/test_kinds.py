@@ -13,6 +13,7 @@ from scipy.integrate import quad
 
 from springnet import Failure, Pendulum, System, load, solve_text
 from springnet.dynamics import CRITICAL_TOLERANCE
+from springnet.model import note_text
 from springnet.pipeline import response
 
 G = 9.80665
@@ -154,7 +155,7 @@ def test_period_at_amplitude_matches_the_period_integral(degrees: float) -> None
     assert r.extra["amplitude_angle"] == pytest.approx(theta, rel=1e-12)
     assert r.extra["period_at_amplitude"] == pytest.approx(exact_period(0.8, 9.81, theta), rel=1e-10)
     assert r.extra["period_at_amplitude"] > r.oscillation.period
-    assert "small-angle approximation" in r.notes[0]
+    assert "small-angle approximation" in note_text(r.notes[0])
 
 
 def test_pendulum_amplitude_from_energy() -> None:

@@ -128,3 +128,22 @@ def test_design_out_of_reach_and_json() -> None:
     typo = runner.invoke(app, ["sweep", FIG, "--vary", "k33=1:2:1"])
     assert "did you mean 'k3'?" in typo.stderr
     assert "k3 (N/m)" in runner.invoke(app, ["sweep", FIG, "--vary", "k3=100:200:50"]).stdout
+
+
+def test_a_picture_that_cannot_be_written_is_a_message_and_never_over_an_input(tmp_path: Path) -> None:
+    for command in (["plot", DAMPED], ["draw", FIG], ["sweep", FIG, "--vary", "k3=1:2:1"]):
+        done = runner.invoke(app, [*command, "-o", str(tmp_path / "no" / "such" / "x.png")])
+        assert done.exit_code == 1
+        assert done.stderr.endswith("x.png: cannot write the picture: No such file or directory\n")
+    picture = tmp_path / "d.svg"
+    picture.write_text(Path(DAMPED).read_text())
+    done = runner.invoke(app, ["plot", str(picture), "-o", str(picture)])
+    assert done.exit_code == 2 and "is one of the inputs: refusing to write over it" in done.stderr
+    assert picture.read_text() == Path(DAMPED).read_text()
+    # Written whole, in place: an existing picture keeps its mode; no temporary file is left.
+    target = tmp_path / "r.png"
+    target.write_bytes(b"old")
+    target.chmod(0o640)
+    assert runner.invoke(app, ["plot", DAMPED, "-o", str(target)]).exit_code == 0
+    assert target.read_bytes().startswith(SIGNATURES[".png"]) and (target.stat().st_mode & 0o777) == 0o640
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["d.svg", "r.png"]

@@ -46,9 +46,14 @@ def test_console_command_runs(command: str, tmp_path: Path) -> None:
         ["bash", "-o", "pipefail", "-c", command], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120
     )
     assert done.returncode == 0, done.stderr
-    assert done.stdout.strip(), "the command printed nothing"
-    # Nothing on stderr but the warnings an example shows on purpose (springs that carry no load).
-    assert all(": warning: " in line for line in done.stderr.splitlines()), done.stderr
+    pictures = [w for w in command.split() if w.endswith((".svg", ".png", ".pdf"))]
+    assert done.stdout.strip() or pictures, "the command printed nothing"
+    # Nothing on stderr but the warnings an example shows on purpose (springs that carry no
+    # load) and what a picture command wrote (results alone go to stdout).
+    said = done.stderr.splitlines()
+    assert all(": warning: " in line or line.startswith("wrote ") for line in said), done.stderr
+    for picture in pictures:
+        assert any(line.startswith(f"wrote {picture} (") for line in said), done.stderr
 
 
 def test_python_example_runs(capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:

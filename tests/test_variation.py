@@ -46,7 +46,7 @@ def test_a_value_the_loader_refuses_is_an_error_row_as_solve_would_give() -> Non
     (rod,) = load("kind: compound\nmass: 2\npivot_to_cm: 0.5\ninertia_pivot: 1.0\n")
     points = list(sweep(rod, "pivot_to_cm", [0.5, 1.0]))
     assert points[0].result is not None
-    assert points[1].result is None and "is less than m·r² = 2.0" in (points[1].error or "")
+    assert points[1].result is None and "is less than m·r² = 2:" in (points[1].error or "")
 
 
 def test_design_reports_both_roots_of_a_compound_pendulum() -> None:
