@@ -755,41 +755,45 @@ def sweep(
     if picture is not None:
         _picture(picture, files)
     results, code = _solved(files, only)
-    table: list[dict[str, Any]] = []
-    dimensions: dict[str, str] = {}
+    plans: list[tuple[Result, str, list[float]]] = []  # each system, its parameter's dimension, its values
     for r in results:
         try:
             dimension = Variation(r.system, parameter).parameter.dimension
-            values = span.values(dimension)
-            points = list(_progress(run_sweep(r.system, parameter, values), len(values), f"{r.name}: {parameter}"))
+            plans.append((r, dimension, span.values(dimension)))
         except RangeUnitError as exc:
             _usage(f"--vary: {exc.message}")
         except SpringnetError as exc:
             typer.echo(_about(r, exc), err=True)
             code = EXIT_FAILED
-            continue
-        dimensions[r.name] = dimension
-        tags = _row_units(r.kind, {parameter: dimension}, units)
-        rows = [
-            {"name": r.name, **_in_units(p.row(parameter), r.kind, {parameter: dimension}, units), **tags}
-            for p in points
-        ]
-        table.extend(rows)
-        if picture is not None:
-            from .draw import plot_sweep
 
-            drawn = picture if len(results) == 1 else _per_system(picture, r.name)
-            with _drawing():
-                plot_sweep(r.name, parameter, rows, drawn)
-            typer.echo(f"wrote {drawn}", err=True)
-    stiffnesses = sorted({"torsional stiffness" if r.kind == "torsional" else "stiffness" for r in results})
+    def rows() -> Iterator[dict[str, Any]]:
+        """Each point's row as it is solved: written at once (but for a table), and held
+        only for the picture, so that a long sweep runs in bounded memory."""
+        for r, dimension, values in plans:
+            tags = _row_units(r.kind, {parameter: dimension}, units)
+            drawn: list[dict[str, Any]] = []
+            for point in _progress(run_sweep(r.system, parameter, values), len(values), f"{r.name}: {parameter}"):
+                row = {"name": r.name, **_in_units(point.row(parameter), r.kind, {parameter: dimension}, units), **tags}
+                if picture is not None:
+                    drawn.append(row)
+                yield row
+                del point
+            if picture is not None:
+                from .draw import plot_sweep
+
+                path = picture if len(plans) == 1 else _per_system(picture, r.name)
+                with _drawing():
+                    plot_sweep(r.name, parameter, drawn, path)
+                _wrote(path)
+
+    stiffnesses = sorted({"torsional stiffness" if r.kind == "torsional" else "stiffness" for r, _, _ in plans})
     labels = {
-        parameter: sorted(set(dimensions.values())),
+        parameter: sorted({dimension for _, dimension, _ in plans}),
         "keq": stiffnesses,
         "frequency": ["frequency"],
     }
     columns = ["name", parameter, "keq", "frequency", "damping_ratio", "error"]
-    _write_rows(table, columns, fmt, _headers(labels, units, {"damping_ratio": "ζ"}), _tags(labels, units))
+    _write_rows(rows(), columns, fmt, _headers(labels, units, {"damping_ratio": "ζ"}), _tags(labels, units))
     raise typer.Exit(code)
 
 
@@ -978,7 +982,7 @@ def _progress(items: Iterable[Any], total: int, label: str) -> Iterator[Any]:
 
 
 def _write_rows(
-    rows: list[dict[str, Any]],
+    rows: Iterable[dict[str, Any]],
     columns: list[str],
     fmt: Format,
     headers: dict[str, str] | None = None,

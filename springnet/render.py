@@ -657,7 +657,7 @@ def render(
 
 
 def write_rows(
-    rows: list[dict[str, Any]],
+    rows: Iterable[dict[str, Any]],
     columns: list[str],
     out: IO[str],
     fmt: str,
@@ -668,23 +668,36 @@ def write_rows(
 ) -> None:
     """Plain records (a sweep, a design) as a table, CSV, JSON or NDJSON. ``units`` gives
     the table's headers with their units; ``tags``, where output units were asked for,
-    the units of the machine formats' columns (CSV ``k3[lbf/in]``, a JSON ``units`` map)."""
+    the units of the machine formats' columns (CSV ``k3[lbf/in]``, a JSON ``units`` map:
+    a row's own ``units``, where it has one). The machine formats write each row as it
+    comes; a table, which sizes its columns, waits for the last."""
+
+    def tagged(row: dict[str, Any]) -> dict[str, Any]:
+        if not tags:
+            return {k: v for k, v in row.items() if k != "units"}
+        return {**row, "units": {c: u for c, u in row.get("units", tags).items() if c in row}}
+
     if fmt == "csv":
         writer = csv.writer(out, lineterminator="\n")
         writer.writerow([f"{c}[{tags[c]}]" if tags and c in tags else c for c in columns])
-        writer.writerows([["" if row.get(c) is None else row[c] for c in columns] for row in rows])
-    elif fmt in ("json", "ndjson"):
-        if tags:  # each row's own units, for the keys the row has
-            rows = [{**row, "units": {c: u for c, u in row.get("units", tags).items() if c in row}} for row in rows]
-        if fmt == "json":
-            out.write("[" + ",".join("\n  " + _dumps(row) for row in rows) + ("\n]\n" if rows else "]\n"))
-        else:
-            out.writelines(_dumps(row) + "\n" for row in rows)
+        for row in rows:
+            writer.writerow(["" if row.get(c) is None else row[c] for c in columns])
+    elif fmt == "ndjson":
+        for row in rows:
+            out.write(_dumps(tagged(row)) + "\n")
+    elif fmt == "json":
+        first = True
+        out.write("[")
+        for row in rows:
+            out.write(("\n  " if first else ",\n  ") + _dumps(tagged(row)))
+            first = False
+        out.write("]\n" if first else "\n]\n")
     else:
-        shown = [c for c in columns if any(row.get(c) is not None for row in rows)]
+        kept = list(rows)
+        shown = [c for c in columns if any(row.get(c) is not None for row in kept)]
         cells = [
             [_num(v) if isinstance(v, float) else ("" if v is None else str(v)) for v in (row.get(c) for c in shown)]
-            for row in rows
+            for row in kept
         ]
         headers = tuple((units or {}).get(c, c) for c in shown)
         if terminal:
@@ -693,8 +706,8 @@ def write_rows(
             from rich.table import Table
 
             table = Table(*headers, box=box.SIMPLE_HEAD, header_style="bold cyan")
-            for row in cells:
-                table.add_row(*row)
+            for line in cells:
+                table.add_row(*line)
             Console(file=out, force_terminal=True).print(table)
         elif cells:
             _plain(out, headers, cells, left={"name", "parameter", "quantity", "error"})
