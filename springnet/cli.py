@@ -374,6 +374,8 @@ def solve(
     Example: springnet solve examples/bridge.yaml --loads --formula
     """
     chosen = units
+    if formula:
+        _extra("formula")
     sources = _sources(files)
     options = Options(method=method.value, loads=loads, sensitivity=sensitivity, formula=formula, strict=strict)
     if jobs > 1 and fmt is not Format.table:
@@ -614,10 +616,22 @@ def _solved(files: list[str] | None, only: str | None = None) -> tuple[list[Resu
 PictureOutput = Annotated[str, typer.Option("--output", "-o", help="The picture: .svg, .png or .pdf.")]
 
 
+def _extra(name: str) -> None:
+    """An optional part that this run needs: a message and exit 1 when it is missing."""
+    from .extras import need
+
+    try:
+        need(name)
+    except SpringnetError as exc:
+        typer.echo(f"springnet: {exc}", err=True)
+        raise typer.Exit(EXIT_FAILED) from None
+
+
 def _picture(path: str, files: list[str] | None = None) -> None:
-    """A picture's path: .svg, .png or .pdf, and not one of the inputs."""
+    """A picture's path: .svg, .png or .pdf, and not one of the inputs; matplotlib there."""
     if not path.lower().endswith((".svg", ".png", ".pdf")):
         _usage(f"--output {path}: a picture is .svg, .png or .pdf")
+    _extra("plot")
     target = os.path.realpath(path)
     for source in files or ():
         if source != STDIN and os.path.exists(source) and os.path.realpath(source) == target:

@@ -20,8 +20,9 @@ MAX_STAGES = 12
 
 
 def _pyplot() -> Any:
-    import matplotlib
+    from .extras import need
 
+    matplotlib = need("plot")
     matplotlib.use("Agg")  # files only: no screen needed
     import matplotlib.pyplot as plt
 

@@ -86,6 +86,10 @@ class SourceError(SpringnetError, OSError):
     """A file cannot be opened or read."""
 
 
+class MissingExtraError(SpringnetError, ImportError):
+    """An optional part of springnet (an extra: pictures, formulas) is not installed."""
+
+
 class OutputError(SpringnetError, OSError):
     """A file springnet writes cannot be written."""
 

@@ -31,7 +31,9 @@ class Formula:
 
 def keq_formula(system: System, reduction: Reduction) -> Formula:
     """keq of ``reduction`` as a formula in the names of ``system``'s springs."""
-    import sympy
+    from .extras import need
+
+    sympy = need("formula")
 
     used = len(system.springs) - len(reduction.unused)
     if used > MAX_SPRINGS:

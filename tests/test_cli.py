@@ -439,3 +439,26 @@ def test_a_closed_stdin_is_a_clear_error() -> None:
 def test_check_counts_in_words() -> None:
     result = run("check", "-", stdin="mass: 1\nsprings: [[mass, ground, 1]]\ndampers: [[mass, ground, 2]]\n")
     assert result.stdout == "ok <stdin>#1 <stdin>#1: 1 spring, 1 damper\n"
+
+
+@pytest.mark.parametrize(
+    ("module", "command", "message"),
+    [
+        (
+            "sympy",
+            ["solve", FIG, "--formula"],
+            "springnet: --formula needs sympy, which is not installed: pip install 'springnet[formula]'\n",
+        ),
+        (
+            "matplotlib",
+            ["draw", FIG, "-o", "x.svg"],
+            "springnet: pictures need matplotlib, which is not installed: pip install 'springnet[plot]'\n",
+        ),
+    ],
+)
+def test_a_missing_extra_says_how_to_install_it(
+    module: str, command: list[str], message: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setitem(sys.modules, module, None)  # as if it were not installed
+    done = CliRunner().invoke(springnet.cli.app, command)
+    assert done.exit_code == 1 and done.stderr == message and done.stdout == ""
