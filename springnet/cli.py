@@ -8,6 +8,7 @@ gone (``| head -1``).
 from __future__ import annotations
 
 import codecs
+import io
 import math
 import os
 import re
@@ -33,11 +34,14 @@ app = typer.Typer(
     name="springnet",
     no_args_is_help=True,
     rich_markup_mode="markdown",
-    add_completion=False,
-    pretty_exceptions_show_locals=False,
+    add_completion=True,  # --install-completion, --show-completion
+    pretty_exceptions_enable=False,  # main() turns anything unforeseen into one line
 )
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+EXIT_INTERNAL = 70  # EX_SOFTWARE: a bug in springnet, said in one line
+#: --jobs at most: more processes than this only share the same cores.
+MAX_JOBS = 4 * (os.cpu_count() or 1)
 EXIT_BROKEN_PIPE = 128 + 13  # as a shell reports a process ended by SIGPIPE
 STDIN = "-"
 
@@ -70,7 +74,7 @@ def _version(value: bool) -> None:
 def _root(
     version: Annotated[
         bool,
-        typer.Option("--version", callback=_version, is_eager=True, help="Print the version and exit."),
+        typer.Option("--version", "-V", callback=_version, is_eager=True, help="Print the version and exit."),
     ] = False,
 ) -> None:
     """Spring networks reduced to one equivalent stiffness, and the natural frequency they give.
@@ -361,7 +365,13 @@ def solve(
     strict: Strict = False,
     jobs: Annotated[
         int,
-        typer.Option("--jobs", "-j", min=1, help="Solve a batch on this many processes; results stay in input order."),
+        typer.Option(
+            "--jobs",
+            "-j",
+            min=1,
+            max=MAX_JOBS,
+            help="Solve a batch on this many processes (at most 4 a CPU); results stay in input order.",
+        ),
     ] = 1,
 ) -> None:
     """Reduce each system's springs to keq and report ω, f and T.
@@ -407,7 +417,7 @@ def solve(
             outcomes,
             out,
             fmt.value,
-            terminal=out.isatty(),
+            terminal=_terminal(out),
             max_steps=None if all_steps else DEFAULT_MAX_STEPS,
             units=chosen,
         )
@@ -526,7 +536,8 @@ def _report_quietly(written: Iterable[Any]) -> int:
 def _reader_gone() -> int:
     """The reader of stdout has gone (``| head -1``): stop quietly, as tools ended by
     SIGPIPE do (later writes, and Python's own flush at exit, go to /dev/null)."""
-    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    with suppress(OSError, ValueError, AttributeError):
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     return EXIT_BROKEN_PIPE
 
 
@@ -582,7 +593,9 @@ def response(
 
     sources = _sources(files)
     with _destination(output, sources) as out:
-        written = write_response(_each_file(sources, trajectories), out, fmt.value, terminal=out.isatty(), units=units)
+        written = write_response(
+            _each_file(sources, trajectories), out, fmt.value, terminal=_terminal(out), units=units
+        )
         code = _report_quietly(written)
     raise typer.Exit(code)
 
@@ -1005,7 +1018,7 @@ def _write_rows(
     from .render import write_rows
 
     try:
-        write_rows(rows, columns, sys.stdout, fmt.value, terminal=sys.stdout.isatty(), units=headers, tags=tags)
+        write_rows(rows, columns, sys.stdout, fmt.value, terminal=_terminal(sys.stdout), units=headers, tags=tags)
     except BrokenPipeError:
         raise typer.Exit(_reader_gone()) from None
 
@@ -1056,7 +1069,67 @@ def check(files: Files = None, strict: Strict = False) -> None:
     raise typer.Exit(_report_quietly(checked()))
 
 
+def _terminal(out: IO[str]) -> bool:
+    """Tables for people (rich, in colour) on a terminal, or anywhere with FORCE_COLOR set."""
+    return out.isatty() or bool(os.environ.get("FORCE_COLOR"))
+
+
+class _Closed(io.TextIOBase):
+    """Standard output closed by the shell (``>&-``): any write fails, as on a bad descriptor."""
+
+    encoding = "utf-8"
+
+    def write(self, _text: str) -> int:
+        import errno
+
+        raise OSError(errno.EBADF, "standard output is closed")
+
+    def isatty(self) -> bool:
+        return False
+
+
 def main() -> None:
-    """Entry point of the ``springnet`` script."""
+    """Entry point of the ``springnet`` script: exit codes for everything a shell does to it.
+
+    A closed stderr (``2>&-``) loses the messages, not the results; a closed stdout
+    (``>&-``) is a clean failure; a reader that goes (``| head``) ends quietly with 141;
+    Python's own warnings never reach the terminal; and a bug is one line, exit 70.
+    """
+    import errno
+    import signal
+    import warnings
+
+    warnings.simplefilter("ignore")
+    if hasattr(signal, "SIGPIPE"):  # a reader that goes ends the process, quietly, as cat
+        signal.signal(signal.SIGPIPE, signal.SIG_DFL)
+    if sys.stderr is None:
+        sys.stderr = open(os.devnull, "w", encoding="utf-8")  # noqa: SIM115 - for the life of the process
+    if sys.stdout is None:
+        sys.stdout = _Closed()
     collect_by_hand()
-    app(prog_name="springnet")
+    # click's (typer ships its own copy): the root of its usage errors.
+    usage_error: type[Exception] = next(c for c in typer.BadParameter.__mro__ if c.__name__ == "ClickException")
+    try:
+        # Not standalone: click's own handling would end a gone reader with 1, not 141.
+        code = app(prog_name="springnet", standalone_mode=False)
+    except usage_error as exc:  # a usage error: typer's own message, exit 2
+        from typer import rich_utils
+
+        rich_utils.rich_format_error(exc)  # type: ignore[arg-type]
+        sys.exit(getattr(exc, "exit_code", EXIT_USAGE))
+    except typer.Abort:  # end of input at a prompt
+        sys.exit(EXIT_FAILED)
+    except BrokenPipeError:
+        sys.exit(_reader_gone())
+    except KeyboardInterrupt:
+        sys.exit(130)
+    except OSError as exc:
+        if exc.errno == errno.EPIPE:
+            sys.exit(_reader_gone())
+        reason = "standard output is closed" if exc.errno == errno.EBADF else (exc.strerror or str(exc))
+        print(f"springnet: cannot write the results: {reason}", file=sys.stderr)
+        sys.exit(EXIT_FAILED)
+    except Exception as exc:  # noqa: BLE001 - never a traceback: one line, and a code of its own
+        print(f"springnet: internal error ({type(exc).__name__}: {str(exc)[:200]}); please report it", file=sys.stderr)
+        sys.exit(EXIT_INTERNAL)
+    sys.exit(code if isinstance(code, int) else EXIT_OK)

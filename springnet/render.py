@@ -491,35 +491,63 @@ def write_table(
     out.flush()
 
 
-def _rich_tables(out: IO[str], results: list[Result], max_steps: int | None, units: Any = None) -> None:
-    from rich import box
+def _console(out: IO[str]) -> Any:
+    """A rich console on ``out``, drawn as on a terminal. Colour follows NO_COLOR and
+    FORCE_COLOR (rich reads them); the width is the terminal's, or COLUMNS."""
     from rich.console import Console
+
+    return Console(file=out, force_terminal=True, highlight=False, markup=False, emoji=False)
+
+
+def _print_table(
+    console: Any, title: str | None, headers: tuple[str, ...], rows: list[list[str]], left: set[str] | None = None
+) -> None:
+    """A table, every cell as literal text (a name such as ``[red]x[/red]`` is printed as
+    written, never read as markup). Where it would not fit the console's width, so that
+    numbers would be cut or columns dropped, each row is a block of ``header: value``
+    lines instead."""
+    from rich import box
     from rich.table import Table
+    from rich.text import Text
 
-    console = Console(file=out, force_terminal=True, highlight=False)
+    lefts = _LEFT | (left or set())
+    t = Table(box=box.SIMPLE_HEAD, title=Text(title) if title else None, header_style="bold cyan", title_style="bold")
+    for h in headers:
+        t.add_column(Text(h), justify="left" if h in lefts else "right", no_wrap=h not in ("springs", "source"))
+    for row in rows:
+        t.add_row(*(Text(cell) for cell in row))
+    natural = console.measure(t, options=console.options.update_width(1 << 16)).maximum  # unclamped
+    if natural <= console.width or not rows:
+        console.print(t)
+        return
+    if title:
+        console.print(Text(title, style="bold"))
+    width = max(len(h) for h in headers)
+    for row in rows:
+        for h, cell in zip(headers, row, strict=True):
+            if cell:
+                console.print(Text.assemble((f"  {h.ljust(width)}  ", "cyan"), cell), overflow="fold")
+        console.print()
 
-    def table(title: str | None, headers: tuple[str, ...], rows: list[list[str]]) -> Table:
-        t = Table(box=box.SIMPLE_HEAD, title=title, header_style="bold cyan", title_style="bold")
-        for h in headers:
-            t.add_column(h, justify="left" if h in _LEFT else "right", no_wrap=h not in ("springs", "source"))
-        for row in rows:
-            t.add_row(*row)
-        return t
 
+def _rich_tables(out: IO[str], results: list[Result], max_steps: int | None, units: Any = None) -> None:
+    from rich.text import Text
+
+    console = _console(out)
     for title, headers, rows in _summaries(results, units):
-        console.print(table(title or "springnet", headers, rows))
+        _print_table(console, title or "springnet", headers, rows)
     for r in results[:TERMINAL_STEP_TABLES]:
         rows, notes = _step_rows(r, max_steps, units)
         if not rows and not notes:
             continue
         if rows:
-            console.print(table(f"{r.name}: reduction to keq", _steps_headers(r, units), rows))
+            _print_table(console, f"{r.name}: reduction to keq", _steps_headers(r, units), rows)
         else:
-            console.print(f"[bold]{r.name}[/bold]")
+            console.print(Text(r.name, style="bold"))
         for note in notes:
-            console.print(f"  {note}", markup=False, style="dim")
+            console.print(Text(f"  {note}", style="dim"))
         for title, headers, extra in _extra_tables(r, units):
-            console.print(table(title, headers, extra))
+            _print_table(console, title, headers, extra)
         console.print()
     if len(results) > TERMINAL_STEP_TABLES:
         more = len(results) - TERMINAL_STEP_TABLES
@@ -620,14 +648,7 @@ def _response_table(out: IO[str], item: Any, terminal: bool, units: Any = None) 
     ]
     title = f"{item.name}: free motion ({item.source}), {item.motion}"
     if terminal:
-        from rich import box
-        from rich.console import Console
-        from rich.table import Table
-
-        table = Table(*headers, box=box.SIMPLE_HEAD, title=title, header_style="bold cyan")
-        for row in rows:
-            table.add_row(*row)
-        Console(file=out, force_terminal=True).print(table)
+        _print_table(_console(out), title, headers, rows)
         return
     out.write(f"{title}\n")
     _plain(out, headers, rows)
@@ -701,14 +722,7 @@ def write_rows(
         ]
         headers = tuple((units or {}).get(c, c) for c in shown)
         if terminal:
-            from rich import box
-            from rich.console import Console
-            from rich.table import Table
-
-            table = Table(*headers, box=box.SIMPLE_HEAD, header_style="bold cyan")
-            for line in cells:
-                table.add_row(*line)
-            Console(file=out, force_terminal=True).print(table)
+            _print_table(_console(out), None, headers, cells, left={"name", "parameter", "quantity", "error"})
         elif cells:
             _plain(out, headers, cells, left={"name", "parameter", "quantity", "error"})
     out.flush()
