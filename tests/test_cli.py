@@ -367,7 +367,8 @@ def test_ctrl_c_ends_with_130_and_no_traceback(tmp_path: Path) -> None:
 @pytest.mark.parametrize("jobs", ["1", "2"])
 def test_the_progress_display_changes_nothing_on_stdout(monkeypatch: pytest.MonkeyPatch, jobs: str) -> None:
     """With the display on (as on a terminal) and shown at once, the results are the same."""
-    import springnet.cli as cli
+    import springnet.cli.inputs as inputs
+    import springnet.cli.solve as solving
     from springnet.render import ProgressCount
 
     seen: list[str] = []
@@ -378,19 +379,19 @@ def test_the_progress_display_changes_nothing_on_stdout(monkeypatch: pytest.Monk
             super().doing(what)
 
     plain = run("solve", BATCH, FIG, "-", "-f", "ndjson", "-j", jobs, stdin=BAD_BATCH)
-    monkeypatch.setattr(cli, "_shows_progress", lambda out: True)
-    monkeypatch.setattr(cli, "PROGRESS_AFTER", 0.0)
-    monkeypatch.setattr(cli, "ProgressCount", Watched)
+    monkeypatch.setattr(solving, "shows_progress", lambda out: True)
+    monkeypatch.setattr(solving, "PROGRESS_AFTER", 0.0)
+    monkeypatch.setattr(solving, "ProgressCount", Watched)
     shown = run("solve", BATCH, FIG, "-", "-f", "ndjson", "-j", jobs, stdin=BAD_BATCH)
     assert (shown.exit_code, shown.stdout) == (plain.exit_code, plain.stdout) == (1, plain.stdout)
     if jobs == "1":  # one process: what is being read and solved is named
         assert f"reading {FIG}" in seen and "solving <stdin>#3 (1 spring)" in seen
-    assert cli._size([BATCH, FIG]) == Path(BATCH).stat().st_size + Path(FIG).stat().st_size
-    assert cli._size([BATCH, "-"]) is None  # a pipe's length is not known
+    assert inputs.size_of([BATCH, FIG]) == Path(BATCH).stat().st_size + Path(FIG).stat().st_size
+    assert inputs.size_of([BATCH, "-"]) is None  # a pipe's length is not known
 
 
 def test_progress_is_shown_only_on_a_terminal_that_results_do_not_use(monkeypatch: pytest.MonkeyPatch) -> None:
-    import springnet.cli as cli
+    import springnet.cli.report as cli
 
     class Stream(io.StringIO):
         def __init__(self, tty: bool) -> None:
@@ -402,7 +403,7 @@ def test_progress_is_shown_only_on_a_terminal_that_results_do_not_use(monkeypatc
 
     for stderr, stdout, shown in [(True, False, True), (True, True, False), (False, False, False)]:
         monkeypatch.setattr(sys, "stderr", Stream(stderr))
-        assert cli._shows_progress(Stream(stdout)) is shown
+        assert cli.shows_progress(Stream(stdout)) is shown
 
 
 def test_a_byte_that_is_not_utf8_fails_its_document_alone_on_every_path(tmp_path: Path) -> None:

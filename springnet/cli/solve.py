@@ -1,0 +1,251 @@
+"""The commands that solve: solve, check, response and schema."""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections.abc import Iterable, Iterator
+from typing import Annotated, Any
+
+import typer
+
+from ..errors import SpringnetError
+from ..loader import iter_systems
+from ..model import Failure, Outcome, Result, System
+from ..pipeline import Options, solve_items, solve_text
+from ..pipeline import response as trajectory
+from ..render import DEFAULT_MAX_STEPS, ProgressCount, render, write_response
+from .app import EXIT_FAILED, EXIT_OK, EXIT_USAGE, app
+from .files import destination, need_extra
+from .inputs import each_file, read_whole, size_of, sources_of
+from .options import MAX_JOBS, Duration, Files, Format, Method, Output, Points, Strict, with_units
+from .report import (
+    PROGRESS_AFTER,
+    counted,
+    counted_text,
+    counting,
+    is_terminal,
+    reader_gone,
+    report_quietly,
+    shows_progress,
+)
+
+
+@app.command()
+@with_units
+def solve(
+    files: Files = None,
+    fmt: Annotated[
+        Format, typer.Option("--format", "-f", help="Output: table for people; json, ndjson or csv for programs.")
+    ] = Format.table,
+    all_steps: Annotated[
+        bool, typer.Option("--all-steps", help="Show every reduction step in the table (else the first 40).")
+    ] = False,
+    loads: Annotated[
+        bool,
+        typer.Option(
+            "--loads",
+            help="Each spring's deflection, force and energy under the static force at the mass "
+            "(`force:` in the file, default 1 N), and ∂f/∂k for every spring.",
+        ),
+    ] = False,
+    sensitivity: Annotated[
+        bool, typer.Option("--sensitivity", help="∂f/∂k for every spring: which to stiffen to raise f most.")
+    ] = False,
+    formula: Annotated[bool, typer.Option("--formula", help="keq as a formula in the springs' names.")] = False,
+    method: Annotated[
+        Method,
+        typer.Option(
+            "--method",
+            help="auto: series-parallel rules, then nodal analysis of what they leave; "
+            "series-parallel: the rules alone; nodal: nodal analysis of the whole network.",
+        ),
+    ] = Method.auto,
+    units: Any = None,
+    output: Output = None,
+    strict: Strict = False,
+    jobs: Annotated[
+        int,
+        typer.Option(
+            "--jobs",
+            "-j",
+            min=1,
+            max=MAX_JOBS,
+            help="Solve a batch on this many processes (at most 4 a CPU); results stay in input order.",
+        ),
+    ] = 1,
+) -> None:
+    """Reduce each system's springs to keq and report ω, f and T.
+
+    Results go to standard output; messages to standard error. Exit code 0 when every
+    system was solved, 1 when any failed, 2 for a usage error.
+
+    Example: springnet solve examples/fig-2-8.yaml --format json
+
+    Example: springnet solve examples/bridge.yaml --loads --formula
+    """
+    chosen = units
+    if formula:
+        need_extra("formula")
+    sources = sources_of(files)
+    options = Options(method=method.value, loads=loads, sensitivity=sensitivity, formula=formula, strict=strict)
+    if jobs > 1 and fmt is not Format.table:
+        _solve_on(jobs, sources, options, fmt.value, chosen, output)
+    with destination(output, sources) as out:
+        progress = ProgressCount(PROGRESS_AFTER, size_of(sources)) if shows_progress(out) else None
+        outcomes: Iterable[Outcome]
+        if jobs > 1:
+            from ..parallel import solve_parallel
+
+            # Whole texts: the documents are shared out before any is read.
+            outcomes = each_file(
+                sources,
+                lambda text, name: solve_parallel(text, name, options, jobs=jobs),
+                stream=False,
+                progress=progress,
+            )
+        elif progress is not None:
+            outcomes = each_file(
+                sources,
+                lambda text, name: solve_items(counted(iter_systems(text, name), progress, name), options),
+                progress=progress,
+            )
+        else:
+            outcomes = each_file(sources, lambda text, name: solve_text(text, name, options))
+        if progress is not None:
+            outcomes = counting(outcomes, progress)
+        written = render(
+            outcomes,
+            out,
+            fmt.value,
+            terminal=is_terminal(out),
+            max_steps=None if all_steps else DEFAULT_MAX_STEPS,
+            units=chosen,
+        )
+        code = report_quietly(written)
+    raise typer.Exit(code)
+
+
+def _solve_on(jobs: int, sources: list[str], options: Options, fmt: str, units: Any, output: str | None) -> None:
+    """A batch on ``jobs`` processes, rendered by the workers; exits."""
+    from ..parallel import solve_parallel
+    from ..render import rendered as render_outcome
+    from ..render import write_rendered
+
+    progress = None  # set below when shown; items() reads it as it runs
+
+    def items() -> Iterator[Any]:
+        for path in sources:
+            try:
+                name, text = read_whole(path, progress)
+            except SpringnetError as exc:
+                yield render_outcome(Failure(name=None, source=path, error=exc), fmt, units)
+                continue
+            yield from solve_parallel(text, name, options, jobs=jobs, fmt=fmt, units=units)
+
+    code = EXIT_OK
+    with destination(output, sources) as out:
+        rendered: Iterable[Any] = items()
+        if shows_progress(out):
+            progress = ProgressCount(PROGRESS_AFTER, size_of(sources))
+            rendered = counting(rendered, progress)
+        try:
+            for _, messages, failed in write_rendered(rendered, out, fmt, units):
+                for message in messages:
+                    typer.echo(message, err=True)
+                if failed:
+                    code = EXIT_FAILED
+        except BrokenPipeError:
+            code = reader_gone()
+    raise typer.Exit(code)
+
+
+@app.command()
+@with_units
+def response(
+    files: Files = None,
+    duration: Duration = None,
+    points: Points = 500,
+    fmt: Annotated[
+        Format, typer.Option("--format", "-f", help="csv (name,t,x,v,a), json, ndjson, or table.")
+    ] = Format.csv,
+    output: Output = None,
+    units: Any = None,
+) -> None:
+    """Sample each system's free motion from its initial conditions: t, x, v and a.
+
+    From `initial: {x0, v0}` (an angle and an angular speed for rotors and pendulums): a
+    spring network follows its closed form, undamped or in any damping regime; a pendulum
+    swings by the nonlinear θ'' = −ω₀² sin θ, integrated (the small-angle closed form only
+    where that is as exact). Exit code 1 when any system failed or has no initial conditions.
+
+    Example: springnet response examples/damped.yaml --duration 1 --points 200 --format csv
+    """
+
+    if duration is not None and not math.isfinite(duration):
+        typer.echo(f"springnet: --duration must be a finite number of seconds, got {duration}", err=True)
+        raise typer.Exit(EXIT_USAGE)
+
+    def trajectories(text: str, name: str) -> Iterator[Any]:
+        for outcome in solve_text(text, name):
+            if isinstance(outcome, Failure):
+                yield outcome
+                continue
+            try:
+                yield trajectory(outcome, duration, points)
+            except SpringnetError as exc:
+                yield Failure(outcome.name, outcome.source, exc)
+
+    sources = sources_of(files)
+    with destination(output, sources) as out:
+        written = write_response(
+            each_file(sources, trajectories), out, fmt.value, terminal=is_terminal(out), units=units
+        )
+        code = report_quietly(written)
+    raise typer.Exit(code)
+
+
+@app.command()
+def schema() -> None:
+    """Print the JSON Schema of springnet's input format, for editors and validators.
+
+    A YAML language server validates and completes a file that starts with
+    `# yaml-language-server: $schema=<path or URL of this schema>`; the package ships it
+    as `springnet/schema.json`, which the files in `examples/` point at.
+
+    Example: springnet schema > springnet.schema.json
+    """
+    from ..schema import text
+
+    sys.stdout.write(text())
+
+
+@app.command()
+def check(files: Files = None, strict: Strict = False) -> None:
+    """Check each system as `solve` would, without printing its figures: one line per
+    system on stdout (ok, or failed), its error or warnings on stderr.
+
+    The verdict is solve's: a free mass, a mass fixed rigidly to a support, a network
+    beyond the float range fail here too. Exit code 0 when every system is valid, 1 when
+    any is not.
+
+    Example: springnet check examples/*.yaml
+    """
+    options = Options(strict=strict)
+
+    def checked() -> Iterator[Outcome]:
+        for outcome in each_file(sources_of(files), lambda text, name: solve_text(text, name, options)):
+            if isinstance(outcome, Result):
+                system = outcome.system
+                if isinstance(system, System):
+                    dampers = f", {counted_text(len(system.dampers), 'damper')}" if system.dampers else ""
+                    what = f"{counted_text(len(system.springs), 'spring')}{dampers}"
+                else:
+                    what = "simple pendulum" if system.kind == "pendulum" else "compound pendulum"
+                warned = f" ({counted_text(len(outcome.warnings), 'warning')})" if outcome.warnings else ""
+                typer.echo(f"ok {outcome.source} {outcome.name}: {what}{warned}")
+            else:
+                typer.echo(f"failed {outcome.source} {outcome.name or ''}".rstrip())
+            yield outcome
+
+    raise typer.Exit(report_quietly(checked()))

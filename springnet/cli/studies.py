@@ -1,0 +1,366 @@
+"""Pictures and studies: draw, plot, sweep and design."""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Iterator
+from typing import Annotated, Any
+
+import typer
+
+from ..errors import SpringnetError
+from ..model import Failure, Result
+from ..perf import collect_automatically
+from ..pipeline import response as trajectory
+from ..pipeline import solve_text
+from .app import EXIT_FAILED, EXIT_OK, app
+from .files import drawing, per_system, picture_path, wrote
+from .inputs import each_file, sources_of
+from .options import Duration, Files, Format, PictureOutput, Points, with_units
+from .report import progress_of, usage, write_records
+
+
+def _solved(files: list[str] | None, only: str | None = None) -> tuple[list[Result], int]:
+    """Every system solved (only the one named ``only``, if given), failures told on
+    stderr: (results, exit code so far). A failed system that was not asked for is not
+    told of, and does not fail the run."""
+    # Pictures and sweeps keep every result, and matplotlib's figures are full of cycles:
+    # the collector runs by itself again here (the batch speed-up does not apply).
+    collect_automatically()
+    results: list[Result] = []
+    failed: list[Failure] = []
+    for outcome in each_file(sources_of(files), solve_text):
+        if isinstance(outcome, Failure):
+            failed.append(outcome)
+        else:
+            results.append(outcome)
+    if only is not None:
+        chosen = [r for r in results if r.name == only]
+        failed = [f for f in failed if f.name == only or f.name is None]
+        if not chosen and not failed:
+            names = ", ".join(r.name for r in results)
+            usage(f"--system {only}: no system of that name (there are: {names})")
+        results = chosen
+    for failure in failed:
+        typer.echo(str(failure.error), err=True)
+    return results, EXIT_FAILED if failed else EXIT_OK
+
+
+@app.command()
+def draw(
+    files: Files = None,
+    output: PictureOutput = "network.svg",
+    steps: Annotated[bool, typer.Option("--steps", help="Draw the (first) system's reduction stage by stage.")] = False,
+) -> None:
+    """Draw each network: supports as ground, the mass as a block, each spring with its k.
+
+    Example: springnet draw examples/fig-2-8.yaml -o fig-2-8.svg --steps
+    """
+    from ..draw import draw as draw_networks
+
+    picture_path(output, files)
+    results, code = _solved(files)
+    try:
+        with drawing():
+            draw_networks(results, output, steps=steps)
+    except ValueError as exc:
+        typer.echo(f"springnet: {exc}", err=True)
+        raise typer.Exit(EXIT_FAILED) from None
+    wrote(output)
+    raise typer.Exit(code)
+
+
+@app.command()
+def plot(
+    files: Files = None,
+    output: PictureOutput = "response.png",
+    each: Annotated[
+        bool, typer.Option("--each", help="One picture per system: NAME is added to the file's name.")
+    ] = False,
+    duration: Duration = None,
+    points: Points = 1000,
+) -> None:
+    """Plot x(t) from the initial conditions, with the decaying envelope when underdamped.
+
+    Example: springnet plot examples/damped.yaml -o damped.png
+    """
+    from ..draw import plot_motion
+
+    picture_path(output, files)
+    results, code = _solved(files)
+    moving = [r for r in results if r.motion is not None]
+    for r in results:
+        if r.motion is None:
+            typer.echo(f"{r.source}: {r.name}: no initial conditions: not plotted", err=True)
+            code = EXIT_FAILED
+    tracks, plotted = [], []
+    for r in moving:
+        try:
+            tracks.append(trajectory(r, duration, points))
+            plotted.append(r)
+        except SpringnetError as exc:
+            typer.echo(str(exc), err=True)
+            code = EXIT_FAILED
+    moving = plotted
+    if not moving:
+        raise typer.Exit(EXIT_FAILED)
+    if each:
+        for track, r in zip(tracks, moving, strict=True):
+            path = per_system(output, r.name)
+            with drawing():
+                plot_motion([track], [r], path)
+            wrote(path)
+    else:
+        with drawing():
+            plot_motion(tracks, moving, output)
+        wrote(output)
+    raise typer.Exit(code)
+
+
+@app.command()
+@with_units
+def sweep(
+    files: Files = None,
+    vary_spec: Annotated[
+        str,
+        typer.Option(
+            "--vary",
+            help="PARAMETER=start:stop:step, the stop included, in SI or with a unit ('k3=100:2000:50 N/m'): "
+            "a spring's or damper's name, mass, weight, inertia, length, gravity, pivot_to_cm, or the path "
+            "of any number (inertia.disc.radius, k1.shaft.d).",
+        ),
+    ] = "",
+    fmt: Annotated[Format, typer.Option("--format", "-f", help="table, csv, json or ndjson.")] = Format.table,
+    picture: Annotated[str | None, typer.Option("--output", "-o", help="Also plot f (and ζ) to this picture.")] = None,
+    only: Annotated[str | None, typer.Option("--system", help="Only the system of this name.")] = None,
+    units: Any = None,
+) -> None:
+    """Solve each system across a range of one parameter: keq, f and ζ against it.
+
+    Each value is tried by building the system again from its input with that value, so
+    everything that follows from it (a pendulum's inertia about its pivot, a shaft's
+    stiffness) follows. CSV columns: name, the parameter, keq, frequency, damping_ratio, error.
+
+    Example: springnet sweep examples/fig-2-8.yaml --vary k3=100:2000:50 --format csv
+    """
+    from ..design import Range, RangeUnitError, Variation
+    from ..design import sweep as run_sweep
+
+    if "=" not in vary_spec:
+        usage("--vary PARAMETER=start:stop:step is required, e.g. --vary k3=100:2000:50")
+    parameter, _, spec = vary_spec.partition("=")
+    try:
+        span = Range.parse(spec)
+    except SpringnetError as exc:
+        usage(f"--vary: {exc.message}")
+    if picture is not None:
+        picture_path(picture, files)
+    results, code = _solved(files, only)
+    plans: list[tuple[Result, str, list[float]]] = []  # each system, its parameter's dimension, its values
+    for r in results:
+        try:
+            dimension = Variation(r.system, parameter).parameter.dimension
+            plans.append((r, dimension, span.values(dimension)))
+        except RangeUnitError as exc:
+            usage(f"--vary: {exc.message}")
+        except SpringnetError as exc:
+            typer.echo(_about(r, exc), err=True)
+            code = EXIT_FAILED
+
+    def rows() -> Iterator[dict[str, Any]]:
+        """Each point's row as it is solved: written at once (but for a table), and held
+        only for the picture, so that a long sweep runs in bounded memory."""
+        for r, dimension, values in plans:
+            tags = _row_units(r.kind, {parameter: dimension}, units)
+            drawn: list[dict[str, Any]] = []
+            for point in progress_of(run_sweep(r.system, parameter, values), len(values), f"{r.name}: {parameter}"):
+                row = {"name": r.name, **_in_units(point.row(parameter), r.kind, {parameter: dimension}, units), **tags}
+                if picture is not None:
+                    drawn.append(row)
+                yield row
+                del point
+            if picture is not None:
+                from ..draw import plot_sweep
+
+                path = picture if len(plans) == 1 else per_system(picture, r.name)
+                with drawing():
+                    plot_sweep(r.name, parameter, drawn, path)
+                wrote(path)
+
+    stiffnesses = sorted({"torsional stiffness" if r.kind == "torsional" else "stiffness" for r, _, _ in plans})
+    labels = {
+        parameter: sorted({dimension for _, dimension, _ in plans}),
+        "keq": stiffnesses,
+        "frequency": ["frequency"],
+    }
+    columns = ["name", parameter, "keq", "frequency", "damping_ratio", "error"]
+    write_records(rows(), columns, fmt, _headers(labels, units, {"damping_ratio": "ζ"}), _tags(labels, units))
+    raise typer.Exit(code)
+
+
+def _about(r: Result, exc: SpringnetError) -> str:
+    """A sweep's or design's failure for one system: ``file:line: name: message``."""
+    system = r.system
+    line = exc.line if exc.line is not None else system.line
+    if line is None and system.locate is not None:
+        line = system.locate()
+    where = f"{exc.file or system.file}:{line}" if line is not None else (exc.file or system.file or r.source)
+    return f"{where}: {r.name}: {exc.message}"
+
+
+def _row_units(kind: str, dimensions: dict[str, str], units: Any) -> dict[str, Any]:
+    """A sweep's or design's row's ``units`` map for the machine formats, where output
+    units were asked for (each row its own: a torsional κ is not in N/m)."""
+    if units is None:
+        return {}
+    stiffness = "torsional stiffness" if kind == "torsional" else "stiffness"
+    dims = {"keq": stiffness, "frequency": "frequency", **dimensions}
+    return {"units": {key: units.unit(d) for key, d in dims.items()}}
+
+
+def _in_units(row: dict[str, Any], kind: str, dimensions: dict[str, str], units: Any) -> dict[str, Any]:
+    """A sweep's or design's row with its quantities in the output units (``dimensions``:
+    the dimension of each key beyond keq, frequency, target and achieved)."""
+    if units is None:
+        return row
+    stiffness = "torsional stiffness" if kind == "torsional" else "stiffness"
+    dims = {"keq": stiffness, "frequency": "frequency", **dimensions}
+    return {k: v * units.factor(dims[k]) if k in dims and isinstance(v, float) else v for k, v in row.items()}
+
+
+def _unit_shown(dimension: str, units: Any) -> str:
+    from ..units import DIMENSIONS, unit_label
+
+    return unit_label(units.unit(dimension) if units is not None else DIMENSIONS[dimension].si)
+
+
+def _headers(labels: dict[str, list[str]], units: Any, extra: dict[str, str]) -> dict[str, str]:
+    """The table's headers: each column with its unit (``k3 (N/m)``)."""
+    headers = dict(extra)
+    for column, dims in labels.items():
+        if dims:
+            headers[column] = f"{column} ({' or '.join(_unit_shown(d, units) for d in dims)})"
+    return headers
+
+
+def _tags(labels: dict[str, list[str]], units: Any) -> dict[str, str] | None:
+    """The units of the machine formats' columns, when a unit option was given."""
+    if units is None:
+        return None
+    return {column: " or ".join(units.unit(d) for d in dims) for column, dims in labels.items() if dims}
+
+
+#: What ``--target`` may name besides a frequency or a period: ``zeta=0.7``.
+_RATIO = re.compile(r"\s*(?:ζ|zeta|ratio|damping[_ ]ratio)\s*[=:]?\s*(.+?)\s*", re.IGNORECASE)
+
+
+def _target(text: str) -> tuple[float, str]:
+    """``--target`` as (value, quantity): a frequency in Hz (a plain number, '12 Hz',
+    '720 rpm', '31.4 rad/s'), a period in s ('1.2 s', '800 ms'), or a damping ratio
+    ('zeta=0.7'). NaN, zero and negative targets are usage errors."""
+    from ..units import UnitError, to_si
+
+    ratio = _RATIO.fullmatch(text)
+    try:
+        if ratio:
+            value, quantity = float(ratio.group(1)), "damping_ratio"
+        elif _is_number(text):
+            value, quantity = float(text), "frequency"
+        else:
+            try:
+                value, quantity = to_si(text, "frequency"), "frequency"
+            except UnitError as exc:
+                try:
+                    value, quantity = to_si(text, "time"), "period"
+                except UnitError:
+                    raise exc from None
+    except (UnitError, ValueError) as exc:
+        usage(f"--target: {exc if isinstance(exc, UnitError) else f'cannot read {text!r} as a number'}")
+    if not (math.isfinite(value) and value > 0):
+        usage(f"--target must be a positive finite frequency, period or damping ratio, got {text!r}")
+    return value, quantity
+
+
+@app.command()
+@with_units
+def design(
+    files: Files = None,
+    vary_name: Annotated[
+        str,
+        typer.Option("--vary", help="The parameter to find: a spring's or damper's name, mass, pivot_to_cm, …"),
+    ] = "",
+    target: Annotated[
+        str | None,
+        typer.Option(
+            "--target",
+            help="What to reach: a natural frequency ('12 Hz', '720 rpm', '31.4 rad/s'; a plain number is Hz), "
+            "a period ('1.2 s') or a damping ratio ('zeta=0.7').",
+        ),
+    ] = None,
+    target_ratio: Annotated[float | None, typer.Option("--target-ratio", help="The damping ratio ζ to reach.")] = None,
+    fmt: Annotated[Format, typer.Option("--format", "-f", help="table, csv, json or ndjson.")] = Format.table,
+    only: Annotated[str | None, typer.Option("--system", help="Only the system of this name.")] = None,
+    units: Any = None,
+) -> None:
+    """Find every value of one parameter that gives a target frequency, period or damping ratio.
+
+    A bracketing root-finder over the parameter's physical range, to full precision;
+    where the frequency rises and falls with the parameter (a compound pendulum's r),
+    every root is reported, one row each. A target out of reach says what range can be
+    reached, or the extreme value and where it is reached. JSON: name, parameter, value,
+    target, achieved, quantity.
+
+    Example: springnet design examples/fig-2-8.yaml --target "5 Hz" --vary k3
+    """
+    from ..design import Variation
+    from ..design import design as find
+
+    if not vary_name:
+        usage("--vary PARAMETER is required: the spring, damper or quantity to find")
+    if (target is None) == (target_ratio is None):
+        usage("give --target (a frequency, a period or 'zeta=…') or --target-ratio (a damping ratio)")
+    if target is not None:
+        goal, quantity = _target(target)
+    else:
+        goal, quantity = float(target_ratio), "damping_ratio"  # type: ignore[arg-type]
+        if not (math.isfinite(goal) and goal > 0):
+            usage(f"--target-ratio must be a positive finite number, got {target_ratio}")
+    results, code = _solved(files, only)
+    rows: list[dict[str, Any]] = []
+    dimensions: dict[str, str] = {}
+    for r in progress_of(results, len(results), "design"):
+        try:
+            dimension = Variation(r.system, vary_name).parameter.dimension
+            found = find(r.system, vary_name, goal, quantity, units)
+        except SpringnetError as exc:
+            typer.echo(_about(r, exc), err=True)
+            code = EXIT_FAILED
+            continue
+        dimensions[r.name] = dimension
+        if len(found) > 1:
+            from ..units import quantity_text
+
+            values = ", ".join(quantity_text(d.value, dimension, units) for d in found)
+            where = _about(r, SpringnetError(f"{len(found)} values of {vary_name} give the target: {values}"))
+            typer.echo(where, err=True)
+        goal_dimension = {"frequency": "frequency", "period": "time"}.get(quantity)
+        dims = {
+            "value": dimension,
+            **({"target": goal_dimension, "achieved": goal_dimension} if goal_dimension else {}),
+        }
+        tags = _row_units(r.kind, dims, units)
+        rows.extend({**_in_units(d.to_dict(), r.kind, dims, units), **tags} for d in found)
+    goal_dims = {"frequency": ["frequency"], "period": ["time"]}.get(quantity, [])
+    labels = {"value": sorted(set(dimensions.values())), "target": goal_dims, "achieved": goal_dims}
+    columns = ["name", "parameter", "value", "target", "achieved", "quantity"]
+    write_records(rows, columns, fmt, _headers(labels, units, {}), _tags(labels, units))
+    raise typer.Exit(code)
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
