@@ -7,9 +7,8 @@ Kamada–Kawai layout placing the nodes; both are imported only here. The file's
 
 from __future__ import annotations
 
-import contextlib
 import math
-from typing import Any
+from typing import IO, Any
 
 from .model import Result, Step, System
 
@@ -29,37 +28,12 @@ def _pyplot() -> Any:
     return plt
 
 
-def _save(fig: Any, path: str) -> None:
-    """``fig`` written to ``path`` atomically: to a temporary file beside it, renamed into
-    place when whole; an :class:`OutputError` (and nothing left behind) when it cannot be."""
-    import os
-    import tempfile
-
-    from .errors import OutputError
-
-    plt = _pyplot()
-    folder = os.path.dirname(os.path.abspath(path))
-    suffix = os.path.splitext(path)[1]
-    temporary = None
+def _save(fig: Any, out: IO[bytes], fmt: str) -> None:
+    """``fig`` written to ``out`` as ``fmt`` (svg, png or pdf), then let go."""
     try:
-        handle, temporary = tempfile.mkstemp(prefix=".springnet-", suffix=suffix, dir=folder)
-        with os.fdopen(handle, "wb") as stream:
-            fig.savefig(stream, format=suffix.lstrip(".").lower())
-        if os.path.exists(path):
-            os.chmod(temporary, os.stat(path).st_mode & 0o7777)
-        else:
-            umask = os.umask(0)
-            os.umask(umask)
-            os.chmod(temporary, 0o666 & ~umask)
-        os.replace(temporary, path)
-        temporary = None
-    except OSError as exc:
-        raise OutputError(f"cannot write the picture: {exc.strerror or exc}", file=path) from None
+        fig.savefig(out, format=fmt)
     finally:
-        plt.close(fig)
-        if temporary is not None:
-            with contextlib.suppress(OSError):
-                os.unlink(temporary)
+        _pyplot().close(fig)
 
 
 def _zigzag(p: Any, q: Any, offset: float, turns: int = 6) -> tuple[list[float], list[float]]:
@@ -219,7 +193,7 @@ def _stages(system: System, steps: tuple[Step, ...]) -> list[tuple[str, Any]]:
     return stages
 
 
-def draw(results: list[Result], path: str, *, steps: bool = False) -> None:
+def draw(results: list[Result], out: IO[bytes], fmt: str = "svg", *, steps: bool = False) -> None:
     """A diagram of each network (one panel a system), or of one's reduction by stages."""
     plt = _pyplot()
     networks = [r for r in results if isinstance(r.system, System)]
@@ -254,10 +228,10 @@ def draw(results: list[Result], path: str, *, steps: bool = False) -> None:
         for ax in list(axes.flat)[len(networks) :]:
             ax.axis("off")
     fig.tight_layout()
-    _save(fig, path)
+    _save(fig, out, fmt)
 
 
-def plot_motion(trajectories: list[Any], results: list[Result], path: str) -> None:
+def plot_motion(trajectories: list[Any], results: list[Result], out: IO[bytes], fmt: str = "png") -> None:
     """x(t) of each system, with the decaying envelope ±A·e^(−βt) of the underdamped ones;
     the legend says how each motion was found (closed form, or integrated)."""
     import numpy as np
@@ -283,10 +257,10 @@ def plot_motion(trajectories: list[Any], results: list[Result], path: str) -> No
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    _save(fig, path)
+    _save(fig, out, fmt)
 
 
-def plot_sweep(name: str, parameter: str, rows: list[dict[str, Any]], path: str) -> None:
+def plot_sweep(name: str, parameter: str, rows: list[dict[str, Any]], out: IO[bytes], fmt: str = "png") -> None:
     """f against the parameter (and ζ on a second axis when the system is damped)."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7, 4.2))
@@ -308,4 +282,4 @@ def plot_sweep(name: str, parameter: str, rows: list[dict[str, Any]], path: str)
     ax.set_title(f"{name}: f against {parameter}")
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    _save(fig, path)
+    _save(fig, out, fmt)

@@ -90,10 +90,6 @@ class MissingExtraError(SpringnetError, ImportError):
     """An optional part of springnet (an extra: pictures, formulas) is not installed."""
 
 
-class OutputError(SpringnetError, OSError):
-    """A file springnet writes cannot be written."""
-
-
 class UnsolvableError(SpringnetError, ArithmeticError):
     """A valid system that has no natural frequency, or none springnet can find."""
 

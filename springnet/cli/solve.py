@@ -16,7 +16,8 @@ from ..pipeline import Options, solve_items, solve_text
 from ..pipeline import response as trajectory
 from ..render import DEFAULT_MAX_STEPS, ProgressCount, render, write_response
 from .app import EXIT_FAILED, EXIT_OK, EXIT_USAGE, app
-from .files import destination, need_extra
+from .files import need_extra
+from .files import written as output_to
 from .inputs import each_file, read_whole, size_of, sources_of
 from .options import MAX_JOBS, Duration, Files, Format, Method, Output, Points, Strict, with_units
 from .report import (
@@ -91,7 +92,7 @@ def solve(
     options = Options(method=method.value, loads=loads, sensitivity=sensitivity, formula=formula, strict=strict)
     if jobs > 1 and fmt is not Format.table:
         _solve_on(jobs, sources, options, fmt.value, chosen, output)
-    with destination(output, sources) as out:
+    with output_to(output, sources) as out:
         progress = ProgressCount(PROGRESS_AFTER, size_of(sources)) if shows_progress(out) else None
         outcomes: Iterable[Outcome]
         if jobs > 1:
@@ -144,7 +145,7 @@ def _solve_on(jobs: int, sources: list[str], options: Options, fmt: str, units: 
             yield from solve_parallel(text, name, options, jobs=jobs, fmt=fmt, units=units)
 
     code = EXIT_OK
-    with destination(output, sources) as out:
+    with output_to(output, sources) as out:
         rendered: Iterable[Any] = items()
         if shows_progress(out):
             progress = ProgressCount(PROGRESS_AFTER, size_of(sources))
@@ -197,7 +198,7 @@ def response(
                 yield Failure(outcome.name, outcome.source, exc)
 
     sources = sources_of(files)
-    with destination(output, sources) as out:
+    with output_to(output, sources) as out:
         written = write_response(
             each_file(sources, trajectories), out, fmt.value, terminal=is_terminal(out), units=units
         )

@@ -15,7 +15,7 @@ from ..perf import collect_automatically
 from ..pipeline import response as trajectory
 from ..pipeline import solve_text
 from .app import EXIT_FAILED, EXIT_OK, app
-from .files import drawing, per_system, picture_path, wrote
+from .files import PerSystem, drawing, picture, picture_path
 from .inputs import each_file, sources_of
 from .options import Duration, Files, Format, PictureOutput, Points, with_units
 from .report import progress_of, usage, write_records
@@ -63,11 +63,10 @@ def draw(
     results, code = _solved(files)
     try:
         with drawing():
-            draw_networks(results, output, steps=steps)
+            picture(output, draw_networks, results, steps=steps)
     except ValueError as exc:
         typer.echo(f"springnet: {exc}", err=True)
         raise typer.Exit(EXIT_FAILED) from None
-    wrote(output)
     raise typer.Exit(code)
 
 
@@ -105,16 +104,14 @@ def plot(
     moving = plotted
     if not moving:
         raise typer.Exit(EXIT_FAILED)
+    names = PerSystem(output)
     if each:
         for track, r in zip(tracks, moving, strict=True):
-            path = per_system(output, r.name)
             with drawing():
-                plot_motion([track], [r], path)
-            wrote(path)
+                picture(names.name(r.name), plot_motion, [track], [r])
     else:
         with drawing():
-            plot_motion(tracks, moving, output)
-        wrote(output)
+            picture(output, plot_motion, tracks, moving)
     raise typer.Exit(code)
 
 
@@ -132,7 +129,7 @@ def sweep(
         ),
     ] = "",
     fmt: Annotated[Format, typer.Option("--format", "-f", help="table, csv, json or ndjson.")] = Format.table,
-    picture: Annotated[str | None, typer.Option("--output", "-o", help="Also plot f (and ζ) to this picture.")] = None,
+    chart: Annotated[str | None, typer.Option("--output", "-o", help="Also plot f (and ζ) to this picture.")] = None,
     only: Annotated[str | None, typer.Option("--system", help="Only the system of this name.")] = None,
     units: Any = None,
 ) -> None:
@@ -154,8 +151,9 @@ def sweep(
         span = Range.parse(spec)
     except SpringnetError as exc:
         usage(f"--vary: {exc.message}")
-    if picture is not None:
-        picture_path(picture, files)
+    if chart is not None:
+        picture_path(chart, files)
+        names = PerSystem(chart)
     results, code = _solved(files, only)
     plans: list[tuple[Result, str, list[float]]] = []  # each system, its parameter's dimension, its values
     for r in results:
@@ -176,17 +174,16 @@ def sweep(
             drawn: list[dict[str, Any]] = []
             for point in progress_of(run_sweep(r.system, parameter, values), len(values), f"{r.name}: {parameter}"):
                 row = {"name": r.name, **_in_units(point.row(parameter), r.kind, {parameter: dimension}, units), **tags}
-                if picture is not None:
+                if chart is not None:
                     drawn.append(row)
                 yield row
                 del point
-            if picture is not None:
+            if chart is not None:
                 from ..draw import plot_sweep
 
-                path = picture if len(plans) == 1 else per_system(picture, r.name)
+                path = chart if len(plans) == 1 else names.name(r.name)
                 with drawing():
-                    plot_sweep(r.name, parameter, drawn, path)
-                wrote(path)
+                    picture(path, plot_sweep, r.name, parameter, drawn)
 
     stiffnesses = sorted({"torsional stiffness" if r.kind == "torsional" else "stiffness" for r, _, _ in plans})
     labels = {
