@@ -173,7 +173,8 @@ def resolve(system: System | Pendulum, data: Any, name: str) -> Parameter:
         top = data.get(name)
         path: Path = (name, "value") if isinstance(top, dict) and name != "inertia" else (name,)
         # A compound pendulum's f rises and falls with r and k_G (its maximum is at r = k_G).
-        monotonic = kind != "compound" or name in ("gravity", "inertia_pivot")
+        # (In m it is monotonic: f² = m·g·r / (J_cm + m·r²) grows with m, or is constant.)
+        monotonic = kind != "compound" or name in ("gravity", "inertia_pivot", "mass", "weight")
         return Parameter(name, path, dimension, monotonic=monotonic)
     parts = _split(name)
     if parts and parts[0] not in data:  # an edge's name first: k1.shaft.d
@@ -365,19 +366,23 @@ class Range:
             raise InputError(f"the range {text!r} has {shown} values; at most {cls.LIMIT:,} are allowed")
         return cls(start, stop, step, match.group(4) if match else "")
 
-    def values(self, dimension: str | None = None) -> list[float]:
-        """The values in SI: a unit given with the range is converted by ``dimension``."""
+    def decimals(self) -> list[Decimal]:
+        """The values as written: start + i·step, exactly."""
         count = int((self.stop - self.start) // self.step) + 1
-        numbers = [float(self.start + i * self.step) for i in range(count)]
+        return [self.start + i * self.step for i in range(count)]
+
+    def values(self, dimension: str | None = None) -> list[float]:
+        """The values in SI: a unit given with the range is converted by ``dimension``,
+        in decimal too (1.3 mm is 0.0013 m, not 0.0013000000000000002)."""
         if not self.unit:
-            return numbers
+            return [float(x) for x in self.decimals()]
         from .units import UnitError, to_si, unit_only
 
         try:
-            factor = to_si(f"1 {unit_only(self.unit, dimension or '')}", dimension or "")
+            factor = Decimal(repr(to_si(f"1 {unit_only(self.unit, dimension or '')}", dimension or "")))
         except UnitError as exc:
             raise RangeUnitError(f"the range's unit: {exc}") from None
-        return [x * factor for x in numbers]
+        return [float(x * factor) for x in self.decimals()]
 
 
 @dataclass(frozen=True)
@@ -416,13 +421,15 @@ def _solve(variation: Variation, value: float) -> Result:
         return solve_system(variation._origin.build(data))
 
 
-def sweep(system: System | Pendulum, parameter: str, values: list[float]) -> Iterator[Point]:
+def sweep(
+    system: System | Pendulum, parameter: str, values: list[float], variation: Variation | None = None
+) -> Iterator[Point]:
     """The system solved at each value; a value it cannot be solved at is a point with an error.
 
-    Raises :class:`InputError` at once when the system has no such parameter.
+    Raises :class:`InputError` at once when the system has no such parameter. ``variation``
+    (of the same system and parameter), where the caller has one, saves reading it again.
     """
-    variation = Variation(system, parameter)
-    return _sweep(variation, values)
+    return _sweep(variation or Variation(system, parameter), values)
 
 
 def _sweep(variation: Variation, values: list[float]) -> Iterator[Point]:
@@ -470,7 +477,12 @@ SCAN_PER_OCTAVE = 4
 
 
 def design(
-    system: System | Pendulum, parameter: str, target: float, quantity: str = "frequency", units: Any = None
+    system: System | Pendulum,
+    parameter: str,
+    target: float,
+    quantity: str = "frequency",
+    units: Any = None,
+    variation: Variation | None = None,
 ) -> list[Design]:
     """Every value of ``parameter`` that gives ``target`` (Hz, s, or a damping ratio).
 
@@ -487,7 +499,7 @@ def design(
         raise InputError(f"the target must be a positive finite number, got {target!r}")
     from scipy.optimize import brentq
 
-    variation = Variation(system, parameter)
+    variation = variation or Variation(system, parameter)
     p = variation.parameter
     start = variation.start
     if not start > 0:
@@ -522,7 +534,6 @@ def design(
     exact = [u for u, f in seen if f == goal]
     # Sides compared, not a product of differences: near 1e-300 the product underflows to 0.
     brackets = [(ua, ub) for (ua, fa), (ub, fb) in zip(seen, seen[1:], strict=False) if (fa < goal) != (fb < goal)]
-    brackets = [(a, b) for a, b in brackets if goal not in (measure(a), measure(b))]
     roots = sorted(set(exact) | {_root(brentq, measure, goal, a, b) for a, b in brackets})
     if not roots:
         raise UnsolvableError(_out_of_reach(seen, target, quantity, p, units), file=system.file)
@@ -591,12 +602,7 @@ def _refine_extremes(measure: Callable[[float], float | None], seen: list[tuple[
 
 
 def _root(brentq: Any, measure: Callable[[float], float | None], goal: float, a: float, b: float) -> float:
-    fa = measure(a)
-    if fa is not None and fa == goal:
-        return a
-    fb = measure(b)
-    if fb is not None and fb == goal:
-        return b
+    """The root between ``a`` and ``b``, where the quantity is on either side of the goal."""
     return float(
         brentq(
             lambda u: (measure(u) or math.nan) - goal, a, b, xtol=1e-15, rtol=4 * sys.float_info.epsilon, maxiter=500

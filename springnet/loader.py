@@ -534,12 +534,14 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum:
     }
     if kind in ("pendulum", "compound"):
         return _pendulum(sub, data, name, kind, where)
+    gravity: float | None = None  # a rotor's torque from gravity is not modelled
     if kind == "torsional":
         mass, at = _inertia(sub, data)
         at_path: Path = ("inertia", "at")
         spring_kind = TORSION_SPRINGS
     else:
-        mass, at = _mass(sub, data, _gravity(sub, data, None))
+        gravity = _gravity(sub, data, None)
+        mass, at = _mass(sub, data, gravity)
         at_path = ("weight" if "weight" in data else "mass", "at")
         spring_kind = SPRINGS
     ground = _ground(sub, data)
@@ -562,7 +564,7 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum:
         kind=kind,
         dampers=dampers,
         initial=_initial(sub, data, rotational=torsional),
-        gravity=_gravity(sub, data, None),
+        gravity=gravity,
         **where,
     )
 

@@ -10,7 +10,7 @@ from typing import Any
 from .dynamics import damping, free_motion, natural, pendulum_amplitude, period_at_amplitude, sample
 from .errors import FreeBodyError, InputError, SpringnetError, StrictError, UnsolvableError
 from .loader import iter_systems
-from .model import Damping, Failure, Note, Oscillation, Outcome, Pendulum, Reduction, Result, System
+from .model import Damping, Failure, Note, Oscillation, Outcome, Pendulum, Reduction, Result, Spring, System
 from .reduce import GROUND, node_map, reduce_system
 
 
@@ -83,10 +83,6 @@ def solve_system(system: System | Pendulum, options: Options | None = None) -> R
 def _warnings(system: System, reduction: Reduction, damped: Damping | None) -> tuple[str, ...]:
     """What looks like a mistake: springs (or dampers) that carry no load and are left
     out, each node at their ends that looks like a misspelled support or mass named."""
-    import difflib
-
-    supports = set(system.ground)
-    known = [*system.ground, system.mass_node]
     out = []
     for what, edges, unused in (
         ("spring", system.springs, reduction.unused),
@@ -94,34 +90,44 @@ def _warnings(system: System, reduction: Reduction, damped: Damping | None) -> t
     ):
         if not unused:
             continue
-        idle = set(unused)
-        degree: dict[str, int] = {}
-        for e in edges:
-            for n in {e.a, e.b}:
-                degree[n] = degree.get(n, 0) + 1
-        hints: list[str] = []
-        seen: set[str] = set()
-        for e in edges:
-            if e.name not in idle:
-                continue
-            if len(hints) >= 4 or len(seen) >= 64:  # a few hints say enough; more would cost
-                break
-            for n in dict.fromkeys((e.a, e.b)):
-                if n in supports or n == system.mass_node or n in seen:
-                    continue
-                seen.add(n)
-                close = difflib.get_close_matches(n, known, n=1, cutoff=0.6)
-                if close:
-                    hints.append(f"node {n!r} is not a support or the mass: did you mean {close[0]!r}?")
-                elif degree.get(n) == 1:
-                    hints.append(f"node {n!r} holds only {e.name}: if it is fixed, list it in 'ground'")
         names = ", ".join(unused) if len(unused) <= 8 else ", ".join(unused[:8]) + f" and {len(unused) - 8} more"
         plural = f"{len(unused)} {what}s carry" if len(unused) > 1 else f"{what} {names} carries"
         head = f"{plural} no load and {'are' if len(unused) > 1 else 'is'} left out" + (
             f": {names}" if len(unused) > 1 else ""
         )
-        out.append("; ".join([head, *hints]))
+        out.append("; ".join([head, *_hints(system, edges, set(unused))]))
     return tuple(out)
+
+
+def _hints(system: System, edges: tuple[Spring, ...], idle: set[str]) -> list[str]:
+    """For the ``idle`` edges: each end node that looks like a misspelled support or mass
+    (``did you mean 'ground'?``), or that holds that edge alone (a support left out of
+    ``ground:``); four at most, found in bounded work."""
+    import difflib
+
+    supports = set(system.ground)
+    known = [*system.ground, system.mass_node]
+    degree: dict[str, int] = {}
+    for e in edges:
+        for n in {e.a, e.b}:
+            degree[n] = degree.get(n, 0) + 1
+    hints: list[str] = []
+    seen: set[str] = set()
+    for e in edges:
+        if e.name not in idle:
+            continue
+        if len(hints) >= 4 or len(seen) >= 64:  # a few hints say enough; more would cost
+            break
+        for n in dict.fromkeys((e.a, e.b)):
+            if n in supports or n == system.mass_node or n in seen:
+                continue
+            seen.add(n)
+            close = difflib.get_close_matches(n, known, n=1, cutoff=0.6)
+            if close:
+                hints.append(f"node {n!r} is not a support or the mass: did you mean {close[0]!r}?")
+            elif degree.get(n) == 1:
+                hints.append(f"node {n!r} holds only {e.name}: if it is fixed, list it in 'ground'")
+    return hints
 
 
 def _line_of(system: System, path: tuple[str | int, ...]) -> int | None:
@@ -171,9 +177,10 @@ def _damping(system: System, reduction: Reduction) -> Damping:
     try:
         reduced = reduce_system(network)
     except FreeBodyError:
+        hints = _hints(system, system.dampers, {d.name for d in system.dampers})
         raise UnsolvableError(
             "the dampers do not join the mass to a support on their own: give each damper's path "
-            "from the mass to the ground",
+            "from the mass to the ground" + "".join(f"; {h}" for h in hints),
             file=system.file,
             line=system.line,
             field="dampers",

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, lru_cache
 from typing import Any
 
 
@@ -211,6 +211,7 @@ def _spoken(exponents: tuple[tuple[str, int], ...]) -> str:
 _SUPERSCRIPT = {1: "", 2: "²", 3: "³"}
 
 
+@lru_cache(maxsize=4096)
 def to_si(text: str, dimension: str) -> float:
     """The magnitude in SI of a quantity written ``text``, which must have ``dimension``.
 
@@ -276,11 +277,9 @@ def unit_only(text: str, dimension: str) -> str:
     quantity = _parse(alone, f"a unit of {dimension}", unit=True)
     if quantity.magnitude != 1:
         raise UnitError(f"give a unit alone (such as {DIMENSIONS[dimension].si!r}), not a quantity: got {text!r}")
-    want = DIMENSIONS[dimension]
     if dimension == "angle" and angle_power(quantity) != 1:
         raise UnitError(f"an angle is written in rad, deg or rev, got {text!r}")
     _magnitude(quantity, dimension, text)
-    del want
     return text
 
 
@@ -365,7 +364,7 @@ US = {
 
 def unit_label(unit: str) -> str:
     """A unit as a header writes it: ``N*m/rad`` → ``N·m/rad``, ``kg*m**2`` → ``kg·m²``."""
-    return unit.replace("**2", "²").replace("**3", "³").replace("*", "·")
+    return re.sub(r"\*\*1(?![0-9.])", "", unit).replace("**2", "²").replace("**3", "³").replace("*", "·")
 
 
 def quantity_text(value: float, dimension: str, units: OutputUnits | None = None) -> str:

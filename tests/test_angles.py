@@ -151,19 +151,19 @@ def test_a_unit_option_with_a_magnitude_or_the_wrong_dimension_is_a_usage_error(
     assert done.exit_code == 2 and done.stderr == message and done.stdout == ""
 
 
-def test_every_unit_option_gives_back_what_it_reads() -> None:
-    # Writing an SI value in a unit, then reading that number with the unit, gives the value back.
-    for dimension, unit in [
-        ("frequency", "rad/s"),
-        ("frequency", "rpm"),
-        ("angular velocity", "Hz"),
-        ("angular velocity", "deg/s"),
-        ("angle", "deg"),
-        ("torsional stiffness", "N*m/deg"),
-        ("stiffness", "lbf/in"),
-        ("energy", "lbf*in"),
-        ("moment of inertia", "lb*in**2"),
-    ]:
-        chosen = OutputUnits("si", {dimension: unit})
-        written = 3.7 * chosen.factor(dimension)
-        assert to_si(f"{written!r} {unit}", dimension) == pytest.approx(3.7, rel=1e-14), (dimension, unit)
+@pytest.mark.parametrize(
+    ("dimension", "unit", "one_si_is"),
+    [
+        ("frequency", "rad/s", TAU),  # 1 Hz is 2π rad/s
+        ("frequency", "rpm", 60.0),
+        ("angular velocity", "Hz", 1 / TAU),
+        ("angular velocity", "deg/s", 180 / math.pi),
+        ("angle", "deg", 180 / math.pi),
+        ("torsional stiffness", "N*m/deg", math.pi / 180),  # 1 N·m/rad is π/180 N·m/deg
+        ("stiffness", "lbf/in", 0.0254 / 4.4482216152605),
+        ("energy", "lbf*in", 1 / (4.4482216152605 * 0.0254)),
+        ("moment of inertia", "lb*in**2", 1 / (0.45359237 * 0.0254**2)),
+    ],
+)
+def test_each_unit_option_writes_one_si_unit_as_worked_out_by_hand(dimension: str, unit: str, one_si_is: float) -> None:
+    assert OutputUnits("si", {dimension: unit}).factor(dimension) == pytest.approx(one_si_is, rel=1e-13)

@@ -318,7 +318,12 @@ def test_dampers_reduce_by_the_same_rules() -> None:
         (
             "mass: 1\nsprings: [[ground, mass, 100]]\ndampers: [[mass, x, 5]]\n",
             "k.yaml:1: dampers: the dampers do not join the mass to a support on their own: give each damper's path "
-            "from the mass to the ground",
+            "from the mass to the ground; node 'x' holds only c1: if it is fixed, list it in 'ground'",
+        ),
+        (
+            "mass: 1\nsprings: [[ground, mass, 100]]\ndampers: [[mass, grund, 5]]\n",
+            "k.yaml:1: dampers: the dampers do not join the mass to a support on their own: give each damper's path "
+            "from the mass to the ground; node 'grund' is not a support or the mass: did you mean 'ground'?",
         ),
         (
             "mass: 1\nsprings: [[ground, mass, 100]]\ndampers: [[mass, ground, -5]]\n",

@@ -219,9 +219,11 @@ def test_every_number_shown_follows_the_unit_options(monkeypatch: pytest.MonkeyP
     (sens,) = json.loads(
         runner.invoke(app, ["solve", "examples/fig-2-8.yaml", "--sensitivity", "-f", "json", "--units", "us"]).stdout
     )
-    (si,) = json.loads(runner.invoke(app, ["solve", "examples/fig-2-8.yaml", "--sensitivity", "-f", "json"]).stdout)
+    # k3 sits in parallel with the rest at the mass: ∂keq/∂k3 = 1, so ∂f/∂k3 = f/(2·keq) Hz per N/m,
+    # with keq = 1600 N/m, m = 2 kg; per lbf/in, times the N/m in one lbf/in.
     lbf_in = 4.4482216152605 / 0.0254
-    assert sens["sensitivity"]["k3"] == pytest.approx(si["sensitivity"]["k3"] * lbf_in, rel=1e-12)
+    f = math.sqrt(1600 / 2) / (2 * math.pi)
+    assert sens["sensitivity"]["k3"] == pytest.approx(f / (2 * 1600) * lbf_in, rel=1e-12)
     assert sens["units"]["sensitivity"] == "Hz/(lbf/in)"
 
 

@@ -173,3 +173,47 @@ def test_design_for_a_period_and_a_damping_ratio() -> None:
     (row,) = json.loads(out.stdout)
     assert row["value"] == pytest.approx(1600 * (0.5 / TAU) ** 2, rel=1e-12)  # T = 2π√(m/k)
     assert row["quantity"] == "period" and row["achieved"] == pytest.approx(0.5, rel=1e-12)
+
+
+def test_a_range_with_a_unit_is_decimal_too() -> None:
+    rod = Path(__file__).resolve().parent.parent / "examples" / "pendulum.yaml"
+    done = runner.invoke(
+        app,
+        ["sweep", str(rod), "--system", "rod-pivoted-at-its-end", "--vary", "pivot_to_cm=1.1:1.3:0.1 mm", "-f", "csv"],
+    )
+    assert [row.split(",")[1] for row in done.stdout.splitlines()[1:]] == ["0.0011", "0.0012", "0.0013"]
+    done = runner.invoke(
+        app,
+        [
+            "sweep",
+            str(rod),
+            "--system",
+            "rod-pivoted-at-its-end",
+            "--vary",
+            "pivot_to_cm=7:9:1 cm",
+            "--length-unit",
+            "cm",
+            "-f",
+            "csv",
+        ],
+    )
+    assert [row.split(",")[1] for row in done.stdout.splitlines()[1:]] == ["7.0", "8.0", "9.0"]
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["sweep", "--vary", "k1=500:1000:500"],
+        ["design", "--vary", "k1", "--target", "5 Hz"],
+        ["response", "--points", "2"],
+    ],
+)
+def test_every_command_that_solves_warns_and_strict_fails(command: list[str], tmp_path: Path) -> None:
+    path = tmp_path / "w.yaml"
+    path.write_text(
+        "name: t\nmass: 2\nsprings:\n  - [ground, mass, 1000]\n  - [mass, grond, 500]\ninitial: {x0: 0.01}\n"
+    )
+    warned = runner.invoke(app, [command[0], str(path), *command[1:]])
+    assert warned.exit_code == 0 and f"{path}:1: warning: t: spring k2 carries no load" in warned.stderr
+    strict = runner.invoke(app, [command[0], str(path), *command[1:], "--strict"])
+    assert strict.exit_code == 1 and f"{path}:5: springs[1]: spring k2 carries no load" in strict.stderr

@@ -14,7 +14,7 @@ from ..loader import iter_systems
 from ..model import Failure, Outcome, Result, System
 from ..pipeline import Options, solve_items, solve_text
 from ..pipeline import response as trajectory
-from ..render import DEFAULT_MAX_STEPS, ProgressCount, render, write_response
+from ..render import DEFAULT_MAX_STEPS, ProgressCount, diagnostics, render, write_response
 from .app import EXIT_FAILED, EXIT_OK, EXIT_USAGE, app
 from .files import need_extra
 from .files import written as output_to
@@ -171,6 +171,7 @@ def response(
         Format, typer.Option("--format", "-f", help="csv (name,t,x,v,a), json, ndjson, or table.")
     ] = Format.csv,
     output: Output = None,
+    strict: Strict = False,
     units: Any = None,
 ) -> None:
     """Sample each system's free motion from its initial conditions: t, x, v and a.
@@ -188,10 +189,12 @@ def response(
         raise typer.Exit(EXIT_USAGE)
 
     def trajectories(text: str, name: str) -> Iterator[Any]:
-        for outcome in solve_text(text, name):
+        for outcome in solve_text(text, name, Options(strict=strict)):
             if isinstance(outcome, Failure):
                 yield outcome
                 continue
+            for line in diagnostics(outcome):  # its warnings, as solve gives them
+                typer.echo(line, err=True)
             try:
                 yield trajectory(outcome, duration, points)
             except SpringnetError as exc:

@@ -17,20 +17,24 @@ from ..pipeline import solve_text
 from .app import EXIT_FAILED, EXIT_OK, app
 from .files import PerSystem, drawing, picture, picture_path
 from .inputs import each_file, sources_of
-from .options import Duration, Files, Format, PictureOutput, Points, with_units
+from .options import Duration, Files, Format, PictureOutput, Points, Strict, with_units
 from .report import progress_of, usage, write_records
 
 
-def _solved(files: list[str] | None, only: str | None = None) -> tuple[list[Result], int]:
-    """Every system solved (only the one named ``only``, if given), failures told on
-    stderr: (results, exit code so far). A failed system that was not asked for is not
-    told of, and does not fail the run."""
+def _solved(files: list[str] | None, only: str | None = None, strict: bool = False) -> tuple[list[Result], int]:
+    """Every system solved (only the one named ``only``, if given), failures and warnings
+    told on stderr as solve tells them: (results, exit code so far). A system that was not
+    asked for is not told of, and does not fail the run."""
+    from ..pipeline import Options
+    from ..render import diagnostics
+
     # Pictures and sweeps keep every result, and matplotlib's figures are full of cycles:
     # the collector runs by itself again here (the batch speed-up does not apply).
     collect_automatically()
     results: list[Result] = []
     failed: list[Failure] = []
-    for outcome in each_file(sources_of(files), solve_text):
+    options = Options(strict=strict)
+    for outcome in each_file(sources_of(files), lambda text, name: solve_text(text, name, options)):
         if isinstance(outcome, Failure):
             failed.append(outcome)
         else:
@@ -44,6 +48,9 @@ def _solved(files: list[str] | None, only: str | None = None) -> tuple[list[Resu
         results = chosen
     for failure in failed:
         typer.echo(str(failure.error), err=True)
+    for result in results:
+        for line in diagnostics(result):
+            typer.echo(line, err=True)
     return results, EXIT_FAILED if failed else EXIT_OK
 
 
@@ -52,6 +59,7 @@ def draw(
     files: Files = None,
     output: PictureOutput = "network.svg",
     steps: Annotated[bool, typer.Option("--steps", help="Draw the (first) system's reduction stage by stage.")] = False,
+    strict: Strict = False,
 ) -> None:
     """Draw each network: supports as ground, the mass as a block, each spring with its k.
 
@@ -60,7 +68,7 @@ def draw(
     from ..draw import draw as draw_networks
 
     picture_path(output, files)
-    results, code = _solved(files)
+    results, code = _solved(files, strict=strict)
     try:
         with drawing():
             picture(output, draw_networks, results, steps=steps)
@@ -79,6 +87,7 @@ def plot(
     ] = False,
     duration: Duration = None,
     points: Points = 1000,
+    strict: Strict = False,
 ) -> None:
     """Plot x(t) from the initial conditions, with the decaying envelope when underdamped.
 
@@ -87,7 +96,7 @@ def plot(
     from ..draw import plot_motion
 
     picture_path(output, files)
-    results, code = _solved(files)
+    results, code = _solved(files, strict=strict)
     moving = [r for r in results if r.motion is not None]
     for r in results:
         if r.motion is None:
@@ -131,6 +140,7 @@ def sweep(
     fmt: Annotated[Format, typer.Option("--format", "-f", help="table, csv, json or ndjson.")] = Format.table,
     chart: Annotated[str | None, typer.Option("--output", "-o", help="Also plot f (and ζ) to this picture.")] = None,
     only: Annotated[str | None, typer.Option("--system", help="Only the system of this name.")] = None,
+    strict: Strict = False,
     units: Any = None,
 ) -> None:
     """Solve each system across a range of one parameter: keq, f and ζ against it.
@@ -154,12 +164,13 @@ def sweep(
     if chart is not None:
         picture_path(chart, files)
         names = PerSystem(chart)
-    results, code = _solved(files, only)
-    plans: list[tuple[Result, str, list[float]]] = []  # each system, its parameter's dimension, its values
+    results, code = _solved(files, only, strict)
+    plans: list[tuple[Result, Variation, str, list[float]]] = []  # each system, varied, its dimension, its values
     for r in results:
         try:
-            dimension = Variation(r.system, parameter).parameter.dimension
-            plans.append((r, dimension, span.values(dimension)))
+            variation = Variation(r.system, parameter)
+            dimension = variation.parameter.dimension
+            plans.append((r, variation, dimension, span.values(dimension)))
         except RangeUnitError as exc:
             usage(f"--vary: {exc.message}")
         except SpringnetError as exc:
@@ -169,11 +180,20 @@ def sweep(
     def rows() -> Iterator[dict[str, Any]]:
         """Each point's row as it is solved: written at once (but for a table), and held
         only for the picture, so that a long sweep runs in bounded memory."""
-        for r, dimension, values in plans:
+        for r, variation, dimension, values in plans:
             tags = _row_units(r.kind, {parameter: dimension}, units)
             drawn: list[dict[str, Any]] = []
-            for point in progress_of(run_sweep(r.system, parameter, values), len(values), f"{r.name}: {parameter}"):
+            # In the range's own unit, a value is written as the range gives it: 1.3, not 1.3000000000000003.
+            same = (
+                units is not None and span.unit and units.unit(dimension).replace(" ", "") == span.unit.replace(" ", "")
+            )
+            written = span.decimals() if same else None
+            solved = run_sweep(r.system, parameter, values, variation)
+            points = progress_of(solved, len(values), f"{r.name}: {parameter}")
+            for i, point in enumerate(points):
                 row = {"name": r.name, **_in_units(point.row(parameter), r.kind, {parameter: dimension}, units), **tags}
+                if written is not None:
+                    row[parameter] = float(written[i])
                 if chart is not None:
                     drawn.append(row)
                 yield row
@@ -185,9 +205,9 @@ def sweep(
                 with drawing():
                     picture(path, plot_sweep, r.name, parameter, drawn)
 
-    stiffnesses = sorted({"torsional stiffness" if r.kind == "torsional" else "stiffness" for r, _, _ in plans})
+    stiffnesses = sorted({"torsional stiffness" if r.kind == "torsional" else "stiffness" for r, *_ in plans})
     labels = {
-        parameter: sorted({dimension for _, dimension, _ in plans}),
+        parameter: sorted({dimension for _, _, dimension, _ in plans}),
         "keq": stiffnesses,
         "frequency": ["frequency"],
     }
@@ -271,7 +291,8 @@ def _target(text: str) -> tuple[float, str]:
                 try:
                     value, quantity = to_si(text, "time"), "period"
                 except UnitError:
-                    raise exc from None
+                    message = str(exc).replace("expected a frequency (cycles/time)", "expected a frequency or a period")
+                    raise UnitError(message) from None
     except (UnitError, ValueError) as exc:
         usage(f"--target: {exc if isinstance(exc, UnitError) else f'cannot read {text!r} as a number'}")
     if not (math.isfinite(value) and value > 0):
@@ -298,6 +319,7 @@ def design(
     target_ratio: Annotated[float | None, typer.Option("--target-ratio", help="The damping ratio ζ to reach.")] = None,
     fmt: Annotated[Format, typer.Option("--format", "-f", help="table, csv, json or ndjson.")] = Format.table,
     only: Annotated[str | None, typer.Option("--system", help="Only the system of this name.")] = None,
+    strict: Strict = False,
     units: Any = None,
 ) -> None:
     """Find every value of one parameter that gives a target frequency, period or damping ratio.
@@ -323,13 +345,14 @@ def design(
         goal, quantity = float(target_ratio), "damping_ratio"  # type: ignore[arg-type]
         if not (math.isfinite(goal) and goal > 0):
             usage(f"--target-ratio must be a positive finite number, got {target_ratio}")
-    results, code = _solved(files, only)
+    results, code = _solved(files, only, strict)
     rows: list[dict[str, Any]] = []
     dimensions: dict[str, str] = {}
     for r in progress_of(results, len(results), "design"):
         try:
-            dimension = Variation(r.system, vary_name).parameter.dimension
-            found = find(r.system, vary_name, goal, quantity, units)
+            variation = Variation(r.system, vary_name)
+            dimension = variation.parameter.dimension
+            found = find(r.system, vary_name, goal, quantity, units, variation)
         except SpringnetError as exc:
             typer.echo(_about(r, exc), err=True)
             code = EXIT_FAILED
