@@ -134,7 +134,9 @@ def test_a_picture_that_cannot_be_written_is_a_message_and_never_over_an_input(t
     for command in (["plot", DAMPED], ["draw", FIG], ["sweep", FIG, "--vary", "k3=1:2:1"]):
         done = runner.invoke(app, [*command, "-o", str(tmp_path / "no" / "such" / "x.png")])
         assert done.exit_code == 1
-        assert done.stderr == f"springnet: cannot write {tmp_path / 'no' / 'such' / 'x.png'}: No such file or directory\n"
+        assert (
+            done.stderr == f"springnet: cannot write {tmp_path / 'no' / 'such' / 'x.png'}: No such file or directory\n"
+        )
     picture = tmp_path / "d.svg"
     picture.write_text(Path(DAMPED).read_text())
     done = runner.invoke(app, ["plot", str(picture), "-o", str(picture)])
