@@ -496,6 +496,42 @@ def split_documents(text: str) -> Iterator[tuple[str, int]]:
         yield text[start:], line
 
 
+#: The largest document springnet reads (characters): an input that runs on past it with no
+#: document end (``/dev/zero``, an endless line) is stopped there, in bounded memory.
+MAX_DOCUMENT = 1 << 30
+
+
+class StreamError(Exception):
+    """The stream cannot be read on: a NUL (not text), or a document past MAX_DOCUMENT."""
+
+    def __init__(self, message: str, line: int) -> None:
+        super().__init__(message)
+        self.line = line
+
+
+def _guarded(pieces: Iterable[str]) -> Iterator[str]:
+    """``pieces``, stopped with a :class:`StreamError` as soon as one holds a NUL (a
+    binary file, ``/dev/zero``) or a line runs past MAX_DOCUMENT."""
+    line, since_break = 1, 0
+    for piece in pieces:
+        nul = piece.find("\x00")
+        if nul >= 0:  # what came before its line is read; the rest cannot be
+            before = piece.rfind("\n", 0, nul) + 1
+            if before:
+                yield piece[:before]
+            column = nul - before + 1 + (0 if before else since_break)
+            raise StreamError(
+                f"not valid YAML: character U+0000 is not allowed (column {column}); the rest is not read",
+                line + piece.count("\n", 0, nul),
+            )
+        breaks = piece.count("\n")
+        since_break = len(piece) - piece.rfind("\n") - 1 if breaks else since_break + len(piece)
+        if since_break > MAX_DOCUMENT:
+            raise StreamError(f"a line of more than {MAX_DOCUMENT:,} characters: stopped reading", line + breaks)
+        line += breaks
+        yield piece
+
+
 def split_stream(pieces: Iterable[str]) -> Iterator[tuple[str, int]]:
     """What :func:`split_documents` gives, from a text read in pieces as it comes.
 
@@ -505,6 +541,7 @@ def split_stream(pieces: Iterable[str]) -> Iterator[tuple[str, int]]:
     same regex, over each run of whole lines: no Python loop over the lines.
     """
     pending: list[str] = []  # the document being read
+    held = 0  # its length so far
     line = 0
     yielded = False
     carry: list[str] = []  # the pieces of a line not yet ended: joined once, when it ends
@@ -522,6 +559,11 @@ def split_stream(pieces: Iterable[str]) -> Iterator[tuple[str, int]]:
             continue
         if "---" not in data and "..." not in data:  # str's search: ten times the regex's speed
             pending.append(data)
+            held += len(data)
+            if held > MAX_DOCUMENT:
+                raise StreamError(
+                    f"a document of more than {MAX_DOCUMENT:,} characters: stopped reading", line + 1
+                )
             continue
         start = 0
         for match in _MARKER.finditer(data):
@@ -534,12 +576,13 @@ def split_stream(pieces: Iterable[str]) -> Iterator[tuple[str, int]]:
                 stop = data.find("\n", match.end())
                 stop = len(data) if stop < 0 else stop + 1
                 chunk = "".join(pending) + data[start:stop]
-            pending = []
+            pending, held = [], 0
             yield chunk, line
             yielded = True
             line += chunk.count("\n")
             start = stop
         pending.append(data[start:] if start else data)
+        held += len(pending[-1])
     chunk = "".join(pending)
     pending = []  # not held while the last document is solved
     if chunk or not yielded:
@@ -633,6 +676,12 @@ def split_lines(text: str) -> Iterator[tuple[str, int]]:
             yield line.rstrip("\r"), number
 
 
+def _streamed(text: Iterable[str], file: str) -> Iterator[tuple[str, int]]:
+    """The documents of a stream (NDJSON lines, or YAML documents), guarded."""
+    ndjson, pieces = _ndjson_stream(_guarded(_without_bom(iter(text))), file)
+    yield from _stream_lines(pieces) if ndjson else split_stream(pieces)
+
+
 def iter_documents(text: str | Iterable[str], file: str, *, fast: bool = True) -> Iterator[Document]:
     """Each document of ``text``, read, one at a time (``fast=False``: PyYAML alone).
 
@@ -649,11 +698,15 @@ def iter_documents(text: str | Iterable[str], file: str, *, fast: bool = True) -
             text = text[1:]
         chunks = split_lines(text) if is_ndjson(text, file) else split_documents(text)
     else:
-        ndjson, pieces = _ndjson_stream(_without_bom(iter(text)), file)
-        chunks = _stream_lines(pieces) if ndjson else split_stream(pieces)
-    for chunk, offset in chunks:
-        doc = Document(chunk, file, offset)
-        del chunk
-        doc._load(loader)
-        yield doc
-        del doc  # not held while the next document is read
+        chunks = _streamed(text, file)
+    try:
+        for chunk, offset in chunks:
+            doc = Document(chunk, file, offset)
+            del chunk
+            doc._load(loader)
+            yield doc
+            del doc  # not held while the next document is read
+    except StreamError as exc:  # the rest cannot be read: this is the last document
+        stopped = Document("", file, 0)
+        stopped.error = YAMLSyntaxError(str(exc), file=file, line=exc.line)
+        yield stopped

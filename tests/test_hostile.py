@@ -144,7 +144,7 @@ def test_hostile_files(tmp_path: Path) -> None:
         f"{tmp_path}: cannot read: it is a directory",
         f"{tmp_path / 'empty.yaml'}: no system found: the file holds no YAML document",
         f"{tmp_path / 'comments.yaml'}: no system found: the file holds no YAML document",
-        f"{tmp_path / 'garbage.yaml'}:1: not valid YAML: character U+0000 is not allowed (column 1)",
+        f"{tmp_path / 'garbage.yaml'}:1: not valid YAML: character U+0000 is not allowed (column 1); the rest is not read",
     ]
 
 

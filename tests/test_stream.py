@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import io
+import itertools
 import json
 import subprocess
 import sys
 import time
 from pathlib import Path
 
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -269,3 +271,33 @@ def test_halves_are_not_fooled_by_a_key_inside_a_quoted_scalar() -> None:
         "  - between:\n    - [mass, a]\n    - [a, ground]\n    - [b, c]\n"
     )
     assert _read_halves(text, near=text.index("    - [a, ground]")) is None
+
+
+def test_endless_input_is_stopped_in_bounded_memory(monkeypatch: pytest.MonkeyPatch) -> None:
+    import springnet.yamlio as yamlio
+    from springnet import solve_text
+
+    monkeypatch.setattr(yamlio, "MAX_DOCUMENT", 10_000)
+    # No line break, ever: stopped at the limit (it would otherwise grow without end).
+    endless = (("x" * 1000) for _ in range(10**9))
+    (stopped,) = solve_text(endless, "long.yaml")
+    assert str(stopped.error) == "long.yaml:1: a line of more than 10,000 characters: stopped reading"
+    # Lines, but no document end: stopped too; what came before was solved.
+    lines = itertools.chain(["mass: 1\nsprings: [[mass, ground, 1]]\n---\n"], ("# more\n" for _ in range(10**9)))
+    first, stopped = solve_text(lines, "many.yaml")
+    assert (
+        first.ok
+        and str(stopped.error).startswith("many.yaml:")
+        and "a document of more than 10,000" in str(stopped.error)
+    )
+
+
+def test_a_nul_stops_the_stream_at_once_and_keeps_what_came_before() -> None:
+    from springnet import solve_text
+
+    zeros = itertools.chain(["mass: 1\nsprings: [[mass, ground, 1]]\n---\n"], ("\x00" * 4096 for _ in range(10**9)))
+    first, stopped = solve_text(zeros, "zero")
+    assert first.ok
+    assert (
+        str(stopped.error) == "zero:4: not valid YAML: character U+0000 is not allowed (column 1); the rest is not read"
+    )
