@@ -554,6 +554,8 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum:
     torsional = kind == "torsional"
     dampers = _springs(sub, data, TORSION_DAMPERS if torsional else DAMPERS) if "dampers" in data else ()
     force = _force(sub, data["force"], "torque" if torsional else "force") if "force" in data else 1.0
+    if _may_hide_controls(sub):
+        _printable(sub, name, at, ground, springs, dampers)
     return System(
         name=name,
         mass=mass,
@@ -633,6 +635,40 @@ def _short(x: float, other: float) -> str:
     return f"{x:.6g}" if f"{x:.6g}" != f"{other:.6g}" else repr(x)
 
 
+#: What could put a control character (an escape sequence) in a name: a backslash escape
+#: in a double-quoted scalar, or a C1 control YAML lets through.
+_HIDDEN = re.compile(r"\\|[\x7f-\x9f\u2028\u2029\u202a-\u202e\u2066-\u2069]")
+
+
+def _may_hide_controls(doc: _Document) -> bool:
+    """Whether a name in this document could hold a control character (found once a
+    document; most have no backslash at all, and then no name is checked)."""
+    if doc.doc.hidden is None:
+        doc.doc.hidden = bool(_HIDDEN.search(doc.doc.text))
+    return doc.doc.hidden
+
+
+def _printable(
+    doc: _Document,
+    name: str,
+    at: str,
+    ground: tuple[str, ...],
+    springs: tuple[Spring, ...],
+    dampers: tuple[Spring, ...],
+) -> None:
+    """Every name printable: a terminal escape or a line break in one would reach a user's
+    screen and a log's lines."""
+    places: list[tuple[Path, str]] = [(("name",), name), (("mass", "at"), at)]
+    places += [(("ground", i), g) for i, g in enumerate(ground)]
+    for key, edges in (("springs", springs), ("dampers", dampers)):
+        for i, e in enumerate(edges):
+            places += [((key, i, "name"), e.name), ((key, i, "between", 0), e.a), ((key, i, "between", 1), e.b)]
+    for path, text in places:
+        if not text.isprintable():
+            bad = next(c for c in text if not c.isprintable())
+            raise doc.error(path, f"a name must be printable text, got {ascii(_clip(text))} (with U+{ord(bad):04X})")
+
+
 def _stem(file: str) -> str:
     base = file.replace("\\", "/").rsplit("/", 1)[-1]
     return base.rsplit(".", 1)[0] if "." in base.lstrip(".") else base
@@ -699,7 +735,7 @@ def _one(doc: _Document, data: Any, number: int) -> System | Pendulum | Failure:
             return _system(doc, data, number)
     except SpringnetError as exc:
         name = data.get("name") if isinstance(data, dict) else None
-        if not isinstance(name, str) or not name:
+        if not isinstance(name, str) or not name or not name.isprintable():
             name = f"{_stem(doc.file)}#{number}"  # as the system would have been named
         return Failure(name=name, source=f"{doc.file}#{number}", error=exc)
 

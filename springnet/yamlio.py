@@ -390,7 +390,7 @@ class Document:
     when the document cannot be read.
     """
 
-    __slots__ = ("_nodes", "data", "error", "file", "odd_ints", "offset", "text")
+    __slots__ = ("_nodes", "data", "error", "file", "hidden", "odd_ints", "offset", "text")
 
     def __init__(self, text: str, file: str, offset: int) -> None:
         self.text = text
@@ -399,6 +399,7 @@ class Document:
         self.data: Any = None
         self.error: YAMLSyntaxError | None = None
         self.odd_ints: bool | None = None  # the loader's note: integers whose text str() would not give
+        self.hidden: bool | None = None  # the loader's note: a backslash or control that a name could hold
         self._nodes: Any = None
 
     def _load(self, fast: Callable[[str], Any] | None) -> None:
@@ -561,9 +562,7 @@ def split_stream(pieces: Iterable[str]) -> Iterator[tuple[str, int]]:
             pending.append(data)
             held += len(data)
             if held > MAX_DOCUMENT:
-                raise StreamError(
-                    f"a document of more than {MAX_DOCUMENT:,} characters: stopped reading", line + 1
-                )
+                raise StreamError(f"a document of more than {MAX_DOCUMENT:,} characters: stopped reading", line + 1)
             continue
         start = 0
         for match in _MARKER.finditer(data):

@@ -382,3 +382,30 @@ def test_integer_node_names_in_a_long_systems_list_stay_linear() -> None:
     outcomes = list(solve_text("systems:\n" + items))
     assert len(outcomes) == 3000 and all(o.ok for o in outcomes)
     assert time.perf_counter() - start < 10  # was minutes: a regex over the whole file per system
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (
+            'name: "a\\e[31mred"\nmass: 1\nsprings: [[mass, ground, 1]]\n',
+            "n.yaml:1: name: a name must be printable text, got 'a\\x1b[31mred' (with U+001B)",
+        ),
+        (
+            'mass: 1\nsprings: [{name: "k\\nx", between: [mass, ground], k: 1}]\n',
+            "n.yaml:2: springs[0].name: a name must be printable text, got 'k\\nx' (with U+000A)",
+        ),
+        (
+            'mass: 1\nsprings: [[mass, "g\\x07", 1]]\n',
+            "n.yaml:2: springs[0].between[1]: a name must be printable text, got 'g\\x07' (with U+0007)",
+        ),
+        (
+            'mass: {value: 1, at: "m\\u202e"}\nsprings: [[m, ground, 1]]\n',
+            "n.yaml:1: mass.at: a name must be printable text, got 'm\\u202e' (with U+202E)",
+        ),
+    ],
+)
+def test_names_with_control_characters_are_refused_at_load(text: str, message: str) -> None:
+    (failure,) = solve_text(text, "n.yaml")
+    assert str(failure.error) == message
+    assert failure.name.isprintable()
