@@ -228,7 +228,8 @@ def _magnitude(quantity: Any, dimension: str, shown: str) -> float:
     power = angle_power(quantity)
     if got != want.exponents or power not in (0, want.angle):
         given = f"{_described(quantity)} ({shown!r})"
-        raise UnitError(f"expected {_article(dimension)} ({want.described}), got {given}{_hint(quantity, want)}")
+        described = f" ({want.described})" if want.described != dimension else ""  # not "a mass (mass)"
+        raise UnitError(f"expected {_article(dimension)}{described}, got {given}{_hint(quantity, want)}")
     # pint has the radian a plain number and Hz a plain 1/s: in the unit without its angle,
     # every angle is in radians, and each power of Hz lacks the 2π of its cycle.
     magnitude = float(quantity.to(want.si if want.angle == 0 else _without_angle(dimension)).magnitude)

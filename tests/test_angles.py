@@ -79,8 +79,8 @@ def test_angles_in_other_fields(text: str, dimension: str, si: float) -> None:
             "stiffness",
             "expected a stiffness (force/length), got force/length (a stiffness) × angle ('5 N/m*rad')",
         ),
-        ("2 rad", "length", "expected a length (length), got angle ('2 rad')"),
-        ("3 Hz", "time", "expected a time (time), got a frequency or an angular speed ('3 Hz')"),
+        ("2 rad", "length", "expected a length, got angle ('2 rad')"),
+        ("3 Hz", "time", "expected a time, got a frequency or an angular speed ('3 Hz')"),
         ("1 rad^2/s", "frequency", "expected a frequency (cycles/time), got 1/time × angle^2 ('1 rad^2/s')"),
     ],
 )

@@ -218,7 +218,7 @@ def test_compound_pendulum_four_ways(inertia: str, fast: bool) -> None:
         ),
         (
             'weight: "2 kg"\nsprings: [[mass, ground, 5]]\n',
-            "k.yaml:1: weight: expected a force (force), got mass ('2 kg'); a mass? give it as 'mass:', or write the force in lbf or kgf",
+            "k.yaml:1: weight: expected a force, got mass ('2 kg'); a mass? give it as 'mass:', or write the force in lbf or kgf",
         ),
         (
             'mass: 2\nsprings: [[mass, ground, "25 lb/in"]]\n',

@@ -107,7 +107,7 @@ def test_every_documented_unit_parses(text: str, dimension: str, si: float) -> N
         ),
         (
             'mass: "2 N"\nsprings: [[mass, ground, 5]]\n',
-            "u.yaml:1: mass: expected a mass (mass), got force ('2 N'); a weight? give it as 'weight:' instead of 'mass:' (m = W/g)",
+            "u.yaml:1: mass: expected a mass, got force ('2 N'); a weight? give it as 'weight:' instead of 'mass:' (m = W/g)",
         ),
         (
             'mass: 1\nsprings: [[mass, ground, "2 bananas"]]\n',
@@ -121,10 +121,10 @@ def test_every_documented_unit_parses(text: str, dimension: str, si: float) -> N
             'kind: torsional\ninertia: 1\nsprings: [[mass, ground, "50 N/m"]]\n',
             "u.yaml:3: springs[0].k: expected a torsional stiffness (torque/angle), got force/length (a stiffness) ('50 N/m')",
         ),
-        ('kind: pendulum\nlength: "1 s"\n', "u.yaml:2: length: expected a length (length), got time ('1 s')"),
+        ('kind: pendulum\nlength: "1 s"\n', "u.yaml:2: length: expected a length, got time ('1 s')"),
         (
             'mass: 1\nsprings: [[mass, ground, 5]]\ninitial: {x0: "1 rad"}\n',
-            "u.yaml:3: initial.x0: expected a length (length), got angle ('1 rad')",
+            "u.yaml:3: initial.x0: expected a length, got angle ('1 rad')",
         ),
     ],
 )
