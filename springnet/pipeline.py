@@ -36,9 +36,15 @@ def solve_system(system: System | Pendulum, options: Options | None = None) -> R
         return _pendulum(system)
     reduction = reduce_system(system, options.method)
     if not 0.0 < reduction.keq < math.inf:
+        # The rules refuse a parallel sum beyond the floats and nodal analysis a keq beyond
+        # them, each with its value: what is left is a series result below the floats.
         raise UnsolvableError(
-            f"keq is beyond the range of floating-point numbers ({reduction.keq!r}): "
-            "the stiffnesses are too far apart to combine",
+            (
+                "keq is beyond the largest floating-point number (1.8e+308 {0})"
+                if reduction.keq == math.inf
+                else "keq is too small for floating-point numbers: springs in series combine to less than "
+                "the smallest positive one (4.94e-324 {0})"
+            ).format("N·m/rad" if system.kind == "torsional" else "N/m"),
             file=system.file,
             line=system.line,
             field="springs",

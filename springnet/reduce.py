@@ -12,7 +12,7 @@ import math
 from collections import deque
 from collections.abc import Callable, Hashable, Iterable, Mapping
 
-from .errors import FreeBodyError, NotSeriesParallelError, RigidBodyError
+from .errors import FreeBodyError, NotSeriesParallelError, RigidBodyError, UnsolvableError
 from .model import Reduction, Spring, Step, System
 from .perf import no_gc
 
@@ -23,21 +23,44 @@ _LIST_LIMIT = 8
 def parallel(ks: Iterable[float]) -> float:
     """Springs side by side share one deflection: their stiffnesses add.
 
-    A sum beyond the float range is ``inf``, as float addition gives it; the caller says so.
+    The sum is correctly rounded (``math.fsum``). A sum beyond the largest float has no
+    value to carry on with (``inf`` stands for a rigid link, and a rigid link in series
+    with a spring is the spring): :class:`UnsolvableError`, saying what the sum is.
     """
+    values = ks if isinstance(ks, (list, tuple)) else list(ks)
     try:
-        return math.fsum(ks)
+        return math.fsum(values)
     except OverflowError:
-        return math.inf
+        raise _overflow(values) from None
+
+
+def _overflow(values: list[float] | tuple[float, ...]) -> UnsolvableError:
+    from .nodal import LARGEST, magnitude
+
+    shift = 64  # 2**64 is room for more springs than memory holds
+    total = magnitude(math.fsum(math.ldexp(k, -shift) for k in values), shift)
+    what = (
+        " and ".join(magnitude(k) for k in values)
+        if len(values) <= 3
+        else f"{len(values)} springs (the stiffest {magnitude(max(values))})"
+    )
+    return UnsolvableError(
+        f"{what} in parallel add up to {total}, beyond the largest floating-point number ({magnitude(LARGEST)})",
+        field="springs",
+    )
 
 
 def series(k1: float, k2: float) -> float:
     """Springs end to end share one force: 1/k = 1/k1 + 1/k2.
 
     Written as ``lo / (1 + lo/hi)`` so that neither a product nor a reciprocal can
-    overflow or underflow for stiffnesses anywhere in the float range.
+    overflow or underflow for stiffnesses anywhere in the float range: 2·hi never forms,
+    and lo/hi below the floats is lo's rounding error. A rigid link (``inf``) in series
+    is the other spring; a result below the smallest float (two 5e-324 springs) is 0.
     """
     lo, hi = (k1, k2) if k1 <= k2 else (k2, k1)
+    if hi == math.inf or lo == 0.0:
+        return lo
     return lo / (1.0 + lo / hi)
 
 
@@ -329,7 +352,8 @@ def _apply_rules(
                     break
                 del adj[b]
                 k1, k2 = k, ks[edge]
-                k = k1 / (1.0 + k1 / k2) if k1 <= k2 else k2 / (1.0 + k2 / k1)  # series(), inline
+                # series(), inline; two results below the floats (0) in series are 0 too
+                k = k1 / (1.0 + k1 / k2) if k1 < k2 else k2 / (1.0 + k2 / k1) if k1 else 0.0
                 joined = namer.next("S")
                 # tuple.__new__, not Step(...): the named tuple's __new__ is Python code.
                 steps.append(new(Step, ("series", (name, names[edge]), joined, k)))
@@ -438,7 +462,11 @@ def _nodal_core(
         for v, edge in row.items():
             ends.setdefault(edge, (u, v))
     core = tuple((net.names[e], *ends[e], net.ks[e]) for e in left)
-    keq = nodal.keq([(a, b, k) for _, a, b, k in core], system.mass_node, GROUND)
+    unit = "N·m/rad" if system.kind == "torsional" else "N/m"
+    try:
+        keq = nodal.keq([(a, b, k) for _, a, b, k in core], system.mass_node, GROUND, unit=unit)
+    except UnsolvableError as exc:
+        raise UnsolvableError(exc.message, file=system.file, line=system.line, field="springs") from None
     applied = not forced and any(s.rule != "rigid" for s in net.steps)
     name = net.namer.next("N")
     steps = (*net.steps, Step("nodal", tuple(c[0] for c in core), name, keq))

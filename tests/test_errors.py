@@ -320,11 +320,11 @@ def test_deep_nesting_is_refused(depth: int, message: str, fast: bool) -> None:
         ("mass: 1\n~: 2\nsprings: [[mass, ground, 1]]\n", "fig.yaml:1: a key must be text, got nothing (null)"),
         (
             "mass: 1\nsprings: [[mass, ground, 1.7e308], [mass, ground, 1.7e308]]\n",
-            "fig.yaml:1: springs: keq is beyond the range of floating-point numbers (inf): the stiffnesses are too far apart to combine",
+            "fig.yaml:1: springs: 1.7e+308 and 1.7e+308 in parallel add up to 3.4e+308, beyond the largest floating-point number (1.8e+308)",
         ),
         (
             "mass: 1\nsprings: [[mass, a, 5e-324], [a, ground, 5e-324]]\n",
-            "fig.yaml:1: springs: keq is beyond the range of floating-point numbers (0.0): the stiffnesses are too far apart to combine",
+            "fig.yaml:1: springs: keq is too small for floating-point numbers: springs in series combine to less than the smallest positive one (4.94e-324 N/m)",
         ),
         (
             "mass: 1\nsprings: [[mass, mass, 1], [a, ground, 1]]\n",

@@ -184,19 +184,42 @@ def test_output_is_written_atomically_and_never_over_an_input(tmp_path: Path) ->
     assert sorted(p.name for p in tmp_path.iterdir()) == ["in.yaml", "out.json"]  # no temporary left behind
 
 
-def test_stiffnesses_too_far_apart_fail_cleanly_without_warnings() -> None:
+def test_stiffnesses_far_apart_are_solved_exactly_without_warnings() -> None:
     import warnings
+    from fractions import Fraction
 
     from springnet.pipeline import Options
 
-    text = "mass: 1\nsprings: [[mass, a, 1e300], [a, ground, 1e-300], [mass, b, 1], [b, a, 1e300], [b, ground, 1]]\n"
+    springs = [
+        ("mass", "a", 1e300),
+        ("a", "ground", 1e-300),
+        ("mass", "b", 1.0),
+        ("b", "a", 1e300),
+        ("b", "ground", 1.0),
+    ]
+    text = "mass: 1\nsprings: [" + ", ".join(f"[{a}, {b}, {k!r}]" for a, b, k in springs) + "]\n"
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        (failure,) = solve_text(text, "f.yaml", Options(loads=True))
-    assert str(failure.error) == (
-        "f.yaml:1: the stiffness matrix is singular in floating point: some stiffnesses are too small beside "
-        "others to count (from 1e-300 to 1e+300 N/m)"
-    )
+        (result,) = solve_text(text, "f.yaml", Options(loads=True))
+    # The oracle: the grounded Laplacian in exact fractions, a unit force at the mass.
+    nodes = ["mass", "a", "b"]
+    k = [[Fraction(0)] * 3 for _ in nodes]
+    for a, b, value in springs:
+        for u, v in ((a, b), (b, a)):
+            if u != "ground":
+                k[nodes.index(u)][nodes.index(u)] += Fraction(value)
+                if v != "ground":
+                    k[nodes.index(u)][nodes.index(v)] -= Fraction(value)
+    rhs = [Fraction(1), Fraction(0), Fraction(0)]
+    for i in range(3):  # Gaussian elimination, exact
+        for j in range(i + 1, 3):
+            f = k[j][i] / k[i][i]
+            k[j] = [x - f * y for x, y in zip(k[j], k[i], strict=True)]
+            rhs[j] -= f * rhs[i]
+    x = [Fraction(0)] * 3
+    for i in reversed(range(3)):
+        x[i] = (rhs[i] - sum(k[i][j] * x[j] for j in range(i + 1, 3))) / k[i][i]
+    assert result.ok and result.reduction.keq == pytest.approx(float(1 / x[0]), rel=1e-15)
     # A dead end of 1 beside a tiny load-carrying spring: its loads are still found.
     (result,) = solve_text("mass: 1\nsprings: [[mass, ground, 1e-300], [mass, a, 1.0]]\n", options=Options(loads=True))
     assert result.ok and result.loads.displacement == pytest.approx(1e300)
