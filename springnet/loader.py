@@ -644,7 +644,9 @@ def _may_hide_controls(doc: _Document) -> bool:
     """Whether a name in this document could hold a control character (found once a
     document; most have no backslash at all, and then no name is checked)."""
     if doc.doc.hidden is None:
-        doc.doc.hidden = bool(_HIDDEN.search(doc.doc.text))
+        text = doc.doc.text
+        # str's own scans (memchr, and a flag of the string) first: 60 MB in a few ms.
+        doc.doc.hidden = "\\" in text or (not text.isascii() and bool(_HIDDEN.search(text)))
     return doc.doc.hidden
 
 

@@ -49,9 +49,9 @@ def test_console_command_runs(command: str, tmp_path: Path) -> None:
     pictures = [w for w in command.split() if w.endswith((".svg", ".png", ".pdf"))]
     assert done.stdout.strip() or pictures, "the command printed nothing"
     # Nothing on stderr but the warnings an example shows on purpose (springs that carry no
-    # load) and what a picture command wrote (results alone go to stdout).
+    # load), notes (a design with two roots) and what a picture command wrote.
     said = done.stderr.splitlines()
-    assert all(": warning: " in line or line.startswith("wrote ") for line in said), done.stderr
+    assert all(": warning: " in line or ": note: " in line or line.startswith("wrote ") for line in said), done.stderr
     for picture in pictures:
         assert any(line.startswith(f"wrote {picture} (") for line in said), done.stderr
 

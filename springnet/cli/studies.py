@@ -362,8 +362,9 @@ def design(
             from ..units import quantity_text
 
             values = ", ".join(quantity_text(d.value, dimension, units) for d in found)
-            where = _about(r, SpringnetError(f"{len(found)} values of {vary_name} give the target: {values}"))
-            typer.echo(where, err=True)
+            said = _about(r, SpringnetError(f"{len(found)} values of {vary_name} give the target: {values}"))
+            where, _, rest = said.partition(f": {r.name}: ")
+            typer.echo(f"{where}: note: {r.name}: {rest}", err=True)
         goal_dimension = {"frequency": "frequency", "period": "time"}.get(quantity)
         dims = {
             "value": dimension,
