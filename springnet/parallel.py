@@ -15,6 +15,7 @@ from dataclasses import replace
 from typing import Any
 
 from . import yamlio
+from .errors import YAMLSyntaxError
 from .loader import document_systems
 from .model import Outcome, Result
 from .perf import collected
@@ -26,18 +27,24 @@ _SYSTEMS_LIST = re.compile(r'^(?:systems|"systems"|\'systems\')[ \t]*:|\{[ \t]*"
 _EMPTY = re.compile(r"(?:[ \t]*(?:#.*|%.*|---[ \t]*(?:#.*)?|\.\.\.[ \t]*(?:#.*)?)?\r?\n?)*\Z")
 
 
-def _chunks(text: str, file: str) -> Iterator[list[tuple[str, int, int]]]:
-    """Lists of (document, lines before it, its number) for the workers."""
-    if text.startswith("\ufeff"):
-        text = text[1:]
-    split = yamlio.split_lines(text) if yamlio.is_ndjson(text, file) else yamlio.split_documents(text)
+def _chunks(text: str, file: str) -> Iterator[list[tuple[str, int, int, str | None]]]:
+    """Lists of (document, lines before it, its number, why the stream stopped there) for
+    the workers: the documents as the one-process path splits them (yamlio.documents)."""
     number = 0
-    batch: list[tuple[str, int, int]] = []
-    for chunk, offset in split:
+    batch: list[tuple[str, int, int, str | None]] = []
+    split = yamlio.documents(text, file)
+    while True:
+        try:
+            chunk, offset = next(split)
+        except StopIteration:
+            break
+        except yamlio.StreamError as exc:  # the last document: what the one-process path says
+            batch.append(("", exc.line, number + 1, str(exc)))
+            break
         if _EMPTY.match(chunk):
             continue  # an empty document holds no system and takes no number
         number += 1
-        batch.append((chunk, offset, number))
+        batch.append((chunk, offset, number, None))
         if len(batch) == CHUNK:
             yield batch
             batch = []
@@ -45,7 +52,7 @@ def _chunks(text: str, file: str) -> Iterator[list[tuple[str, int, int]]]:
         yield batch
 
 
-def _work(job: tuple[str, list[tuple[str, int, int]], Options | None, bool, str | None, Any]) -> list[Any]:
+def _work(job: tuple[str, list[tuple[str, int, int, str | None]], Options | None, bool, str | None, Any]) -> list[Any]:
     """One chunk read and solved (in a worker process); rendered there too when ``fmt`` is
     a machine format, since sending text back costs a fraction of sending the results."""
     file, items, options, fast, fmt, units = job
@@ -58,12 +65,17 @@ def _work(job: tuple[str, list[tuple[str, int, int]], Options | None, bool, str 
     return [rendered(o, fmt, units) for o in outcomes]
 
 
-def _solve(file: str, items: list[tuple[str, int, int]], options: Options | None, fast: bool) -> list[Outcome]:
+def _solve(
+    file: str, items: list[tuple[str, int, int, str | None]], options: Options | None, fast: bool
+) -> list[Outcome]:
     loader = yamlio.fast_loader() if fast else None
     out: list[Outcome] = []
-    for text, offset, number in items:
+    for text, offset, number, stopped in items:
         document = yamlio.Document(text, file, offset)
-        document._load(loader)
+        if stopped is None:
+            document._load(loader)
+        else:
+            document.error = YAMLSyntaxError(stopped, file=file, line=offset)
         for item in document_systems(document, number - 1):
             outcome = solve_item(item, options)
             if isinstance(outcome, Result):  # its loader's hook to the text stays behind

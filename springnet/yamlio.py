@@ -48,9 +48,12 @@ _MARKER = re.compile(r"^(?:---|\.\.\.)(?=[ \t\r\n]|$)", re.M)
 # What YAML allows in a stream (its printable set), less the characters YAML 1.1 reads as
 # line breaks (NEL, LS, PS) and a byte order mark past the start: parsers disagree on them.
 _FORBIDDEN = re.compile("[^\t\n\r\x20-\x7e\xa0-\u2027\u202a-\ud7ff\ue000-\ufefe\uff00-\ufffd\U00010000-\U0010ffff]")
-# A '!' where a token starts can only be a tag (or sit in a comment or quoted text, which
-# the exact path reads correctly too).
-_MAYBE_TAG = re.compile(r"(?:^|[\s\[{,])!", re.M)
+# A '!' where a token can start can only be a tag (or sit in a comment or quoted text,
+# which the tokenizer then reads correctly): after a blank, a bracket, a comma, or the
+# colon of a flow mapping ({"mass":!!float 2}).
+_MAYBE_TAG = re.compile(r"(?:^|[\s\[{,:])!", re.M)
+# A line that is a comment and nothing else: a '!' in it is no tag.
+_COMMENT_LINE = re.compile(r"[ \t]*#")
 # The first line with content: not blank, a comment, a directive or a bare '---'.
 _CONTENT = re.compile(r"^(?:---[ \t]+(?=[^\s#])|[ \t]*(?!---(?:\s|$))(?=[^\s#%]))", re.M)
 _PREAMBLE = re.compile(r"(?:[ \t]*(?:#.*|%.*)?\r?\n)*[ \t]*(?:#.*|%.*)?\Z")
@@ -111,13 +114,36 @@ def plain_scalar(text: str) -> Any:
     return text
 
 
-def _syntax_error(exc: Exception, file: str, offset: int) -> YAMLSyntaxError:
-    mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
+def _syntax_error(exc: Exception, file: str, offset: int, text: str = "") -> YAMLSyntaxError:
     problem = getattr(exc, "problem", None) or str(exc)
     context = getattr(exc, "context", None)
+    # An unclosed bracket is found where the parser gives up (the next '---', or the end):
+    # its line is where it opened.
+    opened = str(context or "") in ("while parsing a flow sequence", "while parsing a flow mapping")
+    mark = (getattr(exc, "context_mark", None) if opened else None) or getattr(exc, "problem_mark", None)
+    mark = mark or getattr(exc, "context_mark", None)
     message = f"not valid YAML: {problem}" + (f" ({context})" if context else "")
     line = mark.line + 1 + offset if mark is not None else None
+    if opened:
+        message = f"not valid YAML: a '{'[' if 'sequence' in str(context) else '{'}' opened here is not closed"
+    if "cannot start any token" in str(problem) and mark is not None:
+        lines = text.split("\n", mark.line + 1)
+        here = lines[mark.line] if mark.line < len(lines) else ""
+        if mark.column < len(here) and here[mark.column] == "\t":
+            message = f"a tab (column {mark.column + 1}): YAML indents with spaces, never tabs"
     return YAMLSyntaxError(message, file=file, line=line)
+
+
+# A merge key ('<<:'): YAML 1.1's, which yaml-rs would apply in silence.
+_MERGE = re.compile(r"(?:^|[\s{,])<<[ \t]*:", re.M)
+
+
+def _merge_key(text: str, file: str, offset: int) -> YAMLSyntaxError | None:
+    match = _MERGE.search(text) if "<<" in text else None
+    if match is None:
+        return None
+    line = offset + text.count("\n", 0, match.end()) + 1
+    return YAMLSyntaxError("merge keys (<<) are not supported: write each key out", file=file, line=line)
 
 
 def compose(text: str, file: str, offset: int = 0) -> Any:
@@ -129,7 +155,7 @@ def compose(text: str, file: str, offset: int = 0) -> Any:
         with no_gc():
             return loader.get_single_node()
     except yaml.YAMLError as exc:
-        raise _syntax_error(exc, file, offset) from None
+        raise _syntax_error(exc, file, offset, text) from None
     except (ValueError, UnicodeError) as exc:  # e.g. a NUL or other unprintable character
         raise YAMLSyntaxError(f"not valid YAML: {exc}", file=file, line=offset + 1) from None
     except RecursionError:
@@ -219,6 +245,16 @@ def exact_load(text: str, file: str, offset: int = 0) -> tuple[Any, Any]:
 _ALLOWED_ASCII = bytes([9, 10, 13, *range(32, 127)])
 
 
+def _wide(text: str) -> bool:
+    """Whether ``text`` (decoded as UTF-8) looks like UTF-16 or UTF-32: a byte order mark
+    of those, or a NUL beside most ASCII characters."""
+    head = text[:64]
+    if head.startswith(("\udcff\udcfe", "\udcfe\udcff")):
+        return True
+    nuls = head.count("\x00")
+    return len(head) >= 8 and len(head) / 5 <= nuls <= len(head) * 4 / 5  # ASCII between the zeros
+
+
 def _forbidden_character(text: str, file: str, offset: int) -> YAMLSyntaxError | None:
     # Most files are ASCII: deleting the allowed bytes and finding nothing left is five
     # times quicker than the regex.
@@ -235,15 +271,28 @@ def _forbidden_character(text: str, file: str, offset: int) -> YAMLSyntaxError |
         if 0xDC80 <= code <= 0xDCFF
         else f"not valid YAML: character U+{code:04X} is not allowed"
     )
+
+    wide = " — the file looks like UTF-16 or UTF-32 text: save it as UTF-8" if _wide(text) else ""
     return YAMLSyntaxError(
-        f"{problem} (column {match.start() - line_start + 1})",
+        f"{problem} (column {match.start() - line_start + 1}){wide}",
         file=file,
         line=offset + text.count("\n", 0, match.start()) + 1,
     )
 
 
-def _first_tag(text: str, file: str, offset: int) -> YAMLSyntaxError | None:
-    """An error for the first explicit tag (``!!str``, ``!foo``, ``!!python/…``), if any."""
+def _tag_possible(text: str) -> bool:
+    """Whether ``text`` may hold a tag: a '!' where a token can start, on a line that is
+    not a comment alone (so a '!' in a comment costs no tokenizing of the document)."""
+    for match in _MAYBE_TAG.finditer(text):
+        start = text.rfind("\n", 0, match.start()) + 1
+        if not _COMMENT_LINE.match(text, start):
+            return True
+    return False
+
+
+def _first_tag(text: str, file: str, offset: int) -> tuple[YAMLSyntaxError | None, bool]:
+    """(an error for the first explicit tag (``!!str``, ``!foo``, ``!!python/…``) or
+    ``None``, whether the tokenizer read the whole document)."""
     import yaml
 
     loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)(text)
@@ -253,16 +302,19 @@ def _first_tag(text: str, file: str, offset: int) -> YAMLSyntaxError | None:
             if isinstance(token, yaml.TagToken):
                 handle, suffix = token.value
                 tag = f"{handle or ''}{suffix}" if handle else f"!<{suffix}>"
-                return YAMLSyntaxError(
-                    f"tag {tag!r} refused: springnet reads plain YAML, without tags",
-                    file=file,
-                    line=token.start_mark.line + 1 + offset,
+                return (
+                    YAMLSyntaxError(
+                        f"tag {tag!r} refused: springnet reads plain YAML, without tags",
+                        file=file,
+                        line=token.start_mark.line + 1 + offset,
+                    ),
+                    True,
                 )
     except yaml.YAMLError:
-        return None  # not well-formed: the parse that follows says where
+        return None, False  # not well-formed: the exact parse that follows says where
     finally:
         loader.dispose()
-    return None
+    return None, True
 
 
 def _fast_loader() -> Callable[[str], Any] | None:
@@ -273,7 +325,7 @@ def _fast_loader() -> Callable[[str], Any] | None:
     return _yaml_rs_loads(yaml_rs.AliasLimits(max_total_replayed_events=MAX_REPLAYED))
 
 
-#: Events yaml-rs may replay for aliases in one document (each half of one has half).
+#: Events yaml-rs may replay for aliases in one document.
 MAX_REPLAYED = 1_000_000
 
 
@@ -284,93 +336,6 @@ def _yaml_rs_loads(limits: Any) -> Callable[[str], Any]:
         return yaml_rs.loads(text, parse_datetime=False, alias_limits=limits)
 
     return load
-
-
-#: A document at least this long is read in two halves on two threads (see _read_halves).
-HALVES_FROM = 4 << 20
-_ITEM = re.compile(r"^( *)- ", re.M)
-_TOP_KEY = re.compile(r"^([^\s#\-%\[{'\"!&*|>][^:\r\n]*):[ \t]*\r?$", re.M)
-
-
-def _read_halves(text: str, near: int | None = None) -> Any:
-    """What yaml-rs reads in ``text``, read as two halves at once; ``None`` where that
-    cannot be trusted.
-
-    yaml-rs does its scanning without holding the GIL, so two threads read a big
-    document in three quarters of the time (10^6 named springs: 2.2 s instead of 2.9 s).
-    The document is cut between two items of its last top-level list (``springs:`` with
-    its items below it), after one written in flow style on one line; the second half is
-    read as ``springs:`` and those items, and the two halves' data joined (``near``: cut
-    after this offset, not the middle). Any doubt (no such list, the first half not
-    ending in that list, an error in either half, a key in both) gives ``None``,
-    and the caller reads the whole document; a test holds the two ways equal. Each half
-    may replay half as many alias events, so that the two together stay within the
-    document's budget.
-    """
-    import threading
-
-    import yaml_rs
-
-    fast = _yaml_rs_loads(yaml_rs.AliasLimits(max_total_replayed_events=MAX_REPLAYED // 2))
-
-    middle = len(text) // 2 if near is None else near
-    item = _ITEM.search(text, text.find("\n", middle) + 1)
-    if item is None:
-        return None
-    cut, indent = item.start(), item.group(1)
-    # The first half must end in a flow item ([a, b, k] or {...}) closed on its own line:
-    # a block item (a block scalar, say) can read differently where the text ends.
-    last = text[text.rfind("\n", 0, cut - 1) + 1 : cut].rstrip(" \t\r\n")
-    body = last[len(indent) + 2 :]
-    if not last.startswith(indent + "- ") or body[:1] not in ("[", "{") or last[-1:] not in ("]", "}"):
-        return None
-    # The list's key: the first top-level key with its first item right below it, at the
-    # cut's indent. That the cut is in this list is checked below: no other key-like line
-    # before the cut, and on the data, the first half must end in it.
-    key = _TOP_KEY.search(text, 0, cut)
-    while key is not None:
-        first = _ITEM.search(text, key.end(), cut + 1)
-        if first is not None and first.group(1) == indent and not text[key.end() : first.start()].strip(" \t\r\n"):
-            break
-        key = _TOP_KEY.search(text, key.end(), cut)
-    if key is None:
-        return None
-    tail: list[Any] = []
-
-    def read_tail() -> None:
-        try:
-            tail.append(fast(text[key.start() : key.end()] + "\n" + text[cut:]))
-        except Exception:  # noqa: BLE001 - any complaint: the whole document is read instead
-            pass
-
-    worker = threading.Thread(target=read_tail, daemon=True)
-    worker.start()
-    try:
-        # No line that looks like a top-level key between the key and the cut: else the
-        # key found may be text in a quoted scalar, and the cut in another list. Looked for
-        # while the worker reads, so the scan costs little.
-        if _TOP_KEY.search(text, key.end(), cut) is not None:
-            return None
-        head = fast(text[:cut])
-    except Exception:  # noqa: BLE001
-        return None
-    finally:
-        worker.join()
-    if not tail or not isinstance(head, dict) or not isinstance(tail[0], dict) or not head:
-        return None
-    name = next(reversed(head))
-    rest = tail[0]
-    if (
-        not isinstance(name, str)
-        or name != next(iter(rest), None)
-        or not isinstance(head[name], list)
-        or not isinstance(rest[name], list)
-        or any(k in head for k in list(rest)[1:])
-    ):
-        return None
-    head[name].extend(rest.pop(name))
-    head.update(rest)
-    return head
 
 
 _FAST: list[Callable[[str], Any] | None] = []
@@ -404,17 +369,18 @@ class Document:
 
     def _load(self, fast: Callable[[str], Any] | None) -> None:
         text = self.text
-        self.error = _forbidden_character(text, self.file, self.offset)
+        self.error = _forbidden_character(text, self.file, self.offset) or _merge_key(text, self.file, self.offset)
         # str's own search first: it is ten times quicker than the regex over a big file.
-        if self.error is None and "!" in text and _MAYBE_TAG.search(text):
-            self.error = _first_tag(text, self.file, self.offset)
+        if self.error is None and "!" in text and _tag_possible(text):
+            self.error, readable = _first_tag(text, self.file, self.offset)
+            if not readable:  # the tokenizer stopped: yaml-rs, which ignores tags, may not read it
+                fast = None
         if self.error is not None:
             return
         if fast is not None:
             try:
                 with no_gc():
-                    data = _read_halves(text) if len(text) >= HALVES_FROM else None
-                    self.data = fast(text) if data is None else data
+                    self.data = fast(text)
                 return
             except Exception:  # noqa: BLE001 - any complaint: the exact path says what it is
                 pass
@@ -469,34 +435,6 @@ class Document:
         return node.value if isinstance(node, yaml.ScalarNode) else None
 
 
-def split_documents(text: str) -> Iterator[tuple[str, int]]:
-    """(text, lines before it) of each document, split at ``---`` and ``...`` lines.
-
-    A ``---`` at the start of a line always starts a document and a ``...`` ends one: YAML
-    forbids either inside a quoted scalar, and block scalars are indented. Comments and
-    directives before a ``---`` belong to the document it starts.
-    """
-    if "---" not in text and "..." not in text:  # one document: no need for the regex
-        yield text, 0
-        return
-    start, line = 0, 0
-    for match in _MARKER.finditer(text):
-        if match.group() == "---":
-            chunk = text[start : match.start()]
-            if _PREAMBLE.match(chunk):
-                continue  # only comments, directives or blank lines: they lead into this document
-            stop = match.start()
-        else:  # '...': this line ends the document
-            stop = text.find("\n", match.end())
-            stop = len(text) if stop < 0 else stop + 1
-            chunk = text[start:stop]
-        yield chunk, line
-        line += chunk.count("\n")
-        start = stop
-    if start < len(text) or start == 0:
-        yield text[start:], line
-
-
 #: The largest document springnet reads (characters): an input that runs on past it with no
 #: document end (``/dev/zero``, an endless line) is stopped there, in bounded memory.
 MAX_DOCUMENT = 1 << 30
@@ -521,8 +459,9 @@ def _guarded(pieces: Iterable[str]) -> Iterator[str]:
             if before:
                 yield piece[:before]
             column = nul - before + 1 + (0 if before else since_break)
+            wide = " — the file looks like UTF-16 or UTF-32 text: save it as UTF-8" if _wide(piece) else ""
             raise StreamError(
-                f"not valid YAML: character U+0000 is not allowed (column {column}); the rest is not read",
+                f"not valid YAML: character U+0000 is not allowed (column {column}){wide}; the rest is not read",
                 line + piece.count("\n", 0, nul),
             )
         breaks = piece.count("\n")
@@ -534,7 +473,12 @@ def _guarded(pieces: Iterable[str]) -> Iterator[str]:
 
 
 def split_stream(pieces: Iterable[str]) -> Iterator[tuple[str, int]]:
-    """What :func:`split_documents` gives, from a text read in pieces as it comes.
+    """(text, lines before it) of each document of a text read in pieces as it comes, split
+    at ``---`` and ``...`` lines.
+
+    A ``---`` at the start of a line always starts a document and a ``...`` ends one: YAML
+    forbids either inside a quoted scalar, and block scalars are indented. Comments and
+    directives before a ``---`` belong to the document it starts.
 
     The pieces may be lines or blocks of any size. Each document is yielded as soon as the
     marker after it (or the end) is read, so a pipe's systems are solved while the writer
@@ -604,7 +548,9 @@ def _lines_of(pieces: Iterable[str]) -> Iterator[str]:
 
 
 def _stream_lines(pieces: Iterable[str]) -> Iterator[tuple[str, int]]:
-    """What :func:`split_lines` gives, from a text read in pieces."""
+    """(line, lines before it) of each non-blank line of a text read in pieces: the
+    documents of NDJSON. Lines end at "\n" alone (a "\r" before it is dropped), as JSON
+    has it; not at every character ``str.splitlines`` takes (U+2028 may sit in a string)."""
     for number, text in enumerate(_lines_of(pieces)):
         if text.strip():
             yield text.rstrip("\r"), number
@@ -638,23 +584,6 @@ def _ndjson_stream(pieces: Iterator[str], file: str) -> tuple[bool, Iterator[str
     return ndjson, itertools.chain(seen, pieces)
 
 
-def is_ndjson(text: str, file: str) -> bool:
-    """Whether ``text`` is NDJSON (one JSON object a line): by its name, or by its look,
-    its first two lines with content each a JSON object (pretty JSON has "{" alone)."""
-    if file.endswith((".ndjson", ".jsonl")):
-        return True
-
-    def lines() -> Iterator[str]:
-        start = 0
-        while start <= len(text):
-            end = text.find("\n", start)
-            end = len(text) if end < 0 else end
-            yield text[start:end]
-            start = end + 1
-
-    return _looks_ndjson(lines())
-
-
 def _without_bom(pieces: Iterator[str]) -> Iterator[str]:
     for first in pieces:
         if first:
@@ -663,22 +592,14 @@ def _without_bom(pieces: Iterator[str]) -> Iterator[str]:
     yield from pieces
 
 
-def split_lines(text: str) -> Iterator[tuple[str, int]]:
-    """(line, lines before it) of each non-blank line: the documents of NDJSON.
-
-    Lines end at "\n" alone (a "\r" before it is dropped), as JSON and a stream have it;
-    not at every character ``str.splitlines`` takes for a line end (U+2028 may sit in a
-    JSON string).
-    """
-    for number, line in enumerate(text.split("\n")):
-        if line.strip():
-            yield line.rstrip("\r"), number
-
-
-def _streamed(text: Iterable[str], file: str) -> Iterator[tuple[str, int]]:
-    """The documents of a stream (NDJSON lines, or YAML documents), guarded."""
-    ndjson, pieces = _ndjson_stream(_guarded(_without_bom(iter(text))), file)
-    yield from _stream_lines(pieces) if ndjson else split_stream(pieces)
+def documents(text: str | Iterable[str], file: str) -> Iterator[tuple[str, int]]:
+    """(text, lines before it) of each document of ``text`` (a whole text, or a stream of
+    pieces): NDJSON lines, or YAML documents split at ``---``/``...``; a byte order mark at
+    the start dropped (yaml-rs would keep it in the first key). Raises :class:`StreamError`
+    where the stream cannot be read on (a NUL, a document past MAX_DOCUMENT)."""
+    pieces = iter((text,) if isinstance(text, str) else text)
+    ndjson, guarded = _ndjson_stream(_guarded(_without_bom(pieces)), file)
+    yield from _stream_lines(guarded) if ndjson else split_stream(guarded)
 
 
 def iter_documents(text: str | Iterable[str], file: str, *, fast: bool = True) -> Iterator[Document]:
@@ -691,13 +612,8 @@ def iter_documents(text: str | Iterable[str], file: str, *, fast: bool = True) -
     read a line at a time, each line a document.
     """
     loader = fast_loader() if fast else None
-    chunks: Iterable[tuple[str, int]]
-    if isinstance(text, str):
-        if text.startswith("\ufeff"):  # a byte order mark; yaml-rs would keep it in the first key
-            text = text[1:]
-        chunks = split_lines(text) if is_ndjson(text, file) else split_documents(text)
-    else:
-        chunks = _streamed(text, file)
+    # A whole text is a stream of one piece: one splitter, one line splitter, for every path.
+    chunks = documents(text, file)
     try:
         for chunk, offset in chunks:
             doc = Document(chunk, file, offset)

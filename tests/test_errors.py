@@ -187,7 +187,20 @@ def test_exact_message(text: str, message: str, fast: bool) -> None:
         ),
         (
             "mass: 1\nsprings: [[mass, ground, 1]\n",
-            "fig.yaml:3: not valid YAML: did not find expected ',' or ']' (while parsing a flow sequence)",
+            "fig.yaml:2: not valid YAML: a '[' opened here is not closed",
+        ),
+        ("a: {b: 1\nsprings: []\n", "fig.yaml:1: not valid YAML: a '{' opened here is not closed"),
+        (
+            "mass: 1\nsprings:\n\t- [mass, ground, 1]\n",
+            "fig.yaml:3: a tab (column 1): YAML indents with spaces, never tabs",
+        ),
+        (
+            "base: &b {k: 1}\nmass: 1\nsprings: [{<<: *b, between: [mass, ground]}]\n",
+            "fig.yaml:3: merge keys (<<) are not supported: write each key out",
+        ),
+        (
+            '{"mass":!!float 2, "springs": [["mass", "ground", 1]]}\n',
+            "fig.yaml:1: tag '!!float' refused: springnet reads plain YAML, without tags",
         ),
         ("mass: 1\n  springs: x\n", "fig.yaml:2: not valid YAML: mapping values are not allowed in this context"),
         (
@@ -208,7 +221,7 @@ def test_exact_message(text: str, message: str, fast: bool) -> None:
         ),
         (
             "mass: 1\nsprings:\n  - [mass, ground, 100] # \x00\n  - [mass, ground, 100]\n",
-            "fig.yaml:3: not valid YAML: character U+0000 is not allowed (column 27)",
+            "fig.yaml:3: not valid YAML: character U+0000 is not allowed (column 27); the rest is not read",
         ),
         (
             "name: a\x85b\nmass: 1\nsprings: [[mass, ground, 1]]\n",

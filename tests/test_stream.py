@@ -13,9 +13,10 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from splitting import is_ndjson, split_documents, split_lines
 
 from springnet import solve_text
-from springnet.yamlio import iter_documents, split_documents, split_stream
+from springnet.yamlio import iter_documents, split_stream
 
 SCRIPT = Path(sys.executable).parent / "springnet"
 
@@ -66,7 +67,7 @@ def test_stream_splits_as_the_whole_text_does(parts: list[str], trailing: bool, 
     st.lists(st.integers(0, 100), max_size=5),
 )
 def test_ndjson_lines_split_as_the_whole_text_does(parts: list[str], cuts: list[int]) -> None:
-    from springnet.yamlio import _stream_lines, split_lines
+    from springnet.yamlio import _stream_lines
 
     text = "".join(parts)
     assert list(_stream_lines(pieces(text, cuts))) == list(split_lines(text))
@@ -180,48 +181,6 @@ documents = st.builds(
 )
 
 
-@settings(max_examples=3000, deadline=None)
-@given(documents, st.floats(0, 1))
-def test_a_document_read_in_halves_is_the_document_read_whole(text: str, where: float) -> None:
-    from springnet.yamlio import _read_halves, fast_loader
-
-    fast = fast_loader()
-    assert fast is not None
-    halves = _read_halves(text, near=int(where * len(text)))
-    if halves is None:
-        return  # not cut: read whole, as always
-    assert halves == fast(text)  # cut only where the whole reads the same (and reads at all)
-
-
-def test_a_big_document_is_read_in_halves() -> None:
-    from springnet.yamlio import _read_halves, fast_loader
-
-    fast = fast_loader()
-    assert fast is not None
-    text = "name: big\nmass: 1\nsprings:\n" + "".join(f"  - [n{i}, n{i + 1}, {i + 1}]\n" for i in range(1000))
-    text += "dampers:\n  - [mass, ground, 2]\n"
-    halves = _read_halves(text)
-    assert halves is not None and halves == fast(text)
-    assert len(halves["springs"]) == 1000 and halves["dampers"] == [["mass", "ground", 2]]
-
-
-def test_halves_keep_the_documents_alias_budget() -> None:
-    """The review's counterexample: two halves, each within the budget, together past it."""
-    import pytest
-    import yaml_rs
-
-    from springnet.yamlio import _read_halves, fast_loader
-
-    fast = fast_loader()
-    assert fast is not None
-    one = "[" + ", ".join(["1"] * 1000) + "]"
-    text = f"springs:\n  - &a {one}\n  - [{', '.join(['*a'] * 600)}]\n  - &b {one}\n  - [{', '.join(['*b'] * 600)}]\n"
-    with pytest.raises(yaml_rs.YAMLDecodeError, match="alias"):
-        fast(text)
-    cut = text.index("  - &b")
-    assert _read_halves(text, near=cut - 1) is None
-
-
 @settings(max_examples=500, deadline=None)
 @given(
     st.lists(
@@ -231,7 +190,7 @@ def test_halves_keep_the_documents_alias_budget() -> None:
     st.lists(st.integers(0, 60), max_size=4),
 )
 def test_a_stream_and_a_text_agree_on_ndjson(parts: list[str], cuts: list[int]) -> None:
-    from springnet.yamlio import _ndjson_stream, is_ndjson
+    from springnet.yamlio import _ndjson_stream
 
     text = "".join(parts)
     ndjson, rest = _ndjson_stream(iter(pieces(text, cuts)), "<stdin>")
@@ -260,17 +219,6 @@ def test_kept_errors_hold_no_frames() -> None:
     assert all(d.error is not None and d.error.__traceback__ is None for d in docs)
     (failure,) = solve_text("mass: 1\nsprings: [[mass, ground, -4]]\n", "f.yaml")
     assert not failure.ok and failure.error.__traceback__ is None and failure.error.__context__ is None
-
-
-def test_halves_are_not_fooled_by_a_key_inside_a_quoted_scalar() -> None:
-    """The second review's counterexample: 'springs:' at column 0 inside a quoted string."""
-    from springnet.yamlio import _read_halves
-
-    text = (
-        'name: x\nnote: {a: "x\nsprings:\n    - [f, g, 1]\n y"}\nmass: 1\nsprings:\n'
-        "  - between:\n    - [mass, a]\n    - [a, ground]\n    - [b, c]\n"
-    )
-    assert _read_halves(text, near=text.index("    - [a, ground]")) is None
 
 
 def test_endless_input_is_stopped_in_bounded_memory(monkeypatch: pytest.MonkeyPatch) -> None:
