@@ -21,17 +21,21 @@ from .model import Outcome, Result
 from .perf import collected
 from .pipeline import Options, solve_item, solve_text
 
+#: A document for a worker: (its text, lines before it, the number of its first system as
+#: foreseen, why the stream stopped there or ``None``).
+Item = tuple[str, int, int, str | None]
+
 #: Documents a worker takes at a time: enough to pay for the trip, few enough to stream.
 CHUNK = 256
 _SYSTEMS_LIST = re.compile(r'^(?:systems|"systems"|\'systems\')[ \t]*:|\{[ \t]*"?systems"?[ \t]*:', re.M)
 _EMPTY = re.compile(r"(?:[ \t]*(?:#.*|%.*|---[ \t]*(?:#.*)?|\.\.\.[ \t]*(?:#.*)?)?\r?\n?)*\Z")
 
 
-def _chunks(text: str, file: str) -> Iterator[list[tuple[str, int, int, str | None]]]:
+def _chunks(text: str, file: str) -> Iterator[list[Item]]:
     """Lists of (document, lines before it, its number, why the stream stopped there) for
     the workers: the documents as the one-process path splits them (yamlio.documents)."""
     number = 0
-    batch: list[tuple[str, int, int, str | None]] = []
+    batch: list[Item] = []
     split = yamlio.documents(text, file)
     while True:
         try:
@@ -52,36 +56,61 @@ def _chunks(text: str, file: str) -> Iterator[list[tuple[str, int, int, str | No
         yield batch
 
 
-def _work(job: tuple[str, list[tuple[str, int, int, str | None]], Options | None, bool, str | None, Any]) -> list[Any]:
+def _work(job: tuple[str, list[Item], Options | None, bool, str | None, Any]) -> list[Any]:
     """One chunk read and solved (in a worker process); rendered there too when ``fmt`` is
     a machine format, since sending text back costs a fraction of sending the results."""
     file, items, options, fast, fmt, units = job
-    outcomes = _solve(file, items, options, fast)
+    outcomes, exact = _solve(file, items, options, fast)
     collected(len(outcomes))
     if fmt is None:
-        return outcomes
+        return [outcomes, exact]
     from .render import rendered
 
-    return [rendered(o, fmt, units) for o in outcomes]
+    return [[rendered(o, fmt, units) for o in outcomes], exact]
 
 
-def _solve(
-    file: str, items: list[tuple[str, int, int, str | None]], options: Options | None, fast: bool
-) -> list[Outcome]:
+def _solve(file: str, items: list[Item], options: Options | None, fast: bool) -> tuple[list[Outcome], bool]:
+    """The chunk's outcomes, numbered as the main process foresaw (one system a document),
+    and whether that was so: the loader, not a guess, says how many systems each holds."""
     loader = yamlio.fast_loader() if fast else None
     out: list[Outcome] = []
+    exact = True
     for text, offset, number, stopped in items:
-        document = yamlio.Document(text, file, offset)
-        if stopped is None:
-            document._load(loader)
-        else:
-            document.error = YAMLSyntaxError(stopped, file=file, line=offset)
-        for item in document_systems(document, number - 1):
+        found = document_systems(_document(text, file, offset, stopped, loader), number - 1)
+        exact = exact and len(found) == 1
+        for item in found:
             outcome = solve_item(item, options)
             if isinstance(outcome, Result):  # its loader's hook to the text stays behind
                 outcome = replace(outcome, system=replace(outcome.system, locate=None, origin=None))
             out.append(outcome)
-    return out
+    return out, exact
+
+
+def _document(text: str, file: str, offset: int, stopped: str | None, loader: Any) -> yamlio.Document:
+    document = yamlio.Document(text, file, offset)
+    if stopped is None:
+        document._load(loader)
+    else:
+        document.error = YAMLSyntaxError(stopped, file=file, line=offset)
+    return document
+
+
+def _in_order(
+    file: str,
+    batches: Iterator[list[Item]],
+    number: int,
+    options: Options | None,
+    fast: bool,
+) -> Iterator[Outcome]:
+    """The systems of ``batches`` solved here, numbered on from ``number`` as the loader
+    counts them: the rest of a batch whose documents the main process had miscounted."""
+    loader = yamlio.fast_loader() if fast else None
+    for batch in batches:
+        for text, offset, _, stopped in batch:
+            found = document_systems(_document(text, file, offset, stopped, loader), number)
+            number += len(found)
+            for item in found:
+                yield solve_item(item, options)
 
 
 def solve_parallel(
@@ -111,10 +140,33 @@ def solve_parallel(
     import multiprocessing
 
     context = multiprocessing.get_context("fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn")
-    work: Any = ((file, batch, options, fast, fmt, units) for batch in itertools.chain([first], chunks))
+    sent: dict[int, list[Item]] = {}  # batches handed out, not yet back
+
+    def work() -> Iterator[Any]:
+        for i, batch in enumerate(itertools.chain([first], chunks)):
+            sent[i] = batch
+            yield (file, batch, options, fast, fmt, units)
+
+    emitted = 0
     with context.Pool(jobs) as pool:
-        for outcomes in pool.imap(_work, work):
-            yield from outcomes
+        for i, (outcomes, exact) in enumerate(pool.imap(_work, work())):
+            batch = sent.pop(i)
+            if exact:
+                emitted += len(outcomes)
+                yield from outcomes
+                continue
+            # A document held no system (``~``) or several (a ``systems:`` list the pattern
+            # missed): the numbers foreseen are off from here, so the rest is solved here,
+            # numbered by the loader, as one process numbers it.
+            pool.terminate()
+            pool.join()
+            rest = itertools.chain([batch], (sent.pop(j) for j in sorted(sent)), chunks)
+            for outcome in _rendered(_in_order(file, rest, batch[0][2] - 1, options, fast), fmt, units):
+                emitted += 1
+                yield outcome
+            break
+    if not emitted:  # no system at all: what one process says of such a file
+        yield from _rendered(solve_text(text, file, options, fast=fast), fmt, units)
 
 
 def _rendered(outcomes: Iterator[Outcome], fmt: str | None, units: Any) -> Iterator[Any]:

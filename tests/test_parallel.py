@@ -7,6 +7,8 @@ import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from springnet import solve_text
 from springnet.parallel import CHUNK, solve_parallel
@@ -62,3 +64,37 @@ def test_ndjson_input_on_two_processes(tmp_path: Path) -> None:
         [str(SCRIPT), "solve", str(path), "-f", "ndjson", "-j", "2"], capture_output=True, text=True, timeout=120
     )
     assert [json.loads(line)["keq"] for line in done.stdout.splitlines()] == [float(i + 1) for i in range(600)]
+
+
+ODD = [
+    "mass: 1\nsprings: [[mass, ground, 1]]\n",
+    "~\n",
+    "null\n",
+    "{}\n",
+    "# only a comment\n",
+    "? systems\n: - {mass: 3, springs: [[mass, ground, 1]]}\n  - {mass: 4, springs: [[mass, ground, 2]]}\n",
+    "systems: []\n",
+    "systems: [{mass: 2, springs: [[mass, ground, 3]]}, 7]\n",
+    "mass: [\n",
+    "mass: -1\nsprings: [[mass, ground, 1]]\n",
+    "kind: pendulum\nlength: 2\n",
+]
+
+
+@pytest.fixture
+def small_chunks(monkeypatch: pytest.MonkeyPatch) -> None:
+    import springnet.parallel
+
+    monkeypatch.setattr(springnet.parallel, "CHUNK", 2)  # so that batches end anywhere
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.lists(st.sampled_from(ODD), min_size=1, max_size=9), st.sampled_from(["ndjson", "csv", "json"]))
+def test_jobs_give_the_same_bytes_for_odd_batches(small_chunks: None, docs: list[str], fmt: str) -> None:
+    """Documents with no system, or a list of them, or errors: -j 2 says what -j 1 says."""
+    from springnet.render import rendered
+
+    text = "---\n".join(docs)
+    alone = [rendered(o, fmt)[:2] for o in solve_text(text, "odd.yaml")]
+    shared = [r[:2] for r in solve_parallel(text, "odd.yaml", jobs=2, fmt=fmt)]
+    assert shared == alone
