@@ -25,6 +25,9 @@ from .pipeline import Options, solve_item, solve_text
 #: foreseen, why the stream stopped there or ``None``).
 Item = tuple[str, int, int, str | None]
 
+#: Batches handed out ahead, per worker: enough to keep each busy, few enough to stream.
+IN_FLIGHT = 2
+
 #: Documents a worker takes at a time: enough to pay for the trip, few enough to stream.
 CHUNK = 256
 _SYSTEMS_LIST = re.compile(r'^(?:systems|"systems"|\'systems\')[ \t]*:|\{[ \t]*"?systems"?[ \t]*:', re.M)
@@ -140,31 +143,36 @@ def solve_parallel(
     import multiprocessing
 
     context = multiprocessing.get_context("fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn")
-    sent: dict[int, list[Item]] = {}  # batches handed out, not yet back
+    from collections import deque
 
-    def work() -> Iterator[Any]:
-        for i, batch in enumerate(itertools.chain([first], chunks)):
-            sent[i] = batch
-            yield (file, batch, options, fast, fmt, units)
-
+    batches = itertools.chain([first], chunks)  # read here, in the main thread, only
+    window: deque[tuple[list[Item], Any]] = deque()  # batches handed out, in order, with their results
     emitted = 0
     with context.Pool(jobs) as pool:
-        for i, (outcomes, exact) in enumerate(pool.imap(_work, work())):
-            batch = sent.pop(i)
+
+        def hand_out() -> None:
+            batch = next(batches, None)
+            if batch is not None:
+                window.append((batch, pool.apply_async(_work, ((file, batch, options, fast, fmt, units),))))
+
+        for _ in range(IN_FLIGHT * jobs):
+            hand_out()
+        while window:
+            batch, pending = window.popleft()
+            outcomes, exact = pending.get()
             if exact:
                 emitted += len(outcomes)
                 yield from outcomes
+                hand_out()
                 continue
             # A document held no system (``~``) or several (a ``systems:`` list the pattern
             # missed): the numbers foreseen are off from here, so the rest is solved here,
             # numbered by the loader, as one process numbers it.
-            pool.terminate()
-            pool.join()
-            rest = itertools.chain([batch], (sent.pop(j) for j in sorted(sent)), chunks)
+            rest = itertools.chain([batch], [b for b, _ in window], batches)
+            window.clear()
             for outcome in _rendered(_in_order(file, rest, batch[0][2] - 1, options, fast), fmt, units):
                 emitted += 1
                 yield outcome
-            break
     if not emitted:  # no system at all: what one process says of such a file
         yield from _rendered(solve_text(text, file, options, fast=fast), fmt, units)
 
