@@ -122,7 +122,7 @@ def _steps_headers(r: Result, units: Any = None) -> tuple[str, ...]:
     return ("#", "rule", "springs", "result", f"k ({_stiffness(r, units)[0]})")
 
 
-_LEFT = {"name", "source", "rule", "springs", "result", "regime", "motion"}
+_LEFT = {"name", "source", "rule", "springs", "result", "regime", "motion", "error"}
 #: On a terminal, the steps of at most this many systems are drawn (rich takes a few
 #: milliseconds a table); plain text has no such limit.
 TERMINAL_STEP_TABLES = 20
@@ -458,19 +458,26 @@ def write_table(
 
     On a terminal the tables are drawn by rich, with colour; elsewhere (``terminal=False``)
     they are plain aligned text. ``max_steps=None`` shows every step. Failed systems are
-    not drawn here: the CLI reports them on stderr.
+    a table of their own, with their errors (which the CLI also tells on stderr).
     """
     results: list[Result] = []
+    failed: list[Any] = []
     for outcome in outcomes:
         if isinstance(outcome, Result):
             results.append(outcome)
+        else:
+            failed.append(outcome)
         yield outcome
-    if not results:
+    if not results and not failed:
         return
+    sections = _summaries(results, units) if results else []
+    if failed:
+        rows = [[f.name or "", f.source, str(f.error)] for f in failed]
+        sections.append(("failed" if results else None, ("name", "source", "error"), rows))
     if terminal:
-        _rich_tables(out, results, max_steps, units)
+        _rich_tables(out, results, max_steps, units, sections)
         return
-    for i, (title, headers, rows) in enumerate(_summaries(results, units)):
+    for i, (title, headers, rows) in enumerate(sections):
         if i:
             out.write("\n")
         if title:
@@ -513,11 +520,16 @@ def _print_table(
     lefts = _LEFT | (left or set())
     t = Table(box=box.SIMPLE_HEAD, title=Text(title) if title else None, header_style="bold cyan", title_style="bold")
     for h in headers:
-        t.add_column(Text(h), justify="left" if h in lefts else "right", no_wrap=h not in ("springs", "source"))
+        t.add_column(
+            Text(h), justify="left" if h in lefts else "right", no_wrap=h not in ("springs", "source", "error")
+        )
+    folds = [h in ("springs", "source", "error") for h in headers]
     for row in rows:
-        t.add_row(*(Text(cell) for cell in row))
-    natural = console.measure(t, options=console.options.update_width(1 << 16)).maximum  # unclamped
-    if natural <= console.width or not rows:
+        t.add_row(*(Text(cell, overflow="fold") if fold else Text(cell) for cell, fold in zip(row, folds, strict=True)))
+    # The least width it takes with its text columns (names of springs, sources, errors)
+    # wrapped and every number whole: past the console's, blocks instead.
+    least = console.measure(t, options=console.options.update_width(1 << 16)).minimum
+    if least <= console.width or not rows:
         console.print(t)
         return
     if title:
@@ -530,11 +542,13 @@ def _print_table(
         console.print()
 
 
-def _rich_tables(out: IO[str], results: list[Result], max_steps: int | None, units: Any = None) -> None:
+def _rich_tables(
+    out: IO[str], results: list[Result], max_steps: int | None, units: Any = None, sections: list[Section] | None = None
+) -> None:
     from rich.text import Text
 
     console = _console(out)
-    for title, headers, rows in _summaries(results, units):
+    for title, headers, rows in _summaries(results, units) if sections is None else sections:
         _print_table(console, title or "springnet", headers, rows)
     for r in results[:TERMINAL_STEP_TABLES]:
         rows, notes = _step_rows(r, max_steps, units)

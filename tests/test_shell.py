@@ -78,3 +78,18 @@ def test_a_narrow_terminal_gets_blocks_not_cut_numbers() -> None:
 def test_python_warnings_never_reach_stderr(tmp_path: Path) -> None:
     done = bash(f"springnet solve {FIG} -f json", PYTHONWARNINGS="always")
     assert done.returncode == 0 and done.stderr == ""
+
+
+def test_failed_systems_are_in_the_table_with_their_error_and_nothing_is_cut(tmp_path: Path) -> None:
+    path = tmp_path / "mixed-with-a-rather-long-file-name.yaml"
+    path.write_text(
+        "name: good\nmass: 1\nsprings: [[mass, ground, 1]]\n---\nname: bad\nmass: -1\nsprings: [[mass, ground, 1]]\n"
+    )
+    error = f"{path}:6: mass: mass must be a positive finite number, got -1"
+    plain = bash(f"springnet solve {path}")
+    assert plain.returncode == 1 and plain.stderr == error + "\n"
+    assert "failed\nname  source" in plain.stdout and error in plain.stdout
+    drawn = bash(f"springnet solve {path}", FORCE_COLOR="1", NO_COLOR="1", COLUMNS="80")
+    flat = re.sub(r"\x1b\[[0-9;]*m", "", drawn.stdout)
+    assert "…" not in flat and "0.159155" in flat
+    assert error.replace(" ", "") in re.sub(r"\s", "", flat)  # wrapped, never cut
