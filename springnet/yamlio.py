@@ -448,6 +448,33 @@ class StreamError(Exception):
         self.line = line
 
 
+def _normal_breaks(pieces: Iterable[str]) -> Iterator[str]:
+    """``pieces`` with YAML 1.2's line breaks made "\n": a lone CR (an old Mac's line end)
+    is one, CR LF stays as it is; and a byte order mark that starts a later document (two
+    files joined) is dropped, as YAML 1.2 allows one there."""
+    held = ""  # a CR that ends a piece: a line end, or the first half of CR LF
+    line_start = False  # the last piece ended a line
+    for piece in pieces:
+        if held:
+            piece, held = held + piece, ""
+        if piece.endswith("\r"):
+            piece, held = piece[:-1], "\r"
+        if "\r" in piece:
+            piece = _LONE_CR.sub("\n", piece)
+        if "\ufeff" in piece:
+            piece = piece.replace("\n\ufeff", "\n")
+            if line_start and piece.startswith("\ufeff"):
+                piece = piece[1:]
+        if piece:
+            line_start = piece.endswith("\n")
+            yield piece
+    if held:
+        yield "\n"
+
+
+_LONE_CR = re.compile(r"\r(?!\n)")
+
+
 def _guarded(pieces: Iterable[str]) -> Iterator[str]:
     """``pieces``, stopped with a :class:`StreamError` as soon as one holds a NUL (a
     binary file, ``/dev/zero``) or a line runs past MAX_DOCUMENT."""
@@ -598,7 +625,7 @@ def documents(text: str | Iterable[str], file: str) -> Iterator[tuple[str, int]]
     the start dropped (yaml-rs would keep it in the first key). Raises :class:`StreamError`
     where the stream cannot be read on (a NUL, a document past MAX_DOCUMENT)."""
     pieces = iter((text,) if isinstance(text, str) else text)
-    ndjson, guarded = _ndjson_stream(_guarded(_without_bom(pieces)), file)
+    ndjson, guarded = _ndjson_stream(_guarded(_normal_breaks(_without_bom(pieces))), file)
     yield from _stream_lines(guarded) if ndjson else split_stream(guarded)
 
 

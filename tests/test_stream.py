@@ -249,3 +249,22 @@ def test_a_nul_stops_the_stream_at_once_and_keeps_what_came_before() -> None:
     assert (
         str(stopped.error) == "zero:4: not valid YAML: character U+0000 is not allowed (column 1); the rest is not read"
     )
+
+
+@settings(max_examples=100, deadline=None)
+@given(lines, st.sampled_from(["\r", "\r\n"]), st.lists(st.integers(0, 300), max_size=8))
+def test_lone_cr_and_crlf_break_lines_as_lf_does(parts: list[str], newline: str, cuts: list[int]) -> None:
+    """YAML 1.2's line breaks: a lone CR (an old Mac file) splits documents and counts lines
+    as LF does, however the text is cut into blocks."""
+    text = "".join(parts)
+
+    def said(source: object) -> list[tuple[str, str]]:
+        return [(o.source, str(o.error) if not o.ok else repr(o.oscillation.omega)) for o in solve_text(source, "c")]
+
+    assert said(pieces(text.replace("\n", newline), cuts)) == said(text)
+
+
+def test_a_byte_order_mark_may_start_every_document() -> None:
+    text = "\ufeffmass: 1\nsprings: [[mass, ground, 4]]\n\ufeff---\nmass: 4\nsprings: [[mass, ground, 4]]\n"
+    assert [o.oscillation.omega for o in solve_text(text)] == [2.0, 1.0]
+    assert [o.oscillation.omega for o in solve_text(io.StringIO(text))] == [2.0, 1.0]
