@@ -232,8 +232,9 @@ def test_exact_message(text: str, message: str, fast: bool) -> None:
             "fig.yaml:1: not valid YAML: character U+2028 is not allowed (column 8)",
         ),
         (
-            "mass: 1\nsprings: [[mass, ground, 1]]\n---\n\ufeffmass: 1\nsprings: [[mass, ground, 1]]\n",
-            "fig.yaml:4: not valid YAML: character U+FEFF is not allowed (column 1)",
+            # At the start of a document a byte order mark is allowed (YAML 1.2); inside a line it is not.
+            "mass: 1\nsprings: [[mass, ground, 1]]\n---\nmass: 1\ufeff\nsprings: [[mass, ground, 1]]\n",
+            "fig.yaml:4: not valid YAML: character U+FEFF is not allowed (column 8)",
         ),
         ("# nothing but a comment\n", "fig.yaml: no system found: the file holds no YAML document"),
         ("", "fig.yaml: no system found: the file holds no YAML document"),
