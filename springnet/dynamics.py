@@ -101,12 +101,7 @@ def _magnitude(part: _Part) -> str:
 def _figure(part: _Part, what: str) -> float:
     """``part`` as a float; an :class:`UnsolvableError` naming ``what`` when it is beyond the
     range of floats, or below the normal range, where a float no longer holds its digits."""
-    try:
-        value = math.ldexp(*part)
-    except OverflowError:
-        value = math.inf
-    if math.isinf(value):
-        raise UnsolvableError(f"{what} is beyond the range of floating-point numbers ({_magnitude(part)})")
+    value = _finite(part, what)
     if part[0] != 0.0 and abs(value) < _TINY:
         raise UnsolvableError(
             f"{what} is below the range of floating-point numbers that keep their precision "

@@ -20,6 +20,7 @@ from fractions import Fraction
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from strategies import embed
 from typer.testing import CliRunner
 
 from springnet import Failure, Result, UnsolvableError, nodal, parallel, series, solve_text
@@ -488,22 +489,9 @@ def tree_exact(tree: tuple) -> Fraction:
     return a * b / (a + b) if tree[0] == "s" else a + b
 
 
-def lay_out(tree: tuple, a: str, b: str, springs: Springs, fresh: list[int]) -> None:
-    if tree[0] == "k":
-        springs.append((a, b, tree[1]))
-    elif tree[0] == "p":
-        lay_out(tree[1], a, b, springs, fresh)
-        lay_out(tree[2], a, b, springs, fresh)
-    else:
-        fresh[0] += 1
-        middle = f"n{fresh[0]}"
-        lay_out(tree[1], a, middle, springs, fresh)
-        lay_out(tree[2], middle, b, springs, fresh)
-
-
 def laid_out(tree: tuple) -> Springs:
     springs: Springs = []
-    lay_out(tree, "mass", "ground", springs, [0])
+    embed(tree, "mass", "ground", springs, [0])
     return springs
 
 
