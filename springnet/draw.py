@@ -28,6 +28,17 @@ def _pyplot() -> Any:
     return plt
 
 
+#: A name in a picture is clipped to this many characters: a long one would cover the rest.
+LABEL = 30
+
+
+def _clip(text: str, limit: int = LABEL) -> str:
+    """``text`` as a picture shows it: at most ``limit`` characters, ``…`` where cut;
+    matplotlib's mathtext ($) is escaped, so a name is drawn as written."""
+    text = text if len(text) <= limit else text[: limit - 1] + "…"
+    return text.replace("$", r"\$")
+
+
 def _save(fig: Any, out: IO[bytes], fmt: str) -> None:
     """``fig`` written to ``out`` as ``fmt`` (svg, png or pdf), then let go."""
     try:
@@ -92,15 +103,15 @@ def _draw_graph(ax: Any, graph: Any, system: System, title: str, unit: str) -> N
         if data.get("kind") == "damper":
             (x0, y0), (x1, y1) = pos[a], pos[b]
             ax.plot([x0, x1], [y0, y1], "--", color="tab:orange", lw=1.5)
-            label = f"{key}\nc={data['k']:.4g}"
+            label = f"{_clip(key)}\nc={data['k']:.4g}"
         elif math.isinf(data.get("k", 1.0)):
             (x0, y0), (x1, y1) = pos[a], pos[b]
             ax.plot([x0, x1], [y0, y1], "-", color="black", lw=4)
-            label = f"{key}\nrigid"
+            label = f"{_clip(key)}\nrigid"
         else:
             xs, ys = _zigzag(pos[a], pos[b], offset)
             ax.plot(xs, ys, "-", color="tab:blue", lw=1.2)
-            label = f"{key}\n{data['k']:.4g} {unit}"
+            label = f"{_clip(key)}\n{data['k']:.4g} {unit}"
         # At the spring as drawn, bowed aside like it and each at its own place along it, so
         # that parallel springs' labels do not cover one another.
         (x0, y0), (x1, y1) = pos[a], pos[b]
@@ -133,11 +144,11 @@ def _draw_graph(ax: Any, graph: Any, system: System, title: str, unit: str) -> N
             ax.plot([x - 0.08, x + 0.08], [y - 0.07, y - 0.07], color="black", lw=2)
             for i in range(5):
                 ax.plot([x - 0.08 + 0.04 * i, x - 0.11 + 0.04 * i], [y - 0.07, y - 0.11], color="black", lw=1)
-            ax.annotate(str(node), (x, y - 0.16), fontsize=7, ha="center")
+            ax.annotate(_clip(str(node)), (x, y - 0.16), fontsize=7, ha="center")
         else:
             ax.plot(x, y, "o", ms=6, color="black")
-            ax.annotate(str(node), (x, y + 0.06), fontsize=7, ha="center")
-    ax.set_title(title, fontsize=9)
+            ax.annotate(_clip(str(node)), (x, y + 0.06), fontsize=7, ha="center")
+    ax.set_title(_clip(title, 90), fontsize=9)
     ax.set_aspect("equal", adjustable="datalim")
     ax.axis("off")
 
@@ -215,7 +226,7 @@ def draw(results: list[Result], out: IO[bytes], fmt: str = "svg", *, steps: bool
             _draw_graph(ax, graph, view, title, unit)
         for ax in list(axes.flat)[len(stages) :]:
             ax.axis("off")
-        fig.suptitle(f"{r.name}: reduction to keq = {r.reduction.keq:.6g} {unit}" if r.reduction else r.name)
+        fig.suptitle(_clip(f"{r.name}: reduction to keq = {r.reduction.keq:.6g} {unit}" if r.reduction else r.name, 90))
     else:
         columns = min(2, len(networks))
         rows = math.ceil(len(networks) / columns)
@@ -243,7 +254,7 @@ def plot_motion(trajectories: list[Any], results: list[Result], out: IO[bytes], 
         unit = "m" if r.kind == "translational" else "rad"
         units.add(unit)
         how = getattr(trajectory, "motion", "")
-        label = f"{trajectory.name} ({unit})" + (f": {how}" if how else "")
+        label = f"{_clip(trajectory.name)} ({unit})" + (f": {how}" if how else "")
         (line,) = ax.plot(trajectory.t, trajectory.x, label=label)
         m = r.motion
         if m is not None and m.regime == "underdamped" and m.amplitude is not None:
@@ -252,7 +263,7 @@ def plot_motion(trajectories: list[Any], results: list[Result], out: IO[bytes], 
             ax.plot(trajectory.t, -envelope, "--", color=line.get_color(), lw=0.8)
     ax.set_xlabel("t (s)")
     ax.set_ylabel(" / ".join(f"{'x' if u == 'm' else 'θ'} ({u})" for u in sorted(units)))
-    ax.set_title("free motion" + (f": {results[0].name}" if len(results) == 1 else ""))
+    ax.set_title("free motion" + (f": {_clip(results[0].name)}" if len(results) == 1 else ""))
     ax.axhline(0, color="gray", lw=0.5)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
@@ -279,7 +290,7 @@ def plot_sweep(name: str, parameter: str, rows: list[dict[str, Any]], out: IO[by
             label="ζ",
         )
         twin.set_ylabel("ζ", color="tab:orange")
-    ax.set_title(f"{name}: f against {parameter}")
+    ax.set_title(_clip(f"{name}: f against {parameter}", 90))
     ax.grid(alpha=0.3)
     fig.tight_layout()
     _save(fig, out, fmt)

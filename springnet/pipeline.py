@@ -96,7 +96,8 @@ def _warnings(system: System, reduction: Reduction, damped: Damping | None) -> t
     ):
         if not unused:
             continue
-        names = ", ".join(unused) if len(unused) <= 8 else ", ".join(unused[:8]) + f" and {len(unused) - 8} more"
+        shown = [_clip(u, 40) for u in unused]
+        names = ", ".join(shown) if len(shown) <= 8 else ", ".join(shown[:8]) + f" and {len(shown) - 8} more"
         plural = f"{len(unused)} {what}s carry" if len(unused) > 1 else f"{what} {names} carries"
         head = f"{plural} no load and {'are' if len(unused) > 1 else 'is'} left out" + (
             f": {names}" if len(unused) > 1 else ""
@@ -129,10 +130,11 @@ def _hints(system: System, edges: tuple[Spring, ...], idle: set[str]) -> list[st
                 continue
             seen.add(n)
             close = difflib.get_close_matches(n, known, n=1, cutoff=0.6)
+            node = repr(_clip(n, 40))
             if close:
-                hints.append(f"node {n!r} is not a support or the mass: did you mean {close[0]!r}?")
+                hints.append(f"node {node} is not a support or the mass: did you mean {_clip(close[0], 40)!r}?")
             elif degree.get(n) == 1:
-                hints.append(f"node {n!r} holds only {e.name}: if it is fixed, list it in 'ground'")
+                hints.append(f"node {node} holds only {_clip(e.name, 40)}: if it is fixed, list it in 'ground'")
     return hints
 
 

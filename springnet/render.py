@@ -751,7 +751,8 @@ def diagnostics(outcome: Outcome) -> tuple[str, ...]:
     system = outcome.system
     line = system.line if system.line is not None else system.locate() if system.locate is not None else None
     where = f"{system.file}:{line}" if system.file is not None and line is not None else system.file or outcome.source
-    return tuple(f"{where}: warning: {outcome.name}: {w}" for w in outcome.warnings)
+    name = outcome.name if len(outcome.name) <= 60 else outcome.name[:59] + "…"
+    return tuple(f"{where}: warning: {name}: {w}" for w in outcome.warnings)
 
 
 #: What a rendered outcome carries besides its text: its lines for stderr, and whether it failed.

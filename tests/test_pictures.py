@@ -149,3 +149,19 @@ def test_a_picture_that_cannot_be_written_is_a_message_and_never_over_an_input(t
     assert runner.invoke(app, ["plot", DAMPED, "-o", str(target)]).exit_code == 0
     assert target.read_bytes().startswith(SIGNATURES[".png"]) and (target.stat().st_mode & 0o777) == 0o640
     assert sorted(p.name for p in tmp_path.iterdir()) == ["d.svg", "r.png"]
+
+
+def test_long_names_are_clipped_in_pictures_and_messages(tmp_path: Path) -> None:
+    from springnet.draw import LABEL, _clip
+
+    assert _clip("n" * 300) == "n" * (LABEL - 1) + "…" and _clip("a$b$") == r"a\$b\$"  # drawn as written
+    path = tmp_path / "long.yaml"
+    path.write_text(
+        f'name: "{"n" * 300}"\nmass: 1\nsprings: [{{name: "{"s" * 400}", between: [mass, far]}}, [mass, ground, 2]]\n'.replace(
+            "far]}", "far], k: 1}"
+        )
+    )
+    done = runner.invoke(app, ["draw", str(path), "-o", str(tmp_path / "long.svg")])
+    assert done.exit_code == 0 and (tmp_path / "long.svg").stat().st_size > 0
+    (warning,) = [line for line in done.stderr.splitlines() if ": warning: " in line]
+    assert len(warning) < 400 and "…" in warning
