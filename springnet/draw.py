@@ -11,6 +11,7 @@ import math
 from typing import IO, Any
 
 from .model import Result, Step, System
+from .units import si_label, stiffness_of
 
 #: Past this many springs a diagram is a hairball: springnet refuses to draw it.
 MAX_DRAWN = 400
@@ -213,10 +214,10 @@ def draw(results: list[Result], out: IO[bytes], fmt: str = "svg", *, steps: bool
     for r in networks:
         if len(r.system.springs) > MAX_DRAWN:
             raise ValueError(f"{r.name}: {len(r.system.springs)} springs are too many to draw (at most {MAX_DRAWN})")
-    unit = "N/m"
+    unit = si_label("stiffness")
     if steps:
         r = networks[0]
-        unit = "N·m/rad" if r.kind == "torsional" else "N/m"
+        unit = si_label(stiffness_of(r.kind))
         stages = _stages(r.system, r.reduction.steps if r.reduction else ())
         columns = min(3, len(stages))
         rows = math.ceil(len(stages) / columns)
@@ -232,7 +233,7 @@ def draw(results: list[Result], out: IO[bytes], fmt: str = "svg", *, steps: bool
         rows = math.ceil(len(networks) / columns)
         fig, axes = plt.subplots(rows, columns, figsize=(6 * columns, 5 * rows), squeeze=False)
         for ax, r in zip(axes.flat, networks, strict=False):
-            unit = "N·m/rad" if r.kind == "torsional" else "N/m"
+            unit = si_label(stiffness_of(r.kind))
             keq = r.reduction.keq if r.reduction is not None else math.nan
             title = f"{r.name}: keq = {keq:.6g} {unit}, f = {r.oscillation.frequency:.4g} Hz"
             _draw_graph(ax, _graph(r.system), r.system, title, unit)
@@ -251,7 +252,7 @@ def plot_motion(trajectories: list[Any], results: list[Result], out: IO[bytes], 
     fig, ax = plt.subplots(figsize=(8, 4.5))
     units = set()
     for trajectory, r in zip(trajectories, results, strict=True):
-        unit = "m" if r.kind == "translational" else "rad"
+        unit = si_label("length" if r.kind == "translational" else "angle")
         units.add(unit)
         how = getattr(trajectory, "motion", "")
         label = f"{_clip(trajectory.name)} ({unit})" + (f": {how}" if how else "")

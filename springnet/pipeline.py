@@ -12,6 +12,7 @@ from .errors import FreeBodyError, InputError, SpringnetError, StrictError, Unso
 from .loader import iter_systems
 from .model import Damping, Failure, Note, Oscillation, Outcome, Pendulum, Reduction, Result, Spring, System
 from .reduce import GROUND, node_map, reduce_system
+from .units import si_label, stiffness_of
 
 
 @dataclass(frozen=True)
@@ -44,7 +45,7 @@ def solve_system(system: System | Pendulum, options: Options | None = None) -> R
                 if reduction.keq == math.inf
                 else "keq is too small for floating-point numbers: springs in series combine to less than "
                 "the smallest positive one (4.94e-324 {0})"
-            ).format("N·m/rad" if system.kind == "torsional" else "N/m"),
+            ).format(si_label(stiffness_of(system.kind))),
             file=system.file,
             line=system.line,
             field="springs",

@@ -462,7 +462,9 @@ def _nodal_core(
         for v, edge in row.items():
             ends.setdefault(edge, (u, v))
     core = tuple((net.names[e], *ends[e], net.ks[e]) for e in left)
-    unit = "N·m/rad" if system.kind == "torsional" else "N/m"
+    from .units import si_label, stiffness_of
+
+    unit = si_label(stiffness_of(system.kind))
     try:
         keq = nodal.keq([(a, b, k) for _, a, b, k in core], system.mass_node, GROUND, unit=unit)
     except UnsolvableError as exc:

@@ -15,7 +15,7 @@ from typing import IO, Any
 import orjson
 
 from .model import Outcome, Result, note_text
-from .units import DIMENSIONS, quantity_text, unit_label
+from .units import DIMENSIONS, quantity_text, stiffness_of, unit_label
 
 CSV_COLUMNS = ("name", "source", "keq", "mass", "omega", "frequency", "period", "error")
 
@@ -115,7 +115,7 @@ def _in(dimension: str, units: Any) -> tuple[str, float]:
 
 def _stiffness(r: Result, units: Any) -> tuple[str, float]:
     """The unit a system's stiffnesses are shown in, and the factor from SI to it."""
-    return _in("torsional stiffness" if r.kind == "torsional" else "stiffness", units)
+    return _in(stiffness_of(r.kind), units)
 
 
 def _steps_headers(r: Result, units: Any = None) -> tuple[str, ...]:

@@ -368,6 +368,16 @@ def unit_label(unit: str) -> str:
     return re.sub(r"\*\*1(?![0-9.])", "", unit).replace("**2", "²").replace("**3", "³").replace("*", "·")
 
 
+def stiffness_of(kind: str) -> str:
+    """The dimension of a system's stiffnesses: N·m/rad for a rotor, N/m otherwise."""
+    return "torsional stiffness" if kind == "torsional" else "stiffness"
+
+
+def si_label(dimension: str) -> str:
+    """The SI unit of ``dimension`` as tables and messages write it (``N·m/rad``)."""
+    return unit_label(DIMENSIONS[dimension].si)
+
+
 def quantity_text(value: float, dimension: str, units: OutputUnits | None = None) -> str:
     """``value`` (SI) as a note writes it, in the chosen unit: ``0.0302 in``. An angle
     with no unit chosen is in degrees, as people read angles (``30°``)."""
@@ -417,7 +427,7 @@ class OutputUnits:
 
     def sensitivity(self, kind: str) -> tuple[str, float]:
         """The unit of ∂f/∂k (frequency per stiffness) and the factor from SI to it."""
-        stiffness = "torsional stiffness" if kind == "torsional" else "stiffness"
+        stiffness = stiffness_of(kind)
         unit = f"{self.unit('frequency')}/({self.unit(stiffness)})"
         return unit, self.factor("frequency") / self.factor(stiffness)
 
@@ -435,7 +445,7 @@ class OutputUnits:
                 dimension = dims[1] if rotational else dims[0]
                 out[key] = out[key] * self.factor(dimension)
                 units[key] = self.unit(dimension)
-        stiffness = "torsional stiffness" if kind == "torsional" else "stiffness"
+        stiffness = stiffness_of(kind)
         nested = {
             "steps": {"k": stiffness},
             "springs": {

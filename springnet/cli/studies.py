@@ -14,6 +14,7 @@ from ..model import Failure, Result
 from ..perf import collect_automatically
 from ..pipeline import response as trajectory
 from ..pipeline import solve_text
+from ..units import stiffness_of
 from .app import EXIT_FAILED, EXIT_OK, app
 from .files import PerSystem, drawing, picture, picture_path
 from .inputs import each_file, sources_of
@@ -205,7 +206,7 @@ def sweep(
                 with drawing():
                     picture(path, plot_sweep, r.name, parameter, drawn)
 
-    stiffnesses = sorted({"torsional stiffness" if r.kind == "torsional" else "stiffness" for r, *_ in plans})
+    stiffnesses = sorted({stiffness_of(r.kind) for r, *_ in plans})
     labels = {
         parameter: sorted({dimension for _, _, dimension, _ in plans}),
         "keq": stiffnesses,
@@ -231,7 +232,7 @@ def _row_units(kind: str, dimensions: dict[str, str], units: Any) -> dict[str, A
     units were asked for (each row its own: a torsional κ is not in N/m)."""
     if units is None:
         return {}
-    stiffness = "torsional stiffness" if kind == "torsional" else "stiffness"
+    stiffness = stiffness_of(kind)
     dims = {"keq": stiffness, "frequency": "frequency", **dimensions}
     return {"units": {key: units.unit(d) for key, d in dims.items()}}
 
@@ -241,7 +242,7 @@ def _in_units(row: dict[str, Any], kind: str, dimensions: dict[str, str], units:
     the dimension of each key beyond keq, frequency, target and achieved)."""
     if units is None:
         return row
-    stiffness = "torsional stiffness" if kind == "torsional" else "stiffness"
+    stiffness = stiffness_of(kind)
     dims = {"keq": stiffness, "frequency": "frequency", **dimensions}
     return {k: v * units.factor(dims[k]) if k in dims and isinstance(v, float) else v for k, v in row.items()}
 
