@@ -555,7 +555,7 @@ def _expand(
     for octave in range(1, SEARCH_OCTAVES):
         for side in sorted(open_sides):
             u = u0 + side * octave * math.log(2)
-            f = measure(u) if abs(u) < 745 else None
+            f = measure(u) if abs(u) < 708 else None  # normal floats only: e^±708 ≈ 1e±307
             if f is None or not math.isfinite(f):
                 open_sides.discard(side)
                 continue
@@ -627,7 +627,7 @@ def _out_of_reach(seen: list[tuple[float, float]], target: float, quantity: str,
     head = f"the target {shown(1.0 / target if quantity == 'period' else target)} cannot be reached by varying {p.name}"
     values = [f for _, f in seen]
     low, high = min(values), max(values)
-    if high - low <= 1e-12 * high:
+    if high - low <= 1e-9 * high:  # (rounding at subnormal values moves f in its last digits)
         return f"{head}: {symbol} does not depend on {p.name} ({shown(values[0])})"
     goal = 1.0 / target if quantity == "period" else target
     inner = values.index(high if goal > high else low)

@@ -217,3 +217,14 @@ def test_every_command_that_solves_warns_and_strict_fails(command: list[str], tm
     assert warned.exit_code == 0 and f"{path}:1: warning: t: spring k2 carries no load" in warned.stderr
     strict = runner.invoke(app, [command[0], str(path), *command[1:], "--strict"])
     assert strict.exit_code == 1 and f"{path}:5: springs[1]: spring k2 carries no load" in strict.stderr
+
+
+def test_a_parameter_f_does_not_depend_on_is_said_so() -> None:
+    # With k_G given, J = m·(k_G² + r²) and m·g·r both scale with m: f = √(g·r/(k_G² + r²))/2π.
+    (rod,) = load("kind: compound\nweight: 10\npivot_to_cm: 0.5\nradius_of_gyration_cm: 0.3\n")
+    with pytest.raises(UnsolvableError) as caught:
+        design(rod, "weight", 2.0)
+    f = math.sqrt(G * 0.5 / (0.3**2 + 0.5**2)) / TAU
+    assert caught.value.message == (
+        f"the target 2 Hz cannot be reached by varying weight: f does not depend on weight ({f:.6g} Hz)"
+    )
