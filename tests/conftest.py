@@ -3,17 +3,15 @@
 from __future__ import annotations
 
 from collections.abc import Iterable
+from typing import Any
 
 import numpy as np
 import pytest
 
 
-def nodal_keq(springs: Iterable[tuple[str, str, float]], mass: str, ground: Iterable[str]) -> float:
-    """keq at ``mass`` by nodal analysis: a unit force at the mass, keq = 1 / x_mass.
-
-    Only the part of the network connected to the mass is assembled, so springs elsewhere
-    cannot make the stiffness matrix singular.
-    """
+def grounded(springs: Iterable[tuple[str, str, Any]], mass: str, ground: Iterable[str]) -> tuple[list[Any], set[str]]:
+    """The springs with every support as one node "⏚", and the nodes joined to the mass
+    (which must reach "⏚"): what the oracles assemble their Laplacian from."""
     supports = set(ground)
     edges = [("⏚" if a in supports else a, "⏚" if b in supports else b, k) for a, b, k in springs]
     adjacency: dict[str, set[str]] = {}
@@ -27,6 +25,16 @@ def nodal_keq(springs: Iterable[tuple[str, str, float]], mass: str, ground: Iter
                 reach.add(n)
                 stack.append(n)
     assert "⏚" in reach, "oracle: the mass is not connected to ground"
+    return edges, reach
+
+
+def nodal_keq(springs: Iterable[tuple[str, str, float]], mass: str, ground: Iterable[str]) -> float:
+    """keq at ``mass`` by nodal analysis: a unit force at the mass, keq = 1 / x_mass.
+
+    Only the part of the network connected to the mass is assembled, so springs elsewhere
+    cannot make the stiffness matrix singular.
+    """
+    edges, reach = grounded(springs, mass, ground)
     free = sorted(n for n in reach if n != "⏚")
     index = {n: i for i, n in enumerate(free)}
     K = np.zeros((len(free), len(free)))

@@ -18,6 +18,7 @@ from collections.abc import Iterable
 from fractions import Fraction
 
 import pytest
+from conftest import grounded
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from strategies import embed
@@ -46,18 +47,7 @@ class Exact:
 
     def __init__(self, springs: Springs, mass: str = "mass", supports: Iterable[str] = ("ground",)) -> None:
         fixed = set(supports)
-        self.springs = [("⏚" if a in fixed else a, "⏚" if b in fixed else b, Fraction(k)) for a, b, k in springs]
-        adjacency: dict[str, set[str]] = {}
-        for a, b, _ in self.springs:
-            adjacency.setdefault(a, set()).add(b)
-            adjacency.setdefault(b, set()).add(a)
-        reach, stack = {mass}, [mass]
-        while stack:
-            for other in adjacency.get(stack.pop(), ()):
-                if other not in reach:
-                    reach.add(other)
-                    stack.append(other)
-        assert "⏚" in reach, "oracle: the mass is not joined to a support"
+        self.springs, reach = grounded([(a, b, Fraction(k)) for a, b, k in springs], mass, fixed)
         free = [mass, *sorted(n for n in reach if n not in ("⏚", mass))]
         self.index = {n: i for i, n in enumerate(free)}
         size = len(free)
