@@ -9,6 +9,11 @@ from __future__ import annotations
 from typing import TypeVar
 
 
+def clipped(text: str, limit: int = 40) -> str:
+    """``text`` as a message echoes it: at most ``limit`` characters, ``…`` where cut."""
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
 class SpringnetError(Exception):
     """Root of every error springnet raises for a user's input.
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from . import yamlio
-from .errors import FieldError, InputError, SpringnetError
+from .errors import FieldError, InputError, SpringnetError, clipped
 from .model import Failure, Pendulum, Spring, System
 from .perf import no_gc
 from .yamlio import field_name
@@ -47,14 +47,10 @@ STANDARD_GRAVITY = 9.80665  # m/s²
 RIGID = "rigid"
 
 
-def _clip(text: str, limit: int = 40) -> str:
-    return text if len(text) <= limit else text[: limit - 1] + "…"
-
-
 def _shown(value: Any) -> str:
     """A value as the message quotes it: text in quotes, numbers as written."""
     if isinstance(value, str):
-        return repr(_clip(value))
+        return repr(clipped(value))
     if value is None:
         return "nothing (null)"
     if isinstance(value, bool):
@@ -67,7 +63,7 @@ def _shown(value: Any) -> str:
         return "a list"
     if isinstance(value, int) and value.bit_length() > 10_000:
         return "a number of thousands of digits"
-    return _clip(str(value))
+    return clipped(str(value))
 
 
 # Integers that yaml-rs reads whose text is not what str() gives back: 007, +7, 1_000, 0x1F.
@@ -127,7 +123,7 @@ class Origin:
 
     def data(self) -> Any:
         document = yamlio.Document(self.doc.doc.text, self.doc.file, self.doc.doc.offset)
-        document._load(yamlio.fast_loader())
+        document._load()
         if document.error is not None:
             raise document.error
         data = document.data
@@ -167,9 +163,9 @@ def _positive(
         if x > 0.0 and math.isfinite(x):
             return x
     if isinstance(written, str) and dimension is not None:
-        got = repr(_clip(written))
+        got = repr(clipped(written))
     else:
-        got = _clip(doc.text(path, value)) if number else _shown(value)  # a number as written: 1e400, not .inf
+        got = clipped(doc.text(path, value)) if number else _shown(value)  # a number as written: 1e400, not .inf
     hint = ""
     if what == "stiffness" and isinstance(value, str):
         hint = "; did you mean 'rigid'?" if difflib.get_close_matches(value, [RIGID]) else " (or 'rigid')"
@@ -210,7 +206,7 @@ def _force(doc: _Document, value: Any, dimension: str = "force") -> float:
     number = isinstance(value, (int, float)) and not isinstance(value, bool)
     if number and value != 0 and -_LARGEST <= value <= _LARGEST:  # NaN fails this too
         return float(value)
-    got = _clip(doc.text(("force",), value)) if number else _shown(value)
+    got = clipped(doc.text(("force",), value)) if number else _shown(value)
     raise doc.error(("force",), f"force must be a finite, non-zero number (N), got {got}")
 
 
@@ -426,7 +422,7 @@ def _finite(doc: _Document, path: Path, value: Any, what: str, dimension: str | 
     number = isinstance(value, (int, float)) and not isinstance(value, bool)
     if number and -_LARGEST <= value <= _LARGEST:
         return float(value)
-    got = _clip(doc.text(path, value)) if number else _shown(value)
+    got = clipped(doc.text(path, value)) if number else _shown(value)
     raise doc.error(path, f"{what} must be a finite number, got {got}")
 
 
@@ -668,7 +664,7 @@ def _printable(
     for path, text in places:
         if not text.isprintable():
             bad = next(c for c in text if not c.isprintable())
-            raise doc.error(path, f"a name must be printable text, got {ascii(_clip(text))} (with U+{ord(bad):04X})")
+            raise doc.error(path, f"a name must be printable text, got {ascii(clipped(text))} (with U+{ord(bad):04X})")
 
 
 def _stem(file: str) -> str:
@@ -676,22 +672,19 @@ def _stem(file: str) -> str:
     return base.rsplit(".", 1)[0] if "." in base.lstrip(".") else base
 
 
-def iter_systems(
-    text: str | Iterable[str], file: str = "<input>", *, fast: bool = True
-) -> Iterator[System | Pendulum | Failure]:
+def iter_systems(text: str | Iterable[str], file: str = "<input>") -> Iterator[System | Pendulum | Failure]:
     """Each system in ``text``, or a :class:`Failure` for each one that cannot be read.
 
     A file holds one system per YAML document (documents separated by ``---``), or a
     document ``systems: [...]`` with a list of them. Systems are numbered in file order
-    (``file#1``, ``file#2``, …); a document that is not valid YAML counts as one. ``fast``
-    picks the parser (see :mod:`springnet.yamlio`). ``text`` may be a stream of lines
+    (``file#1``, ``file#2``, …); a document that is not valid YAML counts as one. ``text`` may be a stream of lines
     (an open file, ``sys.stdin``): each system is then yielded as soon as its document
     has been read.
     """
     number = 0
     documents = 0
     marked = False  # a '---' seen: the file has documents, all of them empty
-    for document in yamlio.iter_documents(text, file, fast=fast):
+    for document in yamlio.iter_documents(text, file):
         documents += 1
         found = document_systems(document, number)
         if not found and "---" in document.text:
@@ -742,10 +735,10 @@ def _one(doc: _Document, data: Any, number: int) -> System | Pendulum | Failure:
         return Failure(name=name, source=f"{doc.file}#{number}", error=exc)
 
 
-def load(text: str, file: str = "<input>", *, fast: bool = True) -> list[System | Pendulum]:
+def load(text: str, file: str = "<input>") -> list[System | Pendulum]:
     """Every system in ``text``; raises the first input error instead of reporting it."""
     systems = []
-    for item in iter_systems(text, file, fast=fast):
+    for item in iter_systems(text, file):
         if isinstance(item, Failure):
             raise item.error
         systems.append(item)

@@ -59,11 +59,11 @@ def _chunks(text: str, file: str) -> Iterator[list[Item]]:
         yield batch
 
 
-def _work(job: tuple[str, list[Item], Options | None, bool, str | None, Any]) -> list[Any]:
+def _work(job: tuple[str, list[Item], Options | None, str | None, Any]) -> list[Any]:
     """One chunk read and solved (in a worker process); rendered there too when ``fmt`` is
     a machine format, since sending text back costs a fraction of sending the results."""
-    file, items, options, fast, fmt, units = job
-    outcomes, exact = _solve(file, items, options, fast)
+    file, items, options, fmt, units = job
+    outcomes, exact = _solve(file, items, options)
     collected(len(outcomes))
     if fmt is None:
         return [outcomes, exact]
@@ -72,14 +72,13 @@ def _work(job: tuple[str, list[Item], Options | None, bool, str | None, Any]) ->
     return [[rendered(o, fmt, units) for o in outcomes], exact]
 
 
-def _solve(file: str, items: list[Item], options: Options | None, fast: bool) -> tuple[list[Outcome], bool]:
+def _solve(file: str, items: list[Item], options: Options | None) -> tuple[list[Outcome], bool]:
     """The chunk's outcomes, numbered as the main process foresaw (one system a document),
     and whether that was so: the loader, not a guess, says how many systems each holds."""
-    loader = yamlio.fast_loader() if fast else None
     out: list[Outcome] = []
     exact = True
     for text, offset, number, stopped in items:
-        found = document_systems(_document(text, file, offset, stopped, loader), number - 1)
+        found = document_systems(_document(text, file, offset, stopped), number - 1)
         exact = exact and len(found) == 1
         for item in found:
             outcome = solve_item(item, options)
@@ -89,10 +88,10 @@ def _solve(file: str, items: list[Item], options: Options | None, fast: bool) ->
     return out, exact
 
 
-def _document(text: str, file: str, offset: int, stopped: str | None, loader: Any) -> yamlio.Document:
+def _document(text: str, file: str, offset: int, stopped: str | None) -> yamlio.Document:
     document = yamlio.Document(text, file, offset)
     if stopped is None:
-        document._load(loader)
+        document._load()
     else:
         document.error = YAMLSyntaxError(stopped, file=file, line=offset)
     return document
@@ -103,14 +102,12 @@ def _in_order(
     batches: Iterator[list[Item]],
     number: int,
     options: Options | None,
-    fast: bool,
 ) -> Iterator[Outcome]:
     """The systems of ``batches`` solved here, numbered on from ``number`` as the loader
     counts them: the rest of a batch whose documents the main process had miscounted."""
-    loader = yamlio.fast_loader() if fast else None
     for batch in batches:
         for text, offset, _, stopped in batch:
-            found = document_systems(_document(text, file, offset, stopped, loader), number)
+            found = document_systems(_document(text, file, offset, stopped), number)
             number += len(found)
             for item in found:
                 yield solve_item(item, options)
@@ -122,7 +119,6 @@ def solve_parallel(
     options: Options | None = None,
     *,
     jobs: int = 2,
-    fast: bool = True,
     fmt: str | None = None,
     units: Any = None,
 ) -> Iterator[Any]:
@@ -132,12 +128,12 @@ def solve_parallel(
     message or ``None``) instead, rendered by the worker.
     """
     if jobs <= 1 or _SYSTEMS_LIST.search(text):
-        yield from _rendered(solve_text(text, file, options, fast=fast), fmt, units)
+        yield from _rendered(solve_text(text, file, options), fmt, units)
         return
     chunks = _chunks(text, file)
     first = next(chunks, None)
     if first is None:  # nothing to share out: the one-process path says what is wrong
-        yield from _rendered(solve_text(text, file, options, fast=fast), fmt, units)
+        yield from _rendered(solve_text(text, file, options), fmt, units)
         return
     import itertools
     import multiprocessing
@@ -153,7 +149,7 @@ def solve_parallel(
         def hand_out() -> None:
             batch = next(batches, None)
             if batch is not None:
-                window.append((batch, pool.apply_async(_work, ((file, batch, options, fast, fmt, units),))))
+                window.append((batch, pool.apply_async(_work, ((file, batch, options, fmt, units),))))
 
         for _ in range(IN_FLIGHT * jobs):
             hand_out()
@@ -170,11 +166,11 @@ def solve_parallel(
             # numbered by the loader, as one process numbers it.
             rest = itertools.chain([batch], [b for b, _ in window], batches)
             window.clear()
-            for outcome in _rendered(_in_order(file, rest, batch[0][2] - 1, options, fast), fmt, units):
+            for outcome in _rendered(_in_order(file, rest, batch[0][2] - 1, options), fmt, units):
                 emitted += 1
                 yield outcome
     if not emitted:  # no system at all: what one process says of such a file
-        yield from _rendered(solve_text(text, file, options, fast=fast), fmt, units)
+        yield from _rendered(solve_text(text, file, options), fmt, units)
 
 
 def _rendered(outcomes: Iterator[Outcome], fmt: str | None, units: Any) -> Iterator[Any]:

@@ -8,7 +8,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from .dynamics import damping, free_motion, natural, pendulum_amplitude, period_at_amplitude, sample
-from .errors import FreeBodyError, InputError, SpringnetError, StrictError, UnsolvableError
+from .errors import FreeBodyError, InputError, SpringnetError, StrictError, UnsolvableError, clipped
 from .loader import iter_systems
 from .model import Damping, Failure, Note, Oscillation, Outcome, Pendulum, Reduction, Result, Spring, System
 from .reduce import GROUND, node_map, reduce_system
@@ -97,7 +97,7 @@ def _warnings(system: System, reduction: Reduction, damped: Damping | None) -> t
     ):
         if not unused:
             continue
-        shown = [_clip(u, 40) for u in unused]
+        shown = [clipped(u, 40) for u in unused]
         names = ", ".join(shown) if len(shown) <= 8 else ", ".join(shown[:8]) + f" and {len(shown) - 8} more"
         plural = f"{len(unused)} {what}s carry" if len(unused) > 1 else f"{what} {names} carries"
         head = f"{plural} no load and {'are' if len(unused) > 1 else 'is'} left out" + (
@@ -131,11 +131,11 @@ def _hints(system: System, edges: tuple[Spring, ...], idle: set[str]) -> list[st
                 continue
             seen.add(n)
             close = difflib.get_close_matches(n, known, n=1, cutoff=0.6)
-            node = repr(_clip(n, 40))
+            node = repr(clipped(n, 40))
             if close:
-                hints.append(f"node {node} is not a support or the mass: did you mean {_clip(close[0], 40)!r}?")
+                hints.append(f"node {node} is not a support or the mass: did you mean {clipped(close[0], 40)!r}?")
             elif degree.get(n) == 1:
-                hints.append(f"node {node} holds only {_clip(e.name, 40)}: if it is fixed, list it in 'ground'")
+                hints.append(f"node {node} holds only {clipped(e.name, 40)}: if it is fixed, list it in 'ground'")
     return hints
 
 
@@ -244,15 +244,13 @@ def _representable(system: System | Pendulum, extra: dict[str, float]) -> None:
             )
 
 
-def solve_text(
-    text: str | Iterable[str], file: str = "<input>", options: Options | None = None, *, fast: bool = True
-) -> Iterator[Outcome]:
+def solve_text(text: str | Iterable[str], file: str = "<input>", options: Options | None = None) -> Iterator[Outcome]:
     """Every system in ``text`` (the text, or a stream of its lines), solved, or a
     :class:`Failure` saying why not; from a stream, each as soon as it has been read.
 
     A user's mistake in one system never stops the others; nothing here raises for one.
     """
-    return solve_items(iter_systems(text, file, fast=fast), options)
+    return solve_items(iter_systems(text, file), options)
 
 
 def solve_items(items: Iterable[System | Pendulum | Failure], options: Options | None = None) -> Iterator[Outcome]:
@@ -276,7 +274,7 @@ def solve_item(item: System | Pendulum | Failure, options: Options | None = None
     except SpringnetError as exc:
         error = exc
     except Exception as exc:  # noqa: BLE001 - a bug must cost this system alone, never the batch
-        error = UnsolvableError(f"internal error ({type(exc).__name__}: {_clip(str(exc))}); please report it")
+        error = UnsolvableError(f"internal error ({type(exc).__name__}: {clipped(str(exc), 120)}); please report it")
     # Errors from deep in the solve know nothing of the file: say where the system is.
     if error.file is None:
         error.file = item.file
@@ -297,10 +295,6 @@ def _strict(system: System | Pendulum, result: Result) -> StrictError:
     line = system.locate((key, index)) if system.locate is not None and index is not None else None
     field = f"{key}[{index}]" if index is not None else key
     return StrictError("; ".join(result.warnings) + " (--strict)", file=system.file, line=line, field=field)
-
-
-def _clip(text: str, limit: int = 120) -> str:
-    return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
 @dataclass(frozen=True)

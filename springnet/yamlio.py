@@ -1,22 +1,20 @@
 """YAML text → plain Python data, safely, with line numbers on demand.
 
-Two parsers, chosen on measurement (see ``benchmarks/``):
+One parser of data, and one of places:
 
-- **yaml-rs** (Rust) reads every document on the fast path: about ten times faster than
-  PyYAML's C loader on a 10^5-spring file; it refuses duplicate keys and bounds alias
+- **yaml-rs** (Rust) reads every document's data: about ten times faster than PyYAML's C
+  loader on a 10^5-spring file. It reads scalars by the YAML 1.2 core schema (``yes``,
+  ``on`` and ``no`` are text, ``1e3`` a number), refuses duplicate keys and bounds alias
   expansion, but has no line numbers and ignores tags.
-- **PyYAML's composer** (its C parser, nodes with marks) is the exact path: it runs on a
-  document only when the fast path cannot be trusted with it (a tag, a ``...`` line, or an
-  error from yaml-rs) and, lazily, when an error message needs a line.
+- **PyYAML's composer** (its C parser, nodes with marks) never gives data: it runs only
+  when a message needs a place, lazily — the line of a field the loader refuses, and for
+  a document yaml-rs refuses, where and why (a duplicate key, an unclosed bracket, a tab).
+  Its scalars are read by yaml-rs's rules (:func:`plain_scalar`) so that a path the loader
+  names is found in its tree.
 
-Both read scalars by yaml-rs's rules (the YAML 1.2 core schema, with ``_`` allowed between
-digits and ``0b`` binary), emulated in :func:`plain_scalar` for the exact path, so ``yes``,
-``on`` and ``no`` are text and ``1e3`` is a number; the tests check that they give the same
-data. Where one refuses what the other takes (nesting deeper than yaml-rs's limit, alias
-expansion past one budget but not the other), the exact path has the last word. Before
-either runs, a document is refused for a character YAML forbids and for any explicit tag
-(no Python objects, ever); duplicate keys are errors, and alias expansion has a budget, so
-a "billion laughs" file fails at once.
+Before yaml-rs runs, a document is refused for a character YAML forbids, a merge key and
+any explicit tag (no Python objects, ever), so a "billion laughs" or a ``!!python`` tag
+fails at once, with its line.
 
 Documents are split at their ``---`` lines before parsing, so each is parsed on its own:
 one bad document leaves the others readable, and the documents stream one at a time.
@@ -29,7 +27,7 @@ import re
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
-from .errors import YAMLSyntaxError, bare
+from .errors import YAMLSyntaxError, bare, clipped
 from .perf import no_gc
 
 Path = tuple[str | int, ...]
@@ -37,6 +35,7 @@ Path = tuple[str | int, ...]
 #: Aliases may at most multiply a document's own size (in nodes) by this, plus a margin.
 MAX_ALIAS_GROWTH = 10
 ALIAS_MARGIN = 10_000
+_ALIAS_BOMB = "alias expansion is too large: this file expands to too many values (an alias bomb?)"
 #: Lists and mappings nest at most this deep; a spring network needs five levels.
 MAX_DEPTH = 64
 
@@ -181,9 +180,7 @@ class _Builder:
         depth = len(path)
         self.budget -= 1
         if self.budget < 0:
-            raise self.error(
-                node, "alias expansion is too large: this file expands to too many values (an alias bomb?)"
-            )
+            raise self.error(node, _ALIAS_BOMB)
         if depth > MAX_DEPTH:
             raise self.error(node, f"lists and mappings are nested more than {MAX_DEPTH} deep")
         tag = node.tag
@@ -317,35 +314,49 @@ def _first_tag(text: str, file: str, offset: int) -> tuple[YAMLSyntaxError | Non
     return None, True
 
 
-def _fast_loader() -> Callable[[str], Any] | None:
-    try:
-        import yaml_rs
-    except ImportError:  # pragma: no cover - yaml-rs is a dependency; PyYAML still works
-        return None
-    return _yaml_rs_loads(yaml_rs.AliasLimits(max_total_replayed_events=MAX_REPLAYED))
-
-
 #: Events yaml-rs may replay for aliases in one document.
 MAX_REPLAYED = 1_000_000
 
-
-def _yaml_rs_loads(limits: Any) -> Callable[[str], Any]:
-    import yaml_rs
-
-    def load(text: str) -> Any:
-        return yaml_rs.loads(text, parse_datetime=False, alias_limits=limits)
-
-    return load
+_LOADS: list[Callable[[str], Any]] = []
 
 
-_FAST: list[Callable[[str], Any] | None] = []
+def data_loader() -> Callable[[str], Any]:
+    """yaml-rs's ``loads`` with springnet's settings: the one parser of data."""
+    if not _LOADS:
+        import yaml_rs
+
+        limits = yaml_rs.AliasLimits(max_total_replayed_events=MAX_REPLAYED)
+
+        def load(text: str) -> Any:
+            return yaml_rs.loads(text, parse_datetime=False, alias_limits=limits)
+
+        _LOADS.append(load)
+    return _LOADS[0]
 
 
-def fast_loader() -> Callable[[str], Any] | None:
-    """yaml-rs's ``loads`` with springnet's settings, or ``None`` to use PyYAML alone."""
-    if not _FAST:
-        _FAST.append(_fast_loader())
-    return _FAST[0]
+# Where yaml-rs says it stopped: "YAML parse error at line 3, column 2".
+_RS_PLACE = re.compile(r"at line (\d+), column (\d+)")
+
+
+def _refusal(exc: Exception, document: str, file: str, offset: int, start: int) -> YAMLSyntaxError:
+    """A message for what yaml-rs refuses and PyYAML would read: yaml-rs's own reason
+    (its last line: the first ones quote the text) and place."""
+    text = str(exc)
+    if "alias replay limit" in text:
+        return YAMLSyntaxError(_ALIAS_BOMB, file=file, line=start)
+    place = _RS_PLACE.search(text)
+    reason = text.strip().rsplit("\n", 1)[-1].strip()
+    if place is not None:
+        line, column = int(place[1]), int(place[2])
+        here = document.split("\n", line)[line - 1] if line <= document.count("\n") + 1 else ""
+        tab = here.rfind(":\t", 0, column) + 2  # yaml-rs points past the tab
+        if "must be followed by" in reason and tab > 1:
+            reason = f"a tab after ':' (column {tab}): separate a key from its value with a space"
+        else:
+            reason = f"{reason} (column {column})"
+    return YAMLSyntaxError(
+        f"not valid YAML: {clipped(reason, 120)}", file=file, line=offset + int(place[1]) if place else start
+    )
 
 
 class Document:
@@ -367,27 +378,33 @@ class Document:
         self.hidden: bool | None = None  # the loader's note: a backslash or control that a name could hold
         self._nodes: Any = None
 
-    def _load(self, fast: Callable[[str], Any] | None) -> None:
+    def _load(self) -> None:
+        """Read the document: ``data``, or ``error`` saying where and why it cannot be read."""
         text = self.text
         self.error = _forbidden_character(text, self.file, self.offset) or _merge_key(text, self.file, self.offset)
         # str's own search first: it is ten times quicker than the regex over a big file.
         if self.error is None and "!" in text and _tag_possible(text):
             self.error, readable = _first_tag(text, self.file, self.offset)
-            if not readable:  # the tokenizer stopped: yaml-rs, which ignores tags, may not read it
-                fast = None
+            if self.error is None and not readable:
+                # The tokenizer stopped before the end: a tag may sit past where it stopped,
+                # and yaml-rs ignores tags. What stopped it is the error.
+                self.error = self._located()
         if self.error is not None:
             return
-        if fast is not None:
-            try:
-                with no_gc():
-                    self.data = fast(text)
-                return
-            except Exception:  # noqa: BLE001 - any complaint: the exact path says what it is
-                pass
         try:
-            self.data, self._nodes = exact_load(text, self.file, self.offset)
+            with no_gc():
+                self.data = data_loader()(text)
+        except Exception as exc:  # noqa: BLE001 - any refusal becomes a located message
+            self.error = self._located() or _refusal(exc, text, self.file, self.offset, self.start)
+
+    def _located(self) -> YAMLSyntaxError | None:
+        """PyYAML's composer's error for the document, with its line, or ``None`` if it
+        reads it (its data is never used: only yaml-rs's is)."""
+        try:
+            _, self._nodes = exact_load(self.text, self.file, self.offset)
         except YAMLSyntaxError as exc:
-            self.error = bare(exc)
+            return bare(exc)
+        return None
 
     @property
     def start(self) -> int:
@@ -629,8 +646,8 @@ def documents(text: str | Iterable[str], file: str) -> Iterator[tuple[str, int]]
     yield from _stream_lines(guarded) if ndjson else split_stream(guarded)
 
 
-def iter_documents(text: str | Iterable[str], file: str, *, fast: bool = True) -> Iterator[Document]:
-    """Each document of ``text``, read, one at a time (``fast=False``: PyYAML alone).
+def iter_documents(text: str | Iterable[str], file: str) -> Iterator[Document]:
+    """Each document of ``text``, read, one at a time.
 
     ``text`` is the whole text, or the text in pieces as it is read (an open text file
     gives its lines; any blocks will do): then each document is read as soon as it ends,
@@ -638,14 +655,13 @@ def iter_documents(text: str | Iterable[str], file: str, *, fast: bool = True) -
     JSON is YAML, and is read as such (duplicate keys are errors there too); NDJSON is
     read a line at a time, each line a document.
     """
-    loader = fast_loader() if fast else None
     # A whole text is a stream of one piece: one splitter, one line splitter, for every path.
     chunks = documents(text, file)
     try:
         for chunk, offset in chunks:
             doc = Document(chunk, file, offset)
             del chunk
-            doc._load(loader)
+            doc._load()
             yield doc
             del doc  # not held while the next document is read
     except StreamError as exc:  # the rest cannot be read: this is the last document

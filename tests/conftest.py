@@ -52,12 +52,6 @@ def nodal_keq(springs: Iterable[tuple[str, str, float]], mass: str, ground: Iter
     return 1.0 / x[index[mass]]
 
 
-@pytest.fixture(params=[True, False], ids=["yaml-rs", "pyyaml"])
-def fast(request: pytest.FixtureRequest) -> bool:
-    """Run on both parsers' paths (yaml-rs fast, PyYAML exact): they must agree exactly."""
-    return bool(request.param)
-
-
 @pytest.fixture
 def fig28_text() -> str:
     from pathlib import Path

@@ -6,13 +6,13 @@ import textwrap
 
 import pytest
 
-from springnet import Failure, FieldError, SpringnetError, YAMLSyntaxError, solve_text
+from springnet import Failure, FieldError, Result, SpringnetError, YAMLSyntaxError, solve_text
 
 GOOD = "  - [mass, ground, 100]\n"
 
 
-def messages(text: str, fast: bool = True, file: str = "fig.yaml") -> list[str]:
-    return [str(o.error) for o in solve_text(textwrap.dedent(text), file, fast=fast) if isinstance(o, Failure)]
+def messages(text: str, file: str = "fig.yaml") -> list[str]:
+    return [str(o.error) for o in solve_text(textwrap.dedent(text), file) if isinstance(o, Failure)]
 
 
 @pytest.mark.parametrize(
@@ -173,8 +173,8 @@ def messages(text: str, fast: bool = True, file: str = "fig.yaml") -> list[str]:
         ),
     ],
 )
-def test_exact_message(text: str, message: str, fast: bool) -> None:
-    assert messages(text, fast) == [message]
+def test_exact_message(text: str, message: str) -> None:
+    assert messages(text) == [message]
 
 
 @pytest.mark.parametrize(
@@ -236,6 +236,15 @@ def test_exact_message(text: str, message: str, fast: bool) -> None:
             "mass: 1\nsprings: [[mass, ground, 1]]\n---\nmass: 1\ufeff\nsprings: [[mass, ground, 1]]\n",
             "fig.yaml:4: not valid YAML: character U+FEFF is not allowed (column 8)",
         ),
+        # What yaml-rs refuses and PyYAML would read is refused, in yaml-rs's words, at its place.
+        (
+            "mass:\t1\nsprings: [[mass, ground, 1]]\n",
+            "fig.yaml:1: not valid YAML: a tab after ':' (column 6): separate a key from its value with a space",
+        ),
+        (
+            "mass: 1\nsprings:\n  - [mass, ground, 1]\nname: [\nx: 1\n  - ]\n",
+            "fig.yaml:5: not valid YAML: invalid indentation (column 1)",
+        ),
         ("# nothing but a comment\n", "fig.yaml: no system found: the file holds no YAML document"),
         ("", "fig.yaml: no system found: the file holds no YAML document"),
         ("---\n---\n", "fig.yaml: no system found: the file holds only empty documents"),
@@ -243,22 +252,22 @@ def test_exact_message(text: str, message: str, fast: bool) -> None:
         ("---\nsystems: []\n", "fig.yaml: no system found: the file holds only empty documents"),
     ],
 )
-def test_exact_message_for_unreadable_yaml(text: str, message: str, fast: bool) -> None:
-    assert messages(text, fast) == [message]
+def test_exact_message_for_unreadable_yaml(text: str, message: str) -> None:
+    assert messages(text) == [message]
 
 
-def test_a_bad_system_fails_alone(fast: bool) -> None:
+def test_a_bad_system_fails_alone() -> None:
     text = "mass: 1\nsprings: [[mass, ground, 1]]\n---\nmass: -1\nsprings: [[mass, ground, 1]]\n---\nname: c\nmass: 4\nsprings: [[mass, ground, 16]]\n"
-    outcomes = list(solve_text(text, "b.yaml", fast=fast))
+    outcomes = list(solve_text(text, "b.yaml"))
     assert [o.ok for o in outcomes] == [True, False, True]
     assert [o.source for o in outcomes] == ["b.yaml#1", "b.yaml#2", "b.yaml#3"]
     assert str(outcomes[1].error) == "b.yaml:4: mass: mass must be a positive finite number, got -1"
     assert outcomes[2].oscillation.omega == 2.0
 
 
-def test_documents_around_a_syntax_error_are_kept(fast: bool) -> None:
+def test_documents_around_a_syntax_error_are_kept() -> None:
     text = "mass: 1\nsprings: [[mass, ground, 1]]\n---\nmass: [\n---\nmass: 1\nsprings: [[mass, ground, 9]]\n"
-    outcomes = list(solve_text(text, "s.yaml", fast=fast))
+    outcomes = list(solve_text(text, "s.yaml"))
     assert [o.ok for o in outcomes] == [True, False, True]
     assert isinstance(outcomes[1].error, YAMLSyntaxError)
     assert outcomes[1].source == "s.yaml#2"
@@ -285,22 +294,22 @@ def test_errors_pickle_with_their_fields() -> None:
     assert type(again) is FieldError and str(again) == "f.yaml:3: mass: bad"
 
 
-def test_alias_bomb_is_refused_quickly(fast: bool) -> None:
+def test_alias_bomb_is_refused_quickly() -> None:
     import time
 
     lines = ["a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1]"]
     for prev, name in zip("abcdefgh", "bcdefghi", strict=True):
         lines.append(f"{name}: &{name} [" + ", ".join([f"*{prev}"] * 9) + "]")
     start = time.perf_counter()
-    assert messages("\n".join(lines) + "\n", fast) == [
+    assert messages("\n".join(lines) + "\n") == [
         "fig.yaml:1: alias expansion is too large: this file expands to too many values (an alias bomb?)"
     ]
     assert time.perf_counter() - start < 5
 
 
-def test_modest_aliases_are_fine(fast: bool) -> None:
+def test_modest_aliases_are_fine() -> None:
     text = "mass: 1\nsprings:\n  - [mass, ground, &k 250]\n  - [mass, ground, *k]\n"
-    (result,) = list(solve_text(text, fast=fast))
+    (result,) = list(solve_text(text))
     assert result.reduction.keq == 500.0
 
 
@@ -311,9 +320,9 @@ def test_modest_aliases_are_fine(fast: bool) -> None:
         (10**5, "fig.yaml:2: not valid YAML: exceeded maximum nesting depth (while increasing flow level)"),
     ],
 )
-def test_deep_nesting_is_refused(depth: int, message: str, fast: bool) -> None:
+def test_deep_nesting_is_refused(depth: int, message: str) -> None:
     text = "mass: 1\nsprings: " + "[" * depth + "]" * depth + "\n"
-    assert messages(text, fast) == [message]
+    assert messages(text) == [message]
 
 
 # Found in review: each of these once gave a traceback, a wrong answer or a wrong place.
@@ -354,37 +363,37 @@ def test_deep_nesting_is_refused(depth: int, message: str, fast: bool) -> None:
         ),
     ],
 )
-def test_exact_message_found_in_review(text: str, message: str, fast: bool) -> None:
-    assert messages(text, fast) == [message]
+def test_exact_message_found_in_review(text: str, message: str) -> None:
+    assert messages(text) == [message]
 
 
-def test_an_overflowing_system_fails_alone(fast: bool) -> None:
+def test_an_overflowing_system_fails_alone() -> None:
     text = "mass: 1\nsprings: [[mass, ground, 1.7e308], [mass, ground, 1.7e308]]\n---\nmass: 4\nsprings: [[mass, ground, 16]]\n"
-    outcomes = list(solve_text(text, "o.yaml", fast=fast))
+    outcomes = list(solve_text(text, "o.yaml"))
     assert [o.ok for o in outcomes] == [False, True]
 
 
-def test_huge_integer_node_names_are_taken_as_written(fast: bool) -> None:
+def test_huge_integer_node_names_are_taken_as_written() -> None:
     name = "7" * 5000
-    (result,) = solve_text(f"mass: 1\nsprings: [[mass, {name}, 2], [{name}, ground, 2]]\n", fast=fast)
+    (result,) = solve_text(f"mass: 1\nsprings: [[mass, {name}, 2], [{name}, ground, 2]]\n")
     assert result.system.springs[0].b == name and result.reduction.keq == 1.0
 
 
-def test_a_directive_after_an_end_marker_starts_the_next_document(fast: bool) -> None:
+def test_a_directive_after_an_end_marker_starts_the_next_document() -> None:
     text = "mass: 1\nsprings: [[mass, ground, 1]]\n...\n%YAML 1.2\n---\nmass: 1\nsprings: [[mass, ground, 4]]\n"
-    assert [o.reduction.keq for o in solve_text(text, fast=fast)] == [1.0, 4.0]
+    assert [o.reduction.keq for o in solve_text(text)] == [1.0, 4.0]
 
 
-def test_a_bare_document_after_an_end_marker(fast: bool) -> None:
+def test_a_bare_document_after_an_end_marker() -> None:
     text = "mass: 1\nsprings: [[mass, ground, 1]]\n...\nmass: 1\nsprings: [[mass, ground, 4]]\n"
-    assert [o.reduction.keq for o in solve_text(text, fast=fast)] == [1.0, 4.0]
+    assert [o.reduction.keq for o in solve_text(text)] == [1.0, 4.0]
 
 
-def test_many_aliases_of_one_spring_are_not_a_bomb(fast: bool) -> None:
+def test_many_aliases_of_one_spring_are_not_a_bomb() -> None:
     text = "mass: 1\nsprings:\n  - &s [mass, ground, 1]\n" + "  - *s\n" * 3000
-    (result,) = solve_text(text, fast=fast)
+    (result,) = solve_text(text)
     assert result.reduction.keq == 3001.0
-    (again,) = solve_text("# a comment with a ! in it\n" + text, fast=fast)
+    (again,) = solve_text("# a comment with a ! in it\n" + text)
     assert again.reduction.keq == 3001.0
 
 
@@ -423,3 +432,18 @@ def test_names_with_control_characters_are_refused_at_load(text: str, message: s
     (failure,) = solve_text(text, "n.yaml")
     assert str(failure.error) == message
     assert failure.name.isprintable()
+
+
+def test_yaml_rs_alone_reads_the_data(monkeypatch: pytest.MonkeyPatch, fig28_text: str) -> None:
+    """PyYAML's composer runs only for a message's place: a good file never reaches it,
+    and a refused one is never solved from its tree."""
+    from springnet import yamlio
+
+    def composer(*args: object, **kwargs: object) -> None:
+        raise AssertionError("PyYAML's composer ran for a readable document")
+
+    monkeypatch.setattr(yamlio, "compose", composer)
+    (result,) = solve_text(fig28_text, "fig-2-8.yaml")
+    assert isinstance(result, Result) and result.reduction.keq == pytest.approx(1600.0)
+    monkeypatch.undo()
+    assert messages("mass:\t1\nsprings: [[mass, ground, 1]]\n") != []

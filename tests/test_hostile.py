@@ -56,8 +56,8 @@ documents = st.recursive(
 )
 
 
-def check_all(text: str, fast: bool) -> None:
-    for outcome in solve_text(text, "h.yaml", fast=fast):
+def check_all(text: str) -> None:
+    for outcome in solve_text(text, "h.yaml"):
         assert isinstance(outcome, (Result, Failure))
         if isinstance(outcome, Failure):
             assert isinstance(outcome.error, SpringnetError)
@@ -65,15 +65,15 @@ def check_all(text: str, fast: bool) -> None:
 
 
 @settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(documents, st.booleans())
-def test_arbitrary_documents_never_crash_the_loader(data: object, fast: bool) -> None:
-    check_all(json.dumps(data, allow_nan=True).replace("NaN", ".nan").replace("Infinity", ".inf"), fast)
+@given(documents)
+def test_arbitrary_documents_never_crash_the_loader(data: object) -> None:
+    check_all(json.dumps(data, allow_nan=True).replace("NaN", ".nan").replace("Infinity", ".inf"))
 
 
 @settings(max_examples=300, deadline=None)
-@given(st.text(max_size=200), st.booleans())
-def test_arbitrary_text_never_crashes_the_loader(text: str, fast: bool) -> None:
-    check_all(text, fast)
+@given(st.text(max_size=200))
+def test_arbitrary_text_never_crashes_the_loader(text: str) -> None:
+    check_all(text)
 
 
 @settings(max_examples=200, deadline=None)
@@ -104,10 +104,9 @@ def test_arbitrary_text_never_crashes_the_loader(text: str, fast: bool) -> None:
         ),
         max_size=12,
     ),
-    st.booleans(),
 )
-def test_arbitrary_yaml_lines_never_crash_the_loader(lines: list[str], fast: bool) -> None:
-    check_all("\n".join(lines) + "\n", fast)
+def test_arbitrary_yaml_lines_never_crash_the_loader(lines: list[str]) -> None:
+    check_all("\n".join(lines) + "\n")
 
 
 @pytest.mark.parametrize(
@@ -125,9 +124,9 @@ def test_arbitrary_yaml_lines_never_crash_the_loader(lines: list[str], fast: boo
     ],
     ids=["long-name", "long-number", "deep", "alias-bomb", "binary", "python-tag"],
 )
-def test_hostile_text_is_refused_quickly(text: str, fast: bool) -> None:
+def test_hostile_text_is_refused_quickly(text: str) -> None:
     start = time.perf_counter()
-    check_all(text, fast)
+    check_all(text)
     assert time.perf_counter() - start < 3
 
 

@@ -19,8 +19,8 @@ from springnet.pipeline import response
 G = 9.80665
 
 
-def one(text: str, fast: bool = True):  # noqa: ANN201
-    (outcome,) = solve_text(textwrap.dedent(text), "k.yaml", fast=fast)
+def one(text: str):  # noqa: ANN201
+    (outcome,) = solve_text(textwrap.dedent(text), "k.yaml")
     return outcome
 
 
@@ -33,7 +33,7 @@ def message(text: str) -> str:
 # Torsional: κ = G·Jp/l, J of each shape, ω = √(κ/J).
 
 
-def test_torsional_disc_on_a_shaft(fast: bool) -> None:
+def test_torsional_disc_on_a_shaft() -> None:
     r = one(
         """\
         kind: torsional
@@ -41,7 +41,6 @@ def test_torsional_disc_on_a_shaft(fast: bool) -> None:
         springs:
           - {between: [ground, mass], shaft: {G: 80.0e9, d: 0.01, length: 0.5}}
         """,
-        fast,
     )
     kappa = 80.0e9 * math.pi * 0.01**4 / 32 / 0.5
     j = 2.0 * 0.1**2 / 2
@@ -132,8 +131,8 @@ def test_torsional_input_errors(text: str, expected: str) -> None:
 # Pendulums: ω = √(g/l); compound ω = √(m·g·r/J); the exact period at amplitude.
 
 
-def test_simple_pendulum(fast: bool) -> None:
-    r = one("kind: pendulum\nlength: 2.0\n", fast)
+def test_simple_pendulum() -> None:
+    r = one("kind: pendulum\nlength: 2.0\n")
     assert r.oscillation.omega == pytest.approx(math.sqrt(G / 2.0), rel=1e-15)
     assert r.oscillation.period == pytest.approx(2 * math.pi * math.sqrt(2.0 / G), rel=1e-15)
     obj = r.to_dict()
@@ -181,10 +180,10 @@ def test_a_pendulum_over_the_top_has_no_period() -> None:
         "weight: 29.41995\ninertia_cm: 0.25",
     ],
 )
-def test_compound_pendulum_four_ways(inertia: str, fast: bool) -> None:
+def test_compound_pendulum_four_ways(inertia: str) -> None:
     # A uniform 1 m rod of 3 kg pivoted at its end: J = m·L²/3 = 1 kg·m², r = 0.5 m.
     mass = "" if "weight" in inertia else "mass: 3.0\n"  # a weight of 3 kg·g: m = W/g
-    r = one(f"kind: compound\n{mass}pivot_to_cm: 0.5\n{inertia}\n", fast)
+    r = one(f"kind: compound\n{mass}pivot_to_cm: 0.5\n{inertia}\n")
     assert r.extra["inertia_pivot"] == pytest.approx(1.0, rel=1e-15)
     assert r.oscillation.omega == pytest.approx(math.sqrt(3.0 * G * 0.5 / 1.0), rel=1e-15)
     assert r.extra["center_of_percussion"] == pytest.approx(2 / 3, rel=1e-15)  # 2L/3 for a rod

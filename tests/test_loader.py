@@ -14,11 +14,11 @@ from springnet import FieldError, Spring, System, iter_systems, load
 
 
 @pytest.fixture
-def one(fast: bool) -> Callable[..., System]:
+def one() -> Callable[..., System]:
     """Read the one system in a text, on each parser's path in turn."""
 
     def read(text: str, file: str = "t.yaml") -> System:
-        (system,) = load(text, file, fast=fast)
+        (system,) = load(text, file)
         return system
 
     return read
@@ -95,7 +95,7 @@ def test_numbers_follow_yaml_1_2(written: str, value: float, one: Callable[..., 
     assert one(f"mass: 1\nsprings: [[mass, ground, {written}]]\n").springs[0].k == value
 
 
-def test_several_documents_and_a_systems_list_are_numbered_in_order(fast: bool) -> None:
+def test_several_documents_and_a_systems_list_are_numbered_in_order() -> None:
     text = (
         "name: a\nmass: 1\nsprings: [[mass, ground, 1]]\n"
         "---\n"
@@ -104,7 +104,7 @@ def test_several_documents_and_a_systems_list_are_numbered_in_order(fast: bool) 
         "name: d\nmass: 1\nsprings: [[mass, ground, 1]]\n"
         "---\n"
     )
-    systems = load(text, "many.yaml", fast=fast)
+    systems = load(text, "many.yaml")
     assert [(s.name, s.source) for s in systems] == [
         ("a", "many.yaml#1"),
         ("b", "many.yaml#2"),
@@ -117,11 +117,11 @@ def test_numeric_system_name_is_text(one: Callable[..., System]) -> None:
     assert one("name: 2024\nmass: 1\nsprings: [[mass, ground, 1]]\n").name == "2024"
 
 
-def test_load_raises_the_first_error_and_iter_systems_reports_each(fast: bool) -> None:
+def test_load_raises_the_first_error_and_iter_systems_reports_each() -> None:
     text = "mass: -1\nsprings: [[mass, ground, 1]]\n---\nmass: 1\nsprings: [[mass, ground, 1]]\n"
     with pytest.raises(FieldError):
-        load(text, fast=fast)
-    assert [item.__class__.__name__ for item in iter_systems(text, fast=fast)] == ["Failure", "System"]
+        load(text)
+    assert [item.__class__.__name__ for item in iter_systems(text)] == ["Failure", "System"]
 
 
 def test_byte_order_mark_and_crlf_are_fine(one: Callable[..., System]) -> None:
@@ -140,9 +140,9 @@ def test_a_dashed_line_inside_a_block_scalar_is_not_a_document_marker(one: Calla
     assert s.name == "top\n---\nbottom\n"
 
 
-def test_comments_and_directives_lead_into_their_document(fast: bool) -> None:
+def test_comments_and_directives_lead_into_their_document() -> None:
     text = "# a batch\n%YAML 1.2\n---\nmass: 1\nsprings: [[mass, ground, 2]]\n# between\n---\nmass: 1\nsprings: [[mass, ground, 3]]\n"
-    systems = load(text, "d.yaml", fast=fast)
+    systems = load(text, "d.yaml")
     assert [(s.source, s.line, s.springs[0].k) for s in systems] == [("d.yaml#1", 4, 2.0), ("d.yaml#2", 8, 3.0)]
 
 
@@ -171,7 +171,11 @@ def test_exact_path_resolves_scalars_as_yaml_rs_does(token: str) -> None:
 
 @settings(max_examples=200, deadline=None)
 @given(networks(), st.sampled_from(["flow", "block", "compact"]))
-def test_both_parsers_read_generated_files_alike(net: tuple, style: str) -> None:
+def test_the_tree_that_locates_fields_holds_the_data_yaml_rs_reads(net: tuple, style: str) -> None:
+    """The loader names a field by the path yaml-rs's data gives; PyYAML's tree must hold
+    the same data at the same paths, or a message would point at the wrong line."""
+    from springnet.yamlio import data_loader, exact_load
+
     springs, supports, _ = net
     lines = [f"mass: 2.5\nground: [{', '.join(supports)}]\nsprings:"]
     for i, (a, b, k) in enumerate(springs):
@@ -182,4 +186,4 @@ def test_both_parsers_read_generated_files_alike(net: tuple, style: str) -> None
         else:
             lines.append(f"  - [{a}, {b}, {k!r}]")
     text = "\n".join(lines) + "\n"
-    assert load(text, fast=True) == load(text, fast=False)
+    assert exact_load(text, "f.yaml")[0] == data_loader()(text)

@@ -48,9 +48,9 @@ initial: {{x0: "{0.01 / 0.0254!r} in", v0: "{0.5 / 0.0254!r} in/s"}}
 
 
 @pytest.mark.parametrize("text", [SI_STRINGS, US_UNITS], ids=["si-strings", "us-units"])
-def test_round_trip_gives_the_same_results(text: str, fast: bool) -> None:
-    (expected,) = solve_text(SI_NUMBERS, fast=fast)
-    (got,) = solve_text(text, fast=fast)
+def test_round_trip_gives_the_same_results(text: str) -> None:
+    (expected,) = solve_text(SI_NUMBERS)
+    (got,) = solve_text(text)
     a, b = expected.to_dict(), got.to_dict()
     for key in (
         "keq",
@@ -128,8 +128,8 @@ def test_every_documented_unit_parses(text: str, dimension: str, si: float) -> N
         ),
     ],
 )
-def test_wrong_dimension_gives_the_exact_message(text: str, message: str, fast: bool) -> None:
-    (failure,) = solve_text(text, "u.yaml", fast=fast)
+def test_wrong_dimension_gives_the_exact_message(text: str, message: str) -> None:
+    (failure,) = solve_text(text, "u.yaml")
     assert isinstance(failure, Failure)
     assert str(failure.error) == message
 
