@@ -21,46 +21,11 @@ from decimal import Decimal, InvalidOperation
 from typing import Any
 
 from .errors import InputError, SpringnetError, UnsolvableError
-from .loader import INERTIA_KEYS
+from .loader import FIELD_DIMENSIONS, INERTIA_KEYS, TOP_LEVEL, edges_of
 from .model import Pendulum, Result, System
 from .pipeline import solve_system
 
 Path = tuple[str | int, ...]
-
-#: The top-level quantities of each kind that can be varied, and their dimensions.
-NAMED: dict[str, dict[str, str]] = {
-    "translational": {"mass": "mass", "weight": "force", "gravity": "acceleration"},
-    "torsional": {"inertia": "moment of inertia"},
-    "pendulum": {"length": "length", "gravity": "acceleration"},
-    "compound": {
-        "mass": "mass",
-        "weight": "force",
-        "pivot_to_cm": "length",
-        "gravity": "acceleration",
-        "inertia_pivot": "moment of inertia",
-        "inertia_cm": "moment of inertia",
-        "radius_of_gyration_pivot": "length",
-        "radius_of_gyration_cm": "length",
-    },
-}
-
-#: The dimension of a number by its key, for a parameter given as a path.
-FIELD_DIMENSIONS = {
-    "G": "pressure",
-    "d": "length",
-    "d_inner": "length",
-    "length": "length",
-    "radius": "length",
-    "inner_radius": "length",
-    "mass": "mass",
-    "weight": "force",
-    "gravity": "acceleration",
-    "pivot_to_cm": "length",
-    "inertia_pivot": "moment of inertia",
-    "inertia_cm": "moment of inertia",
-    "radius_of_gyration_pivot": "length",
-    "radius_of_gyration_cm": "length",
-}
 
 
 @dataclass(frozen=True)
@@ -86,7 +51,7 @@ def _edge_names(items: list[Any], prefix: str) -> list[str | None]:
 
 def parameters(system: System | Pendulum) -> list[str]:
     """What ``--vary`` can name in ``system`` (paths to any number besides)."""
-    names = list(NAMED[system.kind])
+    names = list(TOP_LEVEL[system.kind])
     if isinstance(system, System):
         names += [s.name for s in system.springs if math.isfinite(s.k)] + [d.name for d in system.dampers]
         if system.kind == "translational":
@@ -142,7 +107,6 @@ def _split(name: str) -> list[str | int] | None:
 def resolve(system: System | Pendulum, data: Any, name: str) -> Parameter:
     """Where ``name`` is in the system's input ``data``; an :class:`InputError` otherwise."""
     kind = system.kind
-    torsional = kind == "torsional"
     if not isinstance(data, dict):
         raise _unknown(system, name)
     edge = None
@@ -151,7 +115,7 @@ def resolve(system: System | Pendulum, data: Any, name: str) -> Parameter:
         if isinstance(items, list) and name in _edge_names(items, prefix):
             edge = (key, _edge_names(items, prefix).index(name))
             break
-    if edge is not None and (name in NAMED[kind] or "." in name or "[" in name):
+    if edge is not None and (name in TOP_LEVEL[kind] or "." in name or "[" in name):
         key, i = edge
         raise _error(system, f"{name!r} names both {key}[{i}] and a quantity of the system: say {key}[{i}].k")
     if edge is not None:
@@ -163,13 +127,9 @@ def resolve(system: System | Pendulum, data: Any, name: str) -> Parameter:
             value_key = "k"  # the shaft's κ itself: the shaft is replaced by it
         elif _value_at(item, value_key) == "rigid":
             raise _error(system, f"{name} is a rigid link: it has no stiffness to vary")
-        dims = {
-            "springs": "torsional stiffness" if torsional else "stiffness",
-            "dampers": "torsional damping coefficient" if torsional else "damping coefficient",
-        }
-        return Parameter(name, (key, i, value_key), dims[key], edge=key)
-    if name in NAMED[kind]:
-        dimension = NAMED[kind][name]
+        return Parameter(name, (key, i, value_key), edges_of(key, kind).dimension, edge=key)
+    if name in TOP_LEVEL[kind]:
+        dimension = FIELD_DIMENSIONS[name]
         top = data.get(name)
         path: Path = (name, "value") if isinstance(top, dict) and name != "inertia" else (name,)
         # A compound pendulum's f rises and falls with r and k_G (its maximum is at r = k_G).
@@ -191,11 +151,9 @@ def resolve(system: System | Pendulum, data: Any, name: str) -> Parameter:
         last = parts[-1]
         if last == "value":
             parent = parts[-2] if len(parts) > 1 else ""
-            dimension = {"mass": "mass", "weight": "force", "inertia": "moment of inertia"}.get(str(parent), "")
-        elif last in ("k", 2) and parts[0] == "springs":
-            dimension = "torsional stiffness" if torsional else "stiffness"
-        elif last in ("c", 2) and parts[0] == "dampers":
-            dimension = "torsional damping coefficient" if torsional else "damping coefficient"
+            dimension = FIELD_DIMENSIONS.get(str(parent), "") if parent in ("mass", "weight", "inertia") else ""
+        elif parts[0] in ("springs", "dampers") and last in (edges_of(str(parts[0]), kind).value, 2):
+            dimension = edges_of(str(parts[0]), kind).dimension
         else:
             dimension = FIELD_DIMENSIONS.get(str(last), "")
         if dimension:

@@ -47,6 +47,44 @@ STANDARD_GRAVITY = 9.80665  # m/s²
 RIGID = "rigid"
 
 
+#: The dimension of each number an input may give with a unit, by its key: the one table
+#: that the loader reads by and that sweeps and designs vary by.
+FIELD_DIMENSIONS: dict[str, str] = {
+    "G": "pressure",
+    "d": "length",
+    "d_inner": "length",
+    "length": "length",
+    "radius": "length",
+    "inner_radius": "length",
+    "mass": "mass",
+    "weight": "force",
+    "gravity": "acceleration",
+    "inertia": "moment of inertia",
+    "pivot_to_cm": "length",
+    "inertia_pivot": "moment of inertia",
+    "inertia_cm": "moment of inertia",
+    "radius_of_gyration_pivot": "length",
+    "radius_of_gyration_cm": "length",
+}
+
+#: The top-level quantities of each kind (their dimensions in :data:`FIELD_DIMENSIONS`).
+TOP_LEVEL: dict[str, tuple[str, ...]] = {
+    "translational": ("mass", "weight", "gravity"),
+    "torsional": ("inertia",),
+    "pendulum": ("length", "gravity"),
+    "compound": (
+        "mass",
+        "weight",
+        "pivot_to_cm",
+        "gravity",
+        "inertia_pivot",
+        "inertia_cm",
+        "radius_of_gyration_pivot",
+        "radius_of_gyration_cm",
+    ),
+}
+
+
 def _shown(value: Any) -> str:
     """A value as the message quotes it: text in quotes, numbers as written."""
     if isinstance(value, str):
@@ -275,6 +313,14 @@ TORSION_DAMPERS = _Edges(
 )
 
 
+def edges_of(key: str, kind: str) -> _Edges:
+    """How the edges under ``key`` (springs or dampers) of a system of ``kind`` are read."""
+    torsional = kind == "torsional"
+    if key == "springs":
+        return TORSION_SPRINGS if torsional else SPRINGS
+    return TORSION_DAMPERS if torsional else DAMPERS
+
+
 #: The keys of an edge in its common form, by the name of its number (k or c).
 _QUICK_KEYS = {"k": frozenset(("name", "between", "k")), "c": frozenset(("name", "between", "c"))}
 
@@ -398,12 +444,14 @@ def _shaft(doc: _Document, path: Path, value: Any) -> float:
     for required in ("G", "d", "length"):
         if required not in value:
             raise doc.error(path, f"missing {required!r} (shear modulus G in Pa, diameter d and length in m)")
-    g = _positive(doc, (*path, "G"), value["G"], "the shear modulus", dimension="pressure")
-    d = _positive(doc, (*path, "d"), value["d"], "the diameter", dimension="length")
-    length = _positive(doc, (*path, "length"), value["length"], "the length", dimension="length")
+    g = _positive(doc, (*path, "G"), value["G"], "the shear modulus", dimension=FIELD_DIMENSIONS["G"])
+    d = _positive(doc, (*path, "d"), value["d"], "the diameter", dimension=FIELD_DIMENSIONS["d"])
+    length = _positive(doc, (*path, "length"), value["length"], "the length", dimension=FIELD_DIMENSIONS["length"])
     inner = 0.0
     if "d_inner" in value:
-        inner = _positive(doc, (*path, "d_inner"), value["d_inner"], "the inner diameter", dimension="length")
+        inner = _positive(
+            doc, (*path, "d_inner"), value["d_inner"], "the inner diameter", dimension=FIELD_DIMENSIONS["d_inner"]
+        )
         if inner >= d:
             raise doc.error((*path, "d_inner"), f"the inner diameter must be less than d = {d!r}")
     polar = math.pi * (d * d * d * d - inner * inner * inner * inner) / 32.0  # ** would raise on overflow
@@ -441,7 +489,7 @@ def _initial(doc: _Document, data: dict[str, Any], rotational: bool = False) -> 
 def _gravity(doc: _Document, data: dict[str, Any], default: float | None) -> float | None:
     if "gravity" not in data:
         return default
-    return _positive(doc, ("gravity",), data["gravity"], "gravity", dimension="acceleration")
+    return _positive(doc, ("gravity",), data["gravity"], "gravity", dimension=FIELD_DIMENSIONS["gravity"])
 
 
 #: The moment of inertia of each shape about its axis: (fields, J(fields)).
@@ -463,7 +511,7 @@ def _inertia(doc: _Document, data: dict[str, Any]) -> tuple[float, str]:
         )
     value = data["inertia"]
     if not isinstance(value, dict):
-        return _positive(doc, ("inertia",), value, "inertia", dimension="moment of inertia"), "mass"
+        return _positive(doc, ("inertia",), value, "inertia", dimension=FIELD_DIMENSIONS["inertia"]), "mass"
     _check_keys(doc, ("inertia",), value, ("value", "at", *SHAPES))
     given = [k for k in ("value", *SHAPES) if k in value]
     if len(given) != 1:
@@ -472,7 +520,9 @@ def _inertia(doc: _Document, data: dict[str, Any]) -> tuple[float, str]:
     at = _node(doc, ("inertia", "at"), value["at"]) if "at" in value else "mass"
     (which,) = given
     if which == "value":
-        return _positive(doc, ("inertia", "value"), value["value"], "inertia", dimension="moment of inertia"), at
+        return _positive(
+            doc, ("inertia", "value"), value["value"], "inertia", dimension=FIELD_DIMENSIONS["inertia"]
+        ), at
     return _shape(doc, ("inertia", which), which, value[which]), at
 
 
@@ -484,13 +534,19 @@ def _shape(doc: _Document, path: Path, shape: str, value: Any) -> float:
     for required in fields[:2]:
         if required not in value:
             raise doc.error(path, f"missing {required!r}")
-    m = _positive(doc, (*path, "mass"), value["mass"], "mass", dimension="mass")
-    size = _positive(doc, (*path, fields[1]), value[fields[1]], fields[1], dimension="length")
+    m = _positive(doc, (*path, "mass"), value["mass"], "mass", dimension=FIELD_DIMENSIONS["mass"])
+    size = _positive(doc, (*path, fields[1]), value[fields[1]], fields[1], dimension=FIELD_DIMENSIONS[fields[1]])
     if shape == "disc":
         j = m * size * size / 2.0
     elif shape == "ring":
         if "inner_radius" in value:
-            inner = _positive(doc, (*path, "inner_radius"), value["inner_radius"], "inner_radius", dimension="length")
+            inner = _positive(
+                doc,
+                (*path, "inner_radius"),
+                value["inner_radius"],
+                "inner_radius",
+                dimension=FIELD_DIMENSIONS["inner_radius"],
+            )
             if inner >= size:
                 raise doc.error((*path, "inner_radius"), f"the inner radius must be less than the radius {size!r}")
             j = m * (size * size + inner * inner) / 2.0
@@ -576,7 +632,7 @@ def _pendulum(sub: _Document, data: dict[str, Any], name: str, kind: str, where:
     if kind == "pendulum":
         if "length" not in data:
             raise sub.error((), "length: missing: give the pendulum's length in m, e.g. 'length: 1.0'")
-        length = _positive(sub, ("length",), data["length"], "length", dimension="length")
+        length = _positive(sub, ("length",), data["length"], "length", dimension=FIELD_DIMENSIONS["length"])
         return Pendulum(name=name, kind=kind, gravity=gravity, length=length, initial=initial, **where)
     if "radius_of_gyration" in data:
         raise sub.error(
@@ -591,7 +647,7 @@ def _pendulum(sub: _Document, data: dict[str, Any], name: str, kind: str, where:
         key = "mass" if "mass" in data else "weight"
         raise sub.error((key,), f"a pendulum's {key} is a number (it hangs from its pivot, not at a node)")
     mass, _ = _mass(sub, data, gravity)
-    r = _positive(sub, ("pivot_to_cm",), data["pivot_to_cm"], "pivot_to_cm", dimension="length")
+    r = _positive(sub, ("pivot_to_cm",), data["pivot_to_cm"], "pivot_to_cm", dimension=FIELD_DIMENSIONS["pivot_to_cm"])
     given = [k for k in INERTIA_KEYS if k in data]
     if len(given) != 1:
         options = ", ".join(INERTIA_KEYS)
