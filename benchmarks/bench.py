@@ -63,6 +63,34 @@ def write_grid(path: Path, side: int) -> int:
     return n
 
 
+def write_mass_chain(path: Path, masses: int) -> int:
+    """A fixed–free chain: ground – m1 – m2 – … – mN, a spring between each pair."""
+    names = [f"m{i}" for i in range(1, masses + 1)]
+    lines = ["name: chain", "masses:"]
+    lines += [f"  {n}: {1.0 + (i % 5) * 0.25}" for i, n in enumerate(names)]
+    lines.append("springs:")
+    prev = "ground"
+    for i, n in enumerate(names):
+        lines.append(f"  - [{prev}, {n}, {1000.0 + i % 89}]")
+        prev = n
+    path.write_text("\n".join(lines) + "\n")
+    return masses
+
+
+def write_mass_grid(path: Path, side: int) -> int:
+    """A side × side grid of springs with a mass at every node, held at one corner's spring."""
+    lines = ["name: mass-grid", "masses:"]
+    lines += [f"  n{i}_{j}: 1.0" for i in range(side) for j in range(side)]
+    lines += ["springs:", "  - [ground, n0_0, 1000.0]"]
+    for i in range(side):
+        for j in range(side):
+            for di, dj in ((0, 1), (1, 0)):
+                if i + di < side and j + dj < side:
+                    lines.append(f"  - [n{i}_{j}, n{i + di}_{j + dj}, 1000.0]")
+    path.write_text("\n".join(lines) + "\n")
+    return side * side
+
+
 def calibration() -> float:
     """Seconds for a 10^7-step Python loop: how fast this machine is running just now.
 
@@ -154,6 +182,10 @@ def main() -> None:
     grid = DATA / "grid-1e5.yaml"
     grid_springs = write_grid(grid, 224)
     small = ROOT / "examples" / "fig-2-8.yaml"
+    chain = DATA / "mass-chain-1e5.yaml"
+    write_mass_chain(chain, 100_000)
+    mass_grid = DATA / "mass-grid-100.yaml"
+    write_mass_grid(mass_grid, 100)
 
     baseline, base_rss = timed([sys.executable, "-c", "import typer, rich, networkx, yaml"], repeat)
     rows = [("python -c 'import typer, rich, networkx, yaml'", baseline, base_rss, "")]
@@ -169,6 +201,16 @@ def main() -> None:
         ("solve 10^4 systems × 8 springs (table)", [str(SCRIPT), "solve", str(batch)], ""),
         (f"solve {grid_springs:,}-spring grid --format json", [str(SCRIPT), "solve", str(grid), "-f", "json"], "< 2 s"),
         ("  the same with --loads", [str(SCRIPT), "solve", str(grid), "-f", "json", "--loads"], ""),
+        (
+            "modes: chain of 10^5 masses, lowest 10, --format json",
+            [str(SCRIPT), "modes", str(chain), "--count", "10", "-f", "json"],
+            "≤ 5 s",
+        ),
+        (
+            "modes: 100×100 grid, a mass at every node, lowest 10",
+            [str(SCRIPT), "modes", str(mass_grid), "--count", "10", "-f", "json"],
+            "≤ 10 s",
+        ),
     ]
     heavy = []
     if args.heavy:
@@ -180,6 +222,8 @@ def main() -> None:
         write_parallel_chains(compact, branches=10_000, length=100, compact=True)
         write_batch(many, 100_000)
         huge_springs = write_grid(huge, 708)
+        long_chain = DATA / "mass-chain-1e6.yaml"
+        write_mass_chain(long_chain, 1_000_000)
         solve = [str(SCRIPT), "solve"]
         heavy += [
             ("solve 10^6-spring network, [a, b, k] form", [*solve, str(compact), "-f", "json"], "< 8 s, < 2 GB"),
@@ -187,6 +231,11 @@ def main() -> None:
             ("solve 10^5 systems --format ndjson", [*solve, str(many), "-f", "ndjson"], "< 10 s"),
             ("  the same with -j 2", [*solve, str(many), "-f", "ndjson", "-j", "2"], "< 10 s"),
             (f"solve {huge_springs:,}-spring grid --format json", [*solve, str(huge), "-f", "json"], "< 15 s, < 3 GB"),
+            (
+                "modes: chain of 10^6 masses, lowest 10",
+                [str(SCRIPT), "modes", str(long_chain), "--count", "10", "-f", "json"],
+                "≤ 40 s, < 4 GB",
+            ),
         ]
     for label, cmd, target in cases:
         seconds, rss = timed(cmd, repeat)

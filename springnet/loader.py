@@ -16,7 +16,7 @@ from typing import Any
 
 from . import yamlio
 from .errors import FieldError, InputError, SpringnetError, clipped
-from .model import Failure, Pendulum, Spring, System
+from .model import Failure, MultiMass, Pendulum, Spring, System
 from .perf import no_gc
 from .yamlio import field_name
 
@@ -27,8 +27,21 @@ INERTIA_KEYS = ("inertia_pivot", "inertia_cm", "radius_of_gyration_pivot", "radi
 #: Each kind of system and the keys it takes (a bare ``radius_of_gyration`` is refused
 #: with a message of its own: textbooks give it about the pivot or about the centre).
 KINDS: dict[str, tuple[str, ...]] = {
-    "translational": ("name", "kind", "mass", "weight", "ground", "springs", "dampers", "force", "gravity", "initial"),
-    "torsional": ("name", "kind", "inertia", "ground", "springs", "dampers", "force", "initial"),
+    "translational": (
+        "name",
+        "kind",
+        "mass",
+        "weight",
+        "masses",
+        "ground",
+        "springs",
+        "dampers",
+        "damping",
+        "force",
+        "gravity",
+        "initial",
+    ),
+    "torsional": ("name", "kind", "inertia", "inertias", "ground", "springs", "dampers", "damping", "force", "initial"),
     "pendulum": ("name", "kind", "length", "gravity", "initial"),
     "compound": (
         "name",
@@ -169,7 +182,7 @@ class Origin:
             data = data[part]
         return data
 
-    def build(self, data: Any) -> System | Pendulum:
+    def build(self, data: Any) -> System | Pendulum | MultiMass:
         from dataclasses import replace
 
         return _system(replace(self.doc, rebuilt=True), data, self.number)
@@ -565,7 +578,7 @@ def _shape(doc: _Document, path: Path, shape: str, value: Any) -> float:
     return _in_range(doc, path, j, f"the {shape}'s moment of inertia")
 
 
-def _system(sub: _Document, data: Any, number: int) -> System | Pendulum:
+def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | MultiMass:
     if not isinstance(data, dict):
         raise sub.error((), f"a system is a mapping with mass and springs, got {_shown(data)}")
     kind = data.get("kind", "translational")
@@ -586,6 +599,14 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum:
     }
     if kind in ("pendulum", "compound"):
         return _pendulum(sub, data, name, kind, where)
+    if ("inertias" if kind == "torsional" else "masses") in data:
+        return _several(sub, data, name, kind, where)
+    if "damping" in data:
+        raise sub.error(
+            ("damping",),
+            "a damping model is for several masses ('masses:'); one mass takes its damping from 'dampers'",
+            key=True,
+        )
     gravity: float | None = None  # a rotor's torque from gravity is not modelled
     if kind == "torsional":
         mass, at = _inertia(sub, data)
@@ -621,6 +642,175 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum:
         gravity=gravity,
         **where,
     )
+
+
+def _several(sub: _Document, data: dict[str, Any], name: str, kind: str, where: dict[str, Any]) -> System | MultiMass:
+    """A system given by ``masses:`` (``inertias:`` when torsional): one mass node gives
+    exactly the :class:`System` that ``mass: {value, at}`` gives; several, a
+    :class:`MultiMass`."""
+    torsional = kind == "torsional"
+    key, what = ("inertias", "inertia") if torsional else ("masses", "mass")
+    for single in ("inertia",) if torsional else ("mass", "weight"):
+        if single in data:
+            raise sub.error((single,), f"give {single!r} or {key!r}, not both", key=True)
+    value = data[key]
+    example = "{rotor1: 0.02, rotor2: {disc: {mass: 2, radius: 0.1}}}" if torsional else "{floor1: 2000, floor2: 1.5 t}"
+    if not isinstance(value, dict) or not value:
+        raise sub.error((key,), f"{key} maps each mass node to its {what}, e.g. {example}, got {_shown(value)}")
+    ground = _ground(sub, data)
+    masses: list[tuple[str, float]] = []
+    for node_key, given in value.items():
+        path: Path = (key, node_key)
+        if isinstance(node_key, bool) or not isinstance(node_key, (str, int)) or node_key == "":
+            raise sub.error((key,), f"a mass node's name must be text, got {_shown(node_key)}")
+        node = str(node_key)
+        if torsional and isinstance(given, dict):
+            _check_keys(sub, path, given, tuple(SHAPES))
+            if len(given) != 1:
+                raise sub.error(path, f"give one shape ({', '.join(SHAPES)}) or a number (kg·m²)")
+            (shape,) = given
+            m = _shape(sub, (*path, shape), shape, given[shape])
+        else:
+            m = _positive(sub, path, given, what, dimension=FIELD_DIMENSIONS[what])
+        if node in ground:
+            raise sub.error(
+                path, f"node {node!r} holds a {what} and is also a support: a mass fixed to the ground cannot move"
+            )
+        masses.append((node, m))
+    springs = _springs(sub, data, TORSION_SPRINGS if torsional else SPRINGS)
+    touched = {n for s in springs for n in (s.a, s.b)}
+    for (node, _), node_key in zip(masses, value, strict=True):
+        if node not in touched:
+            raise sub.error((key, node_key), f"no spring touches node {node!r}: a {what} must sit on the network")
+    dampers = _springs(sub, data, TORSION_DAMPERS if torsional else DAMPERS) if "dampers" in data else ()
+    if _may_hide_controls(sub):
+        _printable(sub, name, masses[0][0], ground, springs, dampers)
+        for node, _ in masses:
+            if not node.isprintable():
+                raise sub.error((key,), f"a name must be printable text, got {ascii(clipped(node))}")
+    initial = _initials(sub, data, [n for n, _ in masses], torsional)
+    if len(masses) == 1 and "damping" not in data:
+        (node, m), x = masses[0], initial[0][1:] if initial else None
+        gravity = None if torsional else _gravity(sub, data, None)
+        force = _force(sub, data["force"], "torque" if torsional else "force") if "force" in data else 1.0
+        return System(
+            name=name,
+            mass=m,
+            springs=springs,
+            mass_node=node,
+            ground=ground,
+            force=force,
+            kind=kind,
+            dampers=dampers,
+            initial=x,
+            gravity=gravity,
+            **where,
+        )
+    if "force" in data:
+        raise sub.error(("force",), "a static force is for one mass; several masses report their modes", key=True)
+    if "gravity" in data:
+        raise sub.error(("gravity",), "gravity is for one mass's static deflection; several masses report their modes")
+    return MultiMass(
+        name=name,
+        masses=tuple(masses),
+        springs=springs,
+        ground=ground,
+        kind=kind,
+        dampers=dampers,
+        initial=tuple(initial),
+        damping=_damping_model(sub, data),
+        **where,
+    )
+
+
+def _initials(
+    sub: _Document, data: dict[str, Any], nodes: list[str], torsional: bool
+) -> list[tuple[str, float, float]]:
+    """(node, x0, v0) for each mass node of ``initial:``, in input order. One mass may
+    also write ``initial: {x0: ..., v0: ...}``."""
+    if "initial" not in data:
+        return []
+    value = data["initial"]
+    if len(nodes) == 1 and isinstance(value, dict) and set(value) <= {"x0", "v0"} and value:
+        x = _initial(sub, data, rotational=torsional)
+        assert x is not None
+        return [(nodes[0], *x)]
+    example = f"{{{nodes[-1]}: {{x0: 0.01}}}}"
+    if not isinstance(value, dict) or not value:
+        raise sub.error(
+            ("initial",), f"give initial conditions for each mass node, e.g. {example}, got {_shown(value)}"
+        )
+    out = []
+    for node_key, given in value.items():
+        node = str(node_key) if isinstance(node_key, (str, int)) and not isinstance(node_key, bool) else None
+        if node not in nodes:
+            if node_key in ("x0", "v0"):
+                raise sub.error(("initial",), f"give initial conditions for each mass node, e.g. {example}")
+            raise sub.error(
+                ("initial", node_key) if node is not None else ("initial",),
+                f"node {_shown(node_key)} holds no mass: initial conditions are given for mass nodes "
+                f"({', '.join(clipped(n) for n in nodes[:6])}{', …' if len(nodes) > 6 else ''})",
+                key=True,
+            )
+        path: Path = ("initial", node_key)
+        if not isinstance(given, dict) or not given:
+            raise sub.error(path, f"give {{x0: ..., v0: ...}}, got {_shown(given)}")
+        _check_keys(sub, path, given, ("x0", "v0"))
+        x0 = _finite(sub, (*path, "x0"), given.get("x0", 0), "x0", "angle" if torsional else "length")
+        v0 = _finite(sub, (*path, "v0"), given.get("v0", 0), "v0", "angular velocity" if torsional else "velocity")
+        out.append((node, x0, v0))
+    return out
+
+
+_DAMPING_FORMS = (
+    "{modal: 0.02}, {rayleigh: {alpha: 0.1, beta: 0.001}} or {rayleigh: {ratio: 0.02, between: [2 Hz, 20 Hz]}}"
+)
+
+
+def _ratio(sub: _Document, path: Path, value: Any) -> float:
+    z = _finite(sub, path, value, "a damping ratio")
+    if z < 0:
+        raise sub.error(path, f"a damping ratio must not be negative, got {z!r}")
+    return z
+
+
+def _damping_model(sub: _Document, data: dict[str, Any]) -> tuple[Any, ...] | None:
+    """``("modal", ζ)``, ``("rayleigh", α, β)`` or ``("rayleigh-band", ζ, ω1, ω2)`` (ζ at
+    both ω) from ``damping:``, or ``None``."""
+    if "damping" not in data:
+        return None
+    value = data["damping"]
+    if not isinstance(value, dict) or len(value) != 1:
+        raise sub.error(("damping",), f"give one damping model: {_DAMPING_FORMS}; got {_shown(value)}")
+    _check_keys(sub, ("damping",), value, ("modal", "rayleigh"))
+    if "modal" in value:
+        return ("modal", _ratio(sub, ("damping", "modal"), value["modal"]))
+    path: Path = ("damping", "rayleigh")
+    given = value["rayleigh"]
+    if not isinstance(given, dict):
+        raise sub.error(
+            path, f"give {{alpha: ..., beta: ...}} or {{ratio: ..., between: [f1, f2]}}, got {_shown(given)}"
+        )
+    if "ratio" in given or "between" in given:
+        _check_keys(sub, path, given, ("ratio", "between"))
+        if "ratio" not in given or "between" not in given:
+            raise sub.error(path, "give both 'ratio' and 'between: [f1, f2]' (two frequencies)")
+        z = _ratio(sub, (*path, "ratio"), given["ratio"])
+        band = given["between"]
+        if not isinstance(band, list) or len(band) != 2:
+            raise sub.error((*path, "between"), f"give two frequencies, e.g. [2 Hz, 20 Hz], got {_shown(band)}")
+        f1, f2 = (
+            _positive(sub, (*path, "between", i), f, "a frequency", dimension="frequency") for i, f in enumerate(band)
+        )
+        if f1 == f2:
+            raise sub.error((*path, "between"), "the two frequencies must differ")
+        return ("rayleigh-band", z, 2 * math.pi * f1, 2 * math.pi * f2)
+    _check_keys(sub, path, given, ("alpha", "beta"))
+    alpha, beta = (_finite(sub, (*path, c), given.get(c, 0), c) for c in ("alpha", "beta"))
+    for c, x in (("alpha", alpha), ("beta", beta)):
+        if x < 0:
+            raise sub.error((*path, c), f"{c} must not be negative, got {x!r}")
+    return ("rayleigh", alpha, beta)
 
 
 def _pendulum(sub: _Document, data: dict[str, Any], name: str, kind: str, where: dict[str, Any]) -> Pendulum:
@@ -728,7 +918,7 @@ def _stem(file: str) -> str:
     return base.rsplit(".", 1)[0] if "." in base.lstrip(".") else base
 
 
-def iter_systems(text: str | Iterable[str], file: str = "<input>") -> Iterator[System | Pendulum | Failure]:
+def iter_systems(text: str | Iterable[str], file: str = "<input>") -> Iterator[System | Pendulum | MultiMass | Failure]:
     """Each system in ``text``, or a :class:`Failure` for each one that cannot be read.
 
     A file holds one system per YAML document (documents separated by ``---``), or a
@@ -755,7 +945,7 @@ def iter_systems(text: str | Iterable[str], file: str = "<input>") -> Iterator[S
         yield Failure(None, file, InputError(f"no system found: the file holds {what}", file=file))
 
 
-def document_systems(document: yamlio.Document, number: int = 0) -> list[System | Pendulum | Failure]:
+def document_systems(document: yamlio.Document, number: int = 0) -> list[System | Pendulum | MultiMass | Failure]:
     """The systems of one read document, numbered on from ``number`` (``file#number+1``, …).
 
     Takes the document's data: the systems hold all they need of it, and the parsed tree of
@@ -780,7 +970,7 @@ def document_systems(document: yamlio.Document, number: int = 0) -> list[System 
     return [_one(doc, data, number + 1)]
 
 
-def _one(doc: _Document, data: Any, number: int) -> System | Pendulum | Failure:
+def _one(doc: _Document, data: Any, number: int) -> System | Pendulum | MultiMass | Failure:
     try:
         with no_gc():
             return _system(doc, data, number)
@@ -791,7 +981,7 @@ def _one(doc: _Document, data: Any, number: int) -> System | Pendulum | Failure:
         return Failure(name=name, source=f"{doc.file}#{number}", error=exc)
 
 
-def load(text: str, file: str = "<input>") -> list[System | Pendulum]:
+def load(text: str, file: str = "<input>") -> list[System | Pendulum | MultiMass]:
     """Every system in ``text``; raises the first input error instead of reporting it."""
     systems = []
     for item in iter_systems(text, file):

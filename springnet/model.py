@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
@@ -51,6 +52,37 @@ class System:
     gravity: float | None = None
     locate: Callable[..., int | None] | None = field(default=None, compare=False, repr=False)
     origin: Any = field(default=None, compare=False, repr=False)  # loader.Origin: to build it anew
+
+
+@dataclass(frozen=True, slots=True)
+class MultiMass:
+    """Several inertias on one network of springs (``masses:`` or ``inertias:``).
+
+    ``masses`` is (node, mass) for each mass node, in input order (kg, or kg·m² when
+    ``kind`` is torsional); the other nodes are massless. ``initial`` is (node, x0, v0)
+    for each node given in ``initial:`` (the others start at rest at 0). ``damping`` is a
+    model of damping besides the dampers: ``("modal", ζ)``, ``("rayleigh", α, β)``,
+    ``("rayleigh-band", ζ, ω1, ω2)`` (the α and β giving ζ at both ω), or ``None``. The rest is as in :class:`System`.
+    """
+
+    name: str
+    masses: tuple[tuple[str, float], ...]
+    springs: tuple[Spring, ...]
+    ground: tuple[str, ...] = ("ground",)
+    source: str = "<input>#1"
+    file: str | None = None
+    line: int | None = None
+    kind: str = "translational"
+    dampers: tuple[Spring, ...] = ()
+    initial: tuple[tuple[str, float, float], ...] = ()
+    damping: tuple[Any, ...] | None = None
+    locate: Callable[..., int | None] | None = field(default=None, compare=False, repr=False)
+    origin: Any = field(default=None, compare=False, repr=False)
+
+    @property
+    def mass(self) -> float:
+        """The total mass (inertia)."""
+        return math.fsum(m for _, m in self.masses)
 
 
 @dataclass(frozen=True, slots=True)
@@ -305,6 +337,97 @@ class Result:
 
 
 @dataclass(frozen=True, slots=True)
+class ModalResult:
+    """A solved system of several masses: its condensed network and its modes.
+
+    ``condensation`` is a :class:`springnet.condense.Condensation` (K and C between the
+    mass nodes, and the steps), ``modes`` a :class:`springnet.modes.Modes`. The figures of
+    the fundamental (the first mode that is not rigid-body) stand for the system where one
+    number is asked for: ``omega``, ``frequency``, ``period``.
+    """
+
+    system: MultiMass
+    condensation: Any
+    modes: Any
+    notes: tuple[Note | str, ...] = ()
+    warnings: tuple[str, ...] = ()
+    ok: bool = field(default=True, init=False)
+
+    @property
+    def name(self) -> str:
+        return self.system.name
+
+    @property
+    def source(self) -> str:
+        return self.system.source
+
+    @property
+    def kind(self) -> str:
+        return self.system.kind
+
+    @property
+    def fundamental(self) -> Any:
+        """The first mode with ω > 0, or ``None`` when every mode computed is rigid-body."""
+        return next((m for m in self.modes.modes if not m.rigid), None)
+
+    def to_dict(self, *, steps: bool = True, matrices: bool = False) -> dict[str, Any]:
+        """The result object of the JSON formats (SI units, plain numbers)."""
+        system = self.system
+        out: dict[str, Any] = {"name": system.name, "source": system.source}
+        if self.kind != "translational":
+            out["kind"] = self.kind
+        out["keq"] = None
+        out["inertia" if self.kind == "torsional" else "mass"] = system.mass
+        first = self.fundamental
+        out["omega"] = first.omega if first is not None else 0.0
+        out["frequency"] = first.omega / (2 * math.pi) if first is not None else 0.0
+        out["period"] = 2 * math.pi / first.omega if first is not None else None
+        if first is not None and first.damping_ratio is not None:
+            out["damping_ratio"] = first.damping_ratio
+        out["damping_method"] = self.modes.damping
+        out["modes"] = [mode_dict(m, self.modes.nodes) for m in self.modes.modes]
+        if self.notes:
+            out["notes"] = [note_text(n) for n in self.notes]
+        if self.warnings:
+            out["warnings"] = list(self.warnings)
+        condensation = self.condensation
+        out["method"] = condensation.method
+        if steps:
+            out["steps"] = step_dicts(condensation.steps)
+        out["unused"] = list(condensation.unused)
+        if matrices:
+            out["matrices"] = {
+                "nodes": list(condensation.nodes),
+                "stiffness": condensation.stiffness.toarray().tolist(),
+                "mass": list(condensation.masses),
+                "damping": condensation.damping.toarray().tolist() if condensation.damping is not None else None,
+            }
+        return out
+
+
+def mode_dict(mode: Any, nodes: tuple[str, ...]) -> dict[str, Any]:
+    """One mode as a JSON object (SI)."""
+    out: dict[str, Any] = {
+        "mode": mode.index,
+        "omega": mode.omega,
+        "frequency": mode.omega / (2 * math.pi),
+        "period": 2 * math.pi / mode.omega if mode.omega > 0 else None,
+        "shape": dict(zip(nodes, mode.shape, strict=True)),
+        "participation": mode.participation,
+        "effective_mass": mode.effective_mass,
+        "effective_mass_share": mode.effective_mass_share,
+    }
+    if mode.damping_ratio is not None:
+        out["damping_ratio"] = mode.damping_ratio
+        out["damped_omega"] = mode.damped_omega
+    if mode.rigid:
+        out["rigid_body"] = True
+    if mode.repeated:
+        out["repeated"] = True
+    return out
+
+
+@dataclass(frozen=True, slots=True)
 class Failure:
     """A system (or a whole file) that could not be solved, and why."""
 
@@ -320,4 +443,4 @@ class Failure:
         return {"name": self.name, "source": self.source, "error": str(self.error)}
 
 
-Outcome = Result | Failure
+Outcome = Result | ModalResult | Failure

@@ -10,7 +10,20 @@ from typing import Any
 from .dynamics import damping, free_motion, natural, pendulum_amplitude, period_at_amplitude, sample
 from .errors import FreeBodyError, InputError, SpringnetError, StrictError, UnsolvableError, clipped
 from .loader import iter_systems
-from .model import Damping, Failure, Note, Oscillation, Outcome, Pendulum, Reduction, Result, Spring, System
+from .model import (
+    Damping,
+    Failure,
+    ModalResult,
+    MultiMass,
+    Note,
+    Oscillation,
+    Outcome,
+    Pendulum,
+    Reduction,
+    Result,
+    Spring,
+    System,
+)
 from .reduce import GROUND, node_map, reduce_system
 from .units import si_label, stiffness_of
 
@@ -24,9 +37,55 @@ class Options:
     sensitivity: bool = False  # the sensitivities alone
     formula: bool = False  # keq as a formula in the springs' names
     strict: bool = False  # a warning (springs that carry no load) fails the system
+    count: int | None = None  # several masses: how many of the lowest modes (None: all, or 10 of a large system)
+    normalize: str = "max"  # several masses: mode shapes with max |φ| = 1, or "mass" (φᵀMφ = 1)
 
 
 _DEFAULTS = Options()
+
+
+def solve_several(system: MultiMass, options: Options | None = None) -> ModalResult:
+    """Condense the network to its masses and find the modes; raises a ``SpringnetError``."""
+    import numpy as np
+
+    from .condense import condense
+    from .modes import natural_modes
+
+    options = options or _DEFAULTS
+    condensed = condense(system)
+    found = natural_modes(
+        condensed.stiffness,
+        np.array(condensed.masses),
+        nodes=condensed.nodes,
+        C=condensed.damping,
+        count=options.count,
+        normalize=options.normalize,
+        rigid=condensed.rigid,
+        ground=condensed.ground,
+        **_damping_model(system),
+    )
+    notes: list[Note | str] = []
+    if condensed.rigid:
+        parts = "a part" if condensed.rigid == 1 else f"{condensed.rigid} parts"
+        notes.append(f"{parts} of the network can move with no spring to a support: rigid-body modes (ω = 0)")
+    if any(m.repeated for m in found.modes):
+        notes.append("repeated frequencies: their mode shapes are one M-orthonormal choice of many")
+    warnings = _warnings(system, condensed.unused) if condensed.unused else ()
+    return ModalResult(system=system, condensation=condensed, modes=found, notes=tuple(notes), warnings=warnings)
+
+
+def _damping_model(system: MultiMass) -> dict[str, Any]:
+    """The keywords of :func:`springnet.modes.natural_modes` for the system's damping model."""
+    from .modes import rayleigh_coefficients
+
+    model = system.damping
+    if model is None:
+        return {}
+    if model[0] == "modal":
+        return {"modal_ratio": model[1]}
+    if model[0] == "rayleigh-band":
+        return {"rayleigh": rayleigh_coefficients(*model[1:])}
+    return {"rayleigh": (model[1], model[2])}
 
 
 def solve_system(system: System | Pendulum, options: Options | None = None) -> Result:
@@ -59,7 +118,8 @@ def solve_system(system: System | Pendulum, options: Options | None = None) -> R
         notes.append(Note("under gravity the mass settles {0} lower; ω = √(g/δ)", ((delta, "length"),)))
         _representable(system, extra)
     damped = _damping(system, reduction) if system.dampers else None
-    warnings = _warnings(system, reduction, damped) if reduction.unused or (damped and damped.unused) else ()
+    idle_dampers = damped.unused if damped is not None else ()
+    warnings = _warnings(system, reduction.unused, idle_dampers) if reduction.unused or idle_dampers else ()
     motion = None
     if system.initial is not None:
         motion = free_motion(oscillation.omega, *system.initial, damped)
@@ -87,13 +147,15 @@ def solve_system(system: System | Pendulum, options: Options | None = None) -> R
     )
 
 
-def _warnings(system: System, reduction: Reduction, damped: Damping | None) -> tuple[str, ...]:
+def _warnings(
+    system: System | MultiMass, unused_springs: tuple[str, ...], unused_dampers: tuple[str, ...] = ()
+) -> tuple[str, ...]:
     """What looks like a mistake: springs (or dampers) that carry no load and are left
     out, each node at their ends that looks like a misspelled support or mass named."""
     out = []
     for what, edges, unused in (
-        ("spring", system.springs, reduction.unused),
-        ("damper", system.dampers, damped.unused if damped is not None else ()),
+        ("spring", system.springs, unused_springs),
+        ("damper", system.dampers, unused_dampers),
     ):
         if not unused:
             continue
@@ -107,14 +169,19 @@ def _warnings(system: System, reduction: Reduction, damped: Damping | None) -> t
     return tuple(out)
 
 
-def _hints(system: System, edges: tuple[Spring, ...], idle: set[str]) -> list[str]:
+def _mass_nodes(system: System | MultiMass) -> tuple[str, ...]:
+    return tuple(n for n, _ in system.masses) if isinstance(system, MultiMass) else (system.mass_node,)
+
+
+def _hints(system: System | MultiMass, edges: tuple[Spring, ...], idle: set[str]) -> list[str]:
     """For the ``idle`` edges: each end node that looks like a misspelled support or mass
     (``did you mean 'ground'?``), or that holds that edge alone (a support left out of
     ``ground:``); four at most, found in bounded work."""
     import difflib
 
     supports = set(system.ground)
-    known = [*system.ground, system.mass_node]
+    masses = _mass_nodes(system)
+    known = [*system.ground, *masses]
     degree: dict[str, int] = {}
     for e in edges:
         for n in {e.a, e.b}:
@@ -127,7 +194,7 @@ def _hints(system: System, edges: tuple[Spring, ...], idle: set[str]) -> list[st
         if len(hints) >= 4 or len(seen) >= 64:  # a few hints say enough; more would cost
             break
         for n in dict.fromkeys((e.a, e.b)):
-            if n in supports or n == system.mass_node or n in seen:
+            if n in supports or n in masses or n in seen:
                 continue
             seen.add(n)
             close = difflib.get_close_matches(n, known, n=1, cutoff=0.6)
@@ -253,7 +320,9 @@ def solve_text(text: str | Iterable[str], file: str = "<input>", options: Option
     return solve_items(iter_systems(text, file), options)
 
 
-def solve_items(items: Iterable[System | Pendulum | Failure], options: Options | None = None) -> Iterator[Outcome]:
+def solve_items(
+    items: Iterable[System | Pendulum | MultiMass | Failure], options: Options | None = None
+) -> Iterator[Outcome]:
     """Each loaded system solved (or its failure passed on), as :func:`solve_text` does."""
     for item in items:
         outcome = solve_item(item, options)
@@ -262,12 +331,12 @@ def solve_items(items: Iterable[System | Pendulum | Failure], options: Options |
         del outcome
 
 
-def solve_item(item: System | Pendulum | Failure, options: Options | None = None) -> Outcome:
+def solve_item(item: System | Pendulum | MultiMass | Failure, options: Options | None = None) -> Outcome:
     """A loaded system solved, or its failure; never raises for a user's system."""
     if isinstance(item, Failure):
         return item
     try:
-        result = solve_system(item, options)
+        result = solve_several(item, options) if isinstance(item, MultiMass) else solve_system(item, options)
         if result.warnings and options is not None and options.strict:
             raise _strict(item, result)
         return result
@@ -283,13 +352,17 @@ def solve_item(item: System | Pendulum | Failure, options: Options | None = None
     return Failure(name=item.name, source=item.source, error=error)
 
 
-def _strict(system: System | Pendulum, result: Result) -> StrictError:
+def _strict(system: System | Pendulum | MultiMass, result: Result | ModalResult) -> StrictError:
     """With --strict, a system's warnings as its error, at the first spring (or damper)
     they name."""
-    assert isinstance(system, System) and result.reduction is not None
-    key, unused = ("springs", result.reduction.unused) if result.reduction.unused else ("dampers", ())
-    if key == "dampers" and result.damping is not None:
-        unused = result.damping.unused
+    assert not isinstance(system, Pendulum)
+    if isinstance(result, ModalResult):
+        key, unused = "springs", result.condensation.unused
+    else:
+        assert result.reduction is not None
+        key, unused = ("springs", result.reduction.unused) if result.reduction.unused else ("dampers", ())
+        if key == "dampers" and result.damping is not None:
+            unused = result.damping.unused
     edges = system.springs if key == "springs" else system.dampers
     index = next((i for i, e in enumerate(edges) if unused and e.name == unused[0]), None)
     line = system.locate((key, index)) if system.locate is not None and index is not None else None
@@ -314,6 +387,7 @@ class Trajectory:
     v: Any
     a: Any
     motion: str = "linear, closed form"
+    nodes: tuple[str, ...] = ()  # several masses: x, v and a have a column for each node
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -331,7 +405,51 @@ class Trajectory:
 DEFAULT_PERIODS = 5
 
 
-def response(result: Result, duration: float | None = None, points: int = 500) -> Trajectory:
+def _several_motion(result: ModalResult, duration: float | None, points: int) -> Trajectory:
+    """Every mass node's free motion from ``initial:`` (modal superposition; the state
+    space when the damping is not proportional)."""
+    import numpy as np
+
+    from .modes import FREE_RESPONSE_MAX, free_response
+
+    system = result.system
+    c = result.condensation
+    if not system.initial:
+        raise InputError(
+            f"no initial conditions to start the motion from: give e.g. 'initial: {{{c.nodes[0]}: {{x0: 0.01}}}}'",
+            file=system.file,
+            line=system.line,
+            field="initial",
+        )
+    if len(c.nodes) > FREE_RESPONSE_MAX:
+        raise UnsolvableError(
+            f"the free motion of {len(c.nodes)} masses is beyond what springnet samples "
+            f"({FREE_RESPONSE_MAX} at most): ask for the modes instead",
+            file=system.file,
+            line=system.line,
+        )
+    first = result.fundamental
+    if duration is None and first is None:
+        raise InputError(
+            "every mode is rigid-body (ω = 0): there is no period to run for; give --duration",
+            file=system.file,
+            line=system.line,
+        )
+    span = duration if duration is not None else DEFAULT_PERIODS * 2 * math.pi / first.omega
+    at = {n: i for i, n in enumerate(c.nodes)}
+    x0, v0 = np.zeros(len(c.nodes)), np.zeros(len(c.nodes))
+    for node, start, rate in system.initial:
+        x0[at[node]], v0[at[node]] = start, rate
+    t = np.linspace(0.0, span, points)
+    damping = _damping_model(system)
+    x, v, a = free_response(
+        c.stiffness, np.array(c.masses), c.damping, x0, v0, t, rigid=c.rigid, ground=c.ground, **damping
+    )
+    how = "state space" if result.modes.damping == "non-proportional" else "modal superposition"
+    return Trajectory(system.name, system.source, system.kind, t, x, v, a, f"linear, {how}", nodes=c.nodes)
+
+
+def response(result: Result | ModalResult, duration: float | None = None, points: int = 500) -> Trajectory:
     """x(t), v(t), a(t) of a solved system from its initial conditions.
 
     A spring network follows its closed form, in any damping regime. A pendulum swings by
@@ -345,6 +463,8 @@ def response(result: Result, duration: float | None = None, points: int = 500) -
 
     from . import dynamics
 
+    if isinstance(result, ModalResult):
+        return _several_motion(result, duration, points)
     system = result.system
     if result.motion is None:
         raise InputError(
