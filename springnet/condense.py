@@ -16,7 +16,7 @@ from collections import defaultdict
 from dataclasses import dataclass
 from typing import Any
 
-from .errors import FieldError, InputError, RigidBodyError
+from .errors import FieldError, RigidBodyError, UnsolvableError
 from .model import MultiMass, Step
 from .reduce import parallel, series
 
@@ -46,6 +46,8 @@ class Condensation:
 
 
 class _Union:
+    """Union–find over node names: each rigid link's two nodes become one."""
+
     def __init__(self) -> None:
         self.parent: dict[Any, Any] = {}
 
@@ -54,14 +56,48 @@ class _Union:
         root = x
         while root in parent:
             root = parent[root]
-        while x in parent and parent[x] is not root:  # path halving keeps later finds short
+        while x in parent and parent[x] != root:  # path halving keeps later finds short
             parent[x], x = root, parent[x]
         return root
 
     def join(self, keep: Any, other: Any) -> None:
         a, b = self.find(keep), self.find(other)
-        if a is not b and a != b:
+        if a != b:
             self.parent[b] = a
+
+
+#: The support's id among the node ids (mass nodes are 0…n−1, massless nodes n and up).
+_G = -1
+
+#: A Schur complement this large (mass nodes × core nodes) is refused, not attempted.
+MAX_CORE_PRODUCT = 50_000_000
+
+
+def _joins(system: MultiMass, masses: set[str], steps: list[Step]) -> dict[str, Any]:
+    """Where each node joined by a rigid link goes: a mass node, the support (:data:`GROUND`)
+    or one massless node standing for them all."""
+    supports = set(system.ground)
+    joined = _Union()
+    for link in system.springs:
+        if link.k != math.inf:
+            continue
+        a, b = (joined.find(GROUND if x in supports else x) for x in (link.a, link.b))
+        ends = [e for e in (a, b) if e is GROUND or e in masses]
+        if len(ends) == 2 and a != b:
+            both = " and ".join("the support" if e is GROUND else repr(e) for e in ends)
+            i = system.springs.index(link)
+            raise RigidBodyError(
+                f"rigid link {link.name} joins {both}: give them as one mass, or a stiffness",
+                field=f"springs[{i}]",
+                line=system.locate(("springs", i)) if system.locate is not None else None,
+            )
+        if ends:
+            joined.join(ends[0], b if ends[0] is a else a)
+        else:
+            joined.join(a, b)
+        steps.append(Step("rigid", (link.name,), None, None))
+    nodes = {x for link in system.springs if link.k == math.inf for x in (link.a, link.b)}
+    return {x: joined.find(GROUND if x in supports else x) for x in nodes}
 
 
 def condense(system: MultiMass) -> Condensation:
@@ -69,171 +105,128 @@ def condense(system: MultiMass) -> Condensation:
     import numpy as np
     import scipy.sparse as sp
 
-    names = [n for n, _ in system.masses]
-    index = {n: i for i, n in enumerate(names)}
-    supports = set(system.ground)
+    names = [name for name, _ in system.masses]
+    n = len(names)
     steps: list[Step] = []
     unused: list[str] = []
+    ids: dict[Any, int] = {name: i for i, name in enumerate(names)}
+    ids[GROUND] = _G
+    for g in system.ground:
+        ids[g] = _G
+    rigid = any(s.k == math.inf for s in system.springs)
+    joins = _joins(system, set(names), steps) if rigid else {}
+    for node, to in joins.items():
+        if to is not node and to in ids:
+            ids[node] = ids[to]
+    massless = [n]
 
-    def where(node: str) -> Any:
-        return GROUND if node in supports else node
+    def id_of(node: str) -> int:
+        found = ids.get(node)
+        if found is None:
+            to = joins.get(node, node)
+            found = ids.get(to)
+            if found is None:
+                found = ids[to] = massless[0]
+                massless[0] += 1
+            ids[node] = found
+        return found
 
-    # Rigid links join their nodes: a massless node into a mass or the support.
-    rigid = [s for s in system.springs if s.k == float("inf")]
-    joined = _Union()
-    for link in rigid:
-        a, b = joined.find(where(link.a)), joined.find(where(link.b))
-        ends = [e for e in (a, b) if e is GROUND or e in index]
-        if len(ends) == 2 and a != b:
-            both = " and ".join("the support" if e is GROUND else repr(e) for e in ends)
-            raise RigidBodyError(
-                f"rigid link {link.name} joins {both}: give them as one mass, or a stiffness", field="springs"
-            )
-        if ends:
-            joined.join(ends[0], b if ends[0] is a else a)
-        else:
-            joined.join(a, b)
-        steps.append(Step("rigid", (link.name,), None, None))
-
-    def node_of(node: str) -> Any:
-        return joined.find(where(node)) if rigid else where(node)
-
-    # Parallel springs first: one edge for each pair of nodes.
-    edges: dict[tuple[Any, Any], list[tuple[str, float]]] = defaultdict(list)
-    for s in system.springs:
-        if s.k == float("inf"):
-            continue
-        a, b = node_of(s.a), node_of(s.b)
-        if a is b or a == b:
-            unused.append(s.name)  # both ends on one node: it never stretches
-            continue
-        key = (a, b) if _order(a) <= _order(b) else (b, a)
-        edges[key].append((s.name, s.k))
-    counter = [0]
-
+    elastic = [s for s in system.springs if s.k != math.inf] if rigid else list(system.springs)
+    a = np.fromiter((id_of(s.a) for s in elastic), dtype=np.int64, count=len(elastic))
+    b = np.fromiter((id_of(s.b) for s in elastic), dtype=np.int64, count=len(elastic))
+    k = np.fromiter((s.k for s in elastic), dtype=float, count=len(elastic))
+    loop = a == b
+    if loop.any():  # both ends on one node: it never stretches
+        unused += [elastic[i].name for i in np.flatnonzero(loop)]
+    keep = np.flatnonzero(~loop)
+    lo, hi = np.minimum(a[keep], b[keep]), np.maximum(a[keep], b[keep])
+    # One edge for each pair of nodes: springs side by side add.
+    pair_key = (lo + 1) * (massless[0] + 1) + hi
+    _, first, inverse, counts = np.unique(pair_key, return_index=True, return_inverse=True, return_counts=True)
+    order = np.argsort(first, kind="stable")  # the edges in input order of their first spring
     born = {s.name: i for i, s in enumerate(system.springs)}
-
-    def fresh() -> str:
-        counter[0] += 1
-        name = f"S{counter[0]}"
-        while name in born:  # a spring of the input's own is called that
-            counter[0] += 1
-            name = f"S{counter[0]}"
-        born[name] = len(born)
-        return name
-
-    graph: dict[tuple[Any, Any], tuple[str, float]] = {}
-    for key, group in edges.items():
-        if len(group) == 1:
-            graph[key] = group[0]
-        else:
-            name = fresh()
-            k = parallel([k for _, k in group])
-            steps.append(Step("parallel", tuple(n for n, _ in group), name, k))
-            graph[key] = (name, k)
-    del edges
-
-    terminal = set(index) | {GROUND}
-    adjacent: dict[Any, set[Any]] = defaultdict(set)
-    for a, b in graph:
-        adjacent[a].add(b)
-        adjacent[b].add(a)
-    for node in names:
-        if node not in adjacent and node_of(node) == node:
-            raise InputError(f"no spring holds mass node {node!r}")
-
-    def pair(a: Any, b: Any) -> tuple[Any, Any]:
-        return (a, b) if _order(a) <= _order(b) else (b, a)
-
-    # Dead ends and series joins at massless nodes, until none is left.
-    queue = [n for n in adjacent if n not in terminal and len(adjacent[n]) <= 2]
-    while queue:
-        n = queue.pop()
-        if n in terminal or n not in adjacent:
-            continue
-        around = adjacent[n]
-        if len(around) == 1:
-            (m,) = around
-            name, k = graph.pop(pair(n, m))
-            steps.append(Step("dead-end", (name,), None, k))
-            unused.append(name)
-            del adjacent[n]
-            adjacent[m].discard(n)
-            if m not in terminal and len(adjacent[m]) <= 2:
-                queue.append(m)
-        elif len(around) == 2:
-            # The older spring first (input order, then as made): not the set's order, which
-            # changes from run to run.
-            m1, m2 = sorted(around, key=lambda m: born[graph[pair(n, m)][0]])
-            n1, k1 = graph.pop(pair(n, m1))
-            n2, k2 = graph.pop(pair(n, m2))
-            del adjacent[n]
-            adjacent[m1].discard(n)
-            adjacent[m2].discard(n)
-            name = fresh()
-            k = series(k1, k2)
-            steps.append(Step("series", (n1, n2), name, k))
-            key = pair(m1, m2)
-            if key in graph:
-                other, k_other = graph[key]
-                merged = fresh()
-                k = parallel([k_other, k])
-                steps.append(Step("parallel", (other, name), merged, k))
-                name = merged
-            graph[key] = (name, k)
-            adjacent[m1].add(m2)
-            adjacent[m2].add(m1)
-            for m in (m1, m2):
-                if m not in terminal and len(adjacent[m]) <= 2:
-                    queue.append(m)
-
-    # Parts of the network: a part with no mass carries nothing; one with masses but no
-    # support moves as a rigid body.
-    parts = _Union()
-    for a, b in graph:
-        parts.join(a, b)
-    with_mass = {parts.find(n) for n in names}
-    grounded = parts.find(GROUND) if GROUND in adjacent else None
-    for key in [key for key in graph if parts.find(key[0]) not in with_mass]:
-        unused.append(graph.pop(key)[0])
-    floating = len(with_mass - {grounded})
-    core = sorted({n for key in graph for n in key if n not in terminal}, key=_order)
-    order = {n: i for i, n in enumerate(core, start=len(names))}
-    order.update(index)
-
-    size = len(names) + len(core)
-    rows, cols, values = [], [], []
-    for (a, b), (_, k) in graph.items():
-        i, j = order.get(a), order.get(b)  # the support has no row
-        for p, q in ((i, j), (j, i)):
-            if p is not None:
-                rows.append(p)
-                cols.append(p)
-                values.append(k)
-                if q is not None:
-                    rows.append(p)
-                    cols.append(q)
-                    values.append(-k)
-    full = sp.csr_matrix((np.array(values, dtype=float), (rows, cols)), shape=(size, size))
-    n = len(names)
+    namer = _Namer(born)
+    edge_lo = lo[first[order]].tolist()
+    edge_hi = hi[first[order]].tolist()
+    edge_name = [elastic[keep[i]].name for i in first[order]]
+    edge_k = k[keep[first[order]]].tolist()
+    if (counts > 1).any():
+        rank = np.empty_like(order)
+        rank[order] = np.arange(len(order))
+        groups: dict[int, list[int]] = defaultdict(list)
+        for position, group in enumerate(inverse.ravel().tolist()):
+            if counts[group] > 1:
+                groups[int(rank[group])].append(int(keep[position]))
+        for e in sorted(groups):
+            members = groups[e]
+            name = namer.fresh(tuple(elastic[i].name for i in members))
+            edge_k[e] = parallel([elastic[i].k for i in members])
+            steps.append(Step("parallel", tuple(elastic[i].name for i in members), name, edge_k[e]))
+            edge_name[e] = name
+    alive = [True] * len(edge_lo)
+    held = np.zeros(n, dtype=bool)
+    held[lo[(lo >= 0) & (lo < n)]] = True
+    held[hi[hi < n]] = True
+    if not held.all():  # its springs all begin and end on it
+        node = names[int(np.flatnonzero(~held)[0])]
+        raise FieldError(
+            f"no spring holds mass node {node!r}: its springs begin and end on it",
+            field=f"masses.{node}",
+            line=system.locate(("masses", node)) if system.locate is not None else None,
+        )
+    if massless[0] > n:
+        _rules(n, edge_lo, edge_hi, edge_name, edge_k, alive, born, namer, steps, unused)
+    lo_a = np.array([x for x, live in zip(edge_lo, alive, strict=True) if live], dtype=np.int64)
+    hi_a = np.array([x for x, live in zip(edge_hi, alive, strict=True) if live], dtype=np.int64)
+    k_a = np.array([x for x, live in zip(edge_k, alive, strict=True) if live], dtype=float)
+    live_names = [x for x, live in zip(edge_name, alive, strict=True) if live]
+    floating, detached = _parts(n, massless[0], lo_a, hi_a)
+    if detached.any():
+        unused += [x for i in np.flatnonzero(detached) for x in namer.inputs(live_names[i])]
+        lo_a, hi_a, k_a = lo_a[~detached], hi_a[~detached], k_a[~detached]
+        live_names = [x for x, off in zip(live_names, detached.tolist(), strict=True) if not off]
+    core_ids = np.unique(np.concatenate([lo_a[lo_a >= n], hi_a[hi_a >= n]]))
+    size = n + len(core_ids)
+    renumber = np.full(massless[0] + 1, -1, dtype=np.int64)  # the support (−1) stays −1 at the end
+    renumber[:n] = np.arange(n)
+    renumber[core_ids] = np.arange(n, size)
+    i, j = renumber[lo_a], renumber[hi_a]
+    both = i >= 0
+    rows = np.concatenate([i[both], j[both], i[both], j[both], j[~both]])
+    cols = np.concatenate([i[both], j[both], j[both], i[both], j[~both]])
+    values = np.concatenate([k_a[both], k_a[both], -k_a[both], -k_a[both], k_a[~both]])
+    full = sp.csr_matrix((values, (rows, cols)), shape=(size, size))
+    if not np.isfinite(full.data).all():
+        where = int(np.flatnonzero(~np.isfinite(full.diagonal()))[0]) if size else 0
+        node = names[where] if where < n else "a massless node"
+        raise UnsolvableError(
+            f"the springs at {node!r} add up to a stiffness beyond the largest floating-point number (1.8e+308)"
+            if where < n
+            else "the springs at a massless node add up to a stiffness beyond the largest floating-point number",
+            field="springs",
+        )
     method = "series-parallel"
-    if core:
+    grounded = lo_a == _G
+    to_ground = np.bincount(j[grounded], weights=k_a[grounded], minlength=size)  # each node's springs to it
+    if len(core_ids):
+        if n * len(core_ids) > MAX_CORE_PRODUCT:
+            raise UnsolvableError(
+                f"{n} masses around a core of {len(core_ids)} massless nodes the rules cannot reduce: "
+                "condensing it would take too much memory; give the core's nodes masses"
+            )
         kmm, kms, kss = full[:n, :n], full[:n, n:], full[n:, n:]
         stiffness = sp.csr_matrix(kmm - kms @ _solve(kss, kms.T.tocsc()))
-        inner = set(core)
-        steps.append(
-            Step("nodal", tuple(name for (a, b), (name, _) in graph.items() if a in inner or b in inner), "K", None)
-        )
+        # Each mass's stiffness to the support through the core, as a sum of terms ≥ 0
+        # (−K_ms ≥ 0, K_ss⁻¹ ≥ 0 entrywise): no difference of large numbers to cancel.
+        through = -(kms @ _solve(kss, sp.csc_matrix(to_ground[n:].reshape(-1, 1))).toarray().ravel())
+        ground = tuple(np.maximum(to_ground[:n] + through, 0.0).tolist())
+        inner = (lo_a >= n) | (hi_a >= n)
+        steps.append(Step("nodal", tuple(live_names[x] for x in np.flatnonzero(inner)), "K", None))
         method = "series-parallel + condensation" if len(steps) > 1 else "condensation"
-        ground = None
     else:
         stiffness = full
-        to_ground: list[list[float]] = [[] for _ in names]
-        for (a, b), (_, k) in graph.items():
-            if a is GROUND:
-                to_ground[index[b]].append(k)
-        ground = tuple(math.fsum(ks) for ks in to_ground)
-    damping = _damping(system, node_of, index) if system.dampers else None
+        ground = tuple(to_ground.tolist())
+    damping = _damping(system, id_of, n) if system.dampers else None
     return Condensation(
         nodes=tuple(names),
         masses=tuple(m for _, m in system.masses),
@@ -247,8 +240,127 @@ def condense(system: MultiMass) -> Condensation:
     )
 
 
-def _order(node: Any) -> tuple[int, str]:
-    return (0, "") if node is GROUND else (1, str(node))
+class _Namer:
+    """Names for the springs the rules make: S1, S2, … skipping the input's own names."""
+
+    def __init__(self, born: dict[str, int]) -> None:
+        self.born = born
+        self.count = 0
+        self.made: dict[str, tuple[str, ...]] = {}  # each made spring's parts
+
+    def fresh(self, parts: tuple[str, ...]) -> str:
+        self.count += 1
+        name = f"S{self.count}"
+        while name in self.born:  # a spring of the input's own is called that
+            self.count += 1
+            name = f"S{self.count}"
+        self.born[name] = len(self.born)
+        self.made[name] = parts
+        return name
+
+    def inputs(self, name: str) -> list[str]:
+        """The input's springs that ``name`` was made of (itself, if it is one)."""
+        out, stack = [], [name]
+        while stack:
+            x = stack.pop()
+            if x in self.made:
+                stack.extend(reversed(self.made[x]))
+            else:
+                out.append(x)
+        return out
+
+
+def _rules(
+    n: int,
+    edge_lo: list[int],
+    edge_hi: list[int],
+    edge_name: list[str],
+    edge_k: list[float],
+    alive: list[bool],
+    born: dict[str, int],
+    namer: _Namer,
+    steps: list[Step],
+    unused: list[str],
+) -> None:
+    """Dead ends and series joins at the massless nodes (ids ≥ n), until none is left;
+    the edge lists are changed in place (a new edge is appended, an old one dies)."""
+    between: dict[tuple[int, int], int] = {}
+    adjacent: dict[int, dict[int, int]] = defaultdict(dict)  # massless node → neighbour → edge
+    for e, (p, q) in enumerate(zip(edge_lo, edge_hi, strict=True)):
+        between[p, q] = e
+        if q >= n:
+            adjacent[q][p] = e
+            if p >= n:
+                adjacent[p][q] = e
+
+    def link(p: int, q: int, e: int) -> None:
+        between[p, q] = e
+        for x, y in ((p, q), (q, p)):
+            if x >= n:
+                adjacent[x][y] = e
+
+    def cut(e: int) -> None:
+        alive[e] = False
+        p, q = edge_lo[e], edge_hi[e]
+        del between[p, q]
+        for x, y in ((p, q), (q, p)):
+            if x >= n:
+                del adjacent[x][y]
+
+    queue = [x for x in adjacent if len(adjacent[x]) <= 2]
+    while queue:
+        x = queue.pop()
+        around = adjacent.get(x)
+        if not around or len(around) > 2:
+            continue
+        if len(around) == 1:
+            ((m, e),) = around.items()
+            cut(e)
+            steps.append(Step("dead-end", (edge_name[e],), None, edge_k[e]))
+            unused.extend(namer.inputs(edge_name[e]))
+            if m >= n and len(adjacent[m]) <= 2:
+                queue.append(m)
+            continue
+        # The older spring first (input order, then as made).
+        (m1, e1), (m2, e2) = sorted(around.items(), key=lambda item: born[edge_name[item[1]]])
+        cut(e1)
+        cut(e2)
+        name = namer.fresh((edge_name[e1], edge_name[e2]))
+        k = series(edge_k[e1], edge_k[e2])
+        steps.append(Step("series", (edge_name[e1], edge_name[e2]), name, k))
+        p, q = (m1, m2) if m1 < m2 else (m2, m1)
+        old = between.get((p, q))
+        if old is not None:
+            cut(old)
+            merged = namer.fresh((edge_name[old], name))
+            k = parallel([edge_k[old], k])
+            steps.append(Step("parallel", (edge_name[old], name), merged, k))
+            name = merged
+        edge_lo.append(p)
+        edge_hi.append(q)
+        edge_name.append(name)
+        edge_k.append(k)
+        alive.append(True)
+        link(p, q, len(alive) - 1)
+        for m in (m1, m2):
+            if m >= n and len(adjacent[m]) <= 2:
+                queue.append(m)
+
+
+def _parts(n: int, count: int, lo: Any, hi: Any) -> tuple[int, Any]:
+    """(how many parts with masses reach no support — each a rigid-body mode —, which
+    edges lie in parts with no mass: they carry nothing)."""
+    import numpy as np
+    import scipy.sparse as sp
+    from scipy.sparse import csgraph
+
+    at = np.where(lo == _G, count, lo)  # the support as the last node
+    graph = sp.coo_matrix((np.ones(len(lo)), (at, hi)), shape=(count + 1, count + 1))
+    _, label = csgraph.connected_components(graph, directed=False)
+    with_mass = np.zeros(label.max() + 1, dtype=bool)
+    with_mass[label[:n]] = True
+    floating = len(set(label[:n].tolist()) - {int(label[count])}) if len(lo) else n
+    return floating, ~with_mass[label[hi]]
 
 
 def _solve(kss: Any, rhs: Any) -> Any:
@@ -263,31 +375,35 @@ def _solve(kss: Any, rhs: Any) -> Any:
     return sp.csr_matrix(spla.splu(kss.tocsc()).solve(rhs.toarray()))
 
 
-def _damping(system: MultiMass, node_of: Any, index: dict[str, int]) -> Any:
+def _damping(system: MultiMass, id_of: Any, n: int) -> Any:
     """C between the mass nodes: dampers join masses or the support."""
     import numpy as np
     import scipy.sparse as sp
 
     rows, cols, values = [], [], []
     for i, d in enumerate(system.dampers):
-        a, b = node_of(d.a), node_of(d.b)
-        for end in (a, b):
-            if end is not GROUND and end not in index:
+        p, q = id_of(d.a), id_of(d.b)
+        for end, x in ((d.a, p), (d.b, q)):
+            if x >= n:
                 raise FieldError(
                     f"damper {d.name} ends at massless node {end!r}: with several masses, a damper joins "
                     "mass nodes or a support",
                     field=f"dampers[{i}]",
                     line=system.locate(("dampers", i)) if system.locate is not None else None,
                 )
-        p, q = index.get(a), index.get(b)
         for x, y in ((p, q), (q, p)):
-            if x is not None:
+            if x != _G:
                 rows.append(x)
                 cols.append(x)
                 values.append(d.k)
-                if y is not None:
+                if y != _G:
                     rows.append(x)
                     cols.append(y)
                     values.append(-d.k)
-    n = len(index)
-    return sp.csr_matrix((np.array(values, dtype=float), (rows, cols)), shape=(n, n))
+    damping = sp.csr_matrix((np.array(values, dtype=float), (rows, cols)), shape=(n, n))
+    if not np.isfinite(damping.data).all():
+        raise UnsolvableError(
+            "the dampers at a mass add up to a damping coefficient beyond the largest floating-point number",
+            field="dampers",
+        )
+    return damping

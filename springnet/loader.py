@@ -145,8 +145,9 @@ class _Document:
         """The line of ``path`` in this system (``()``: where the system starts)."""
         return self.doc.line((*self.prefix, *path))
 
-    def text(self, path: Path, value: Any) -> str:
-        """A scalar used as a name, as written in the file: ``1.50`` stays ``1.50``."""
+    def text(self, path: Path, value: Any, *, key: bool = False) -> str:
+        """A scalar used as a name, as written in the file: ``1.50`` stays ``1.50``
+        (with ``key``, the mapping key at ``path``)."""
         if isinstance(value, str):
             return value
         if self.rebuilt and isinstance(value, float):
@@ -156,7 +157,7 @@ class _Document:
                 self.doc.odd_ints = bool(_ODD_INT.search(self.doc.text))
             if not self.doc.odd_ints:  # str() gives the text back; no need to look it up
                 return str(value)
-        raw = self.doc.scalar_text((*self.prefix, *path))
+        raw = self.doc.scalar_text((*self.prefix, *path), key=key)
         return raw if raw is not None else str(value)
 
 
@@ -586,6 +587,11 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
         raise sub.error(("kind",), f"unknown kind {_shown(kind)}; springnet solves: {', '.join(KINDS)}")
     if kind == "torsional" and "mass" in data and "inertia" not in data:
         raise sub.error(("mass",), "a torsional system has 'inertia' (kg·m²), not 'mass'", key=True)
+    for wrong, right, other in (("inertias", "masses", "torsional"), ("masses", "inertias", "translational")):
+        if wrong in data and wrong not in KINDS[kind]:
+            raise sub.error(
+                (wrong,), f"a {kind} system has {right!r}; {wrong!r} is for a {other} one ('kind: {other}')", key=True
+            )
     _check_keys(sub, (), data, KINDS[kind])
     given = data.get("name")
     name = _node(sub, ("name",), given, "a system's name") if given is not None else f"{_stem(sub.file)}#{number}"
@@ -661,9 +667,9 @@ def _several(sub: _Document, data: dict[str, Any], name: str, kind: str, where: 
     masses: list[tuple[str, float]] = []
     for node_key, given in value.items():
         path: Path = (key, node_key)
-        if isinstance(node_key, bool) or not isinstance(node_key, (str, int)) or node_key == "":
+        if isinstance(node_key, bool) or not isinstance(node_key, (str, int, float)) or node_key == "":
             raise sub.error((key,), f"a mass node's name must be text, got {_shown(node_key)}")
-        node = str(node_key)
+        node = sub.text(path, node_key, key=True)  # as written, as the springs' ends are: 007 stays 007
         if torsional and isinstance(given, dict):
             _check_keys(sub, path, given, tuple(SHAPES))
             if len(given) != 1:
@@ -706,10 +712,14 @@ def _several(sub: _Document, data: dict[str, Any], name: str, kind: str, where: 
             gravity=gravity,
             **where,
         )
-    if "force" in data:
-        raise sub.error(("force",), "a static force is for one mass; several masses report their modes", key=True)
-    if "gravity" in data:
-        raise sub.error(("gravity",), "gravity is for one mass's static deflection; several masses report their modes")
+    if "force" in data or "gravity" in data:
+        what = "force" if "force" in data else "gravity"
+        why = (
+            "a damping model is solved by modes, which have no static load"
+            if len(masses) == 1
+            else "several masses report their modes, not a static deflection"
+        )
+        raise sub.error((what,), f"{what!r} is for one mass's static deflection: {why}", key=True)
     return MultiMass(
         name=name,
         masses=tuple(masses),
@@ -742,7 +752,8 @@ def _initials(
         )
     out = []
     for node_key, given in value.items():
-        node = str(node_key) if isinstance(node_key, (str, int)) and not isinstance(node_key, bool) else None
+        named = isinstance(node_key, (str, int, float)) and not isinstance(node_key, bool)
+        node = sub.text(("initial", node_key), node_key, key=True) if named else None
         if node not in nodes:
             if node_key in ("x0", "v0"):
                 raise sub.error(("initial",), f"give initial conditions for each mass node, e.g. {example}")
@@ -800,12 +811,20 @@ def _damping_model(sub: _Document, data: dict[str, Any]) -> tuple[Any, ...] | No
         if not isinstance(band, list) or len(band) != 2:
             raise sub.error((*path, "between"), f"give two frequencies, e.g. [2 Hz, 20 Hz], got {_shown(band)}")
         f1, f2 = (
-            _positive(sub, (*path, "between", i), f, "a frequency", dimension="frequency") for i, f in enumerate(band)
+            _in_range(
+                sub,
+                (*path, "between", i),
+                2 * math.pi * _positive(sub, (*path, "between", i), f, "a frequency", dimension="frequency"),
+                "the angular frequency 2πf",
+            )
+            for i, f in enumerate(band)
         )
         if f1 == f2:
             raise sub.error((*path, "between"), "the two frequencies must differ")
-        return ("rayleigh-band", z, 2 * math.pi * f1, 2 * math.pi * f2)
+        return ("rayleigh-band", z, f1, f2)
     _check_keys(sub, path, given, ("alpha", "beta"))
+    if not given:
+        raise sub.error(path, "give alpha (1/s) and beta (s): C = alpha·M + beta·K")
     alpha, beta = (_finite(sub, (*path, c), given.get(c, 0), c) for c in ("alpha", "beta"))
     for c, x in (("alpha", alpha), ("beta", beta)):
         if x < 0:

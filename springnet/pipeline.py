@@ -52,26 +52,73 @@ def solve_several(system: MultiMass, options: Options | None = None) -> ModalRes
     from .modes import natural_modes
 
     options = options or _DEFAULTS
+    count = options.count
+    if count is not None and (isinstance(count, bool) or not isinstance(count, int) or count < 1):
+        raise InputError(f"the number of modes must be a whole number ≥ 1, got {count!r}")
+    if options.normalize not in ("max", "mass"):
+        raise InputError(f"mode shapes are normalised by 'max' or 'mass', got {options.normalize!r}")
     condensed = condense(system)
-    found = natural_modes(
-        condensed.stiffness,
-        np.array(condensed.masses),
-        nodes=condensed.nodes,
-        C=condensed.damping,
-        count=options.count,
-        normalize=options.normalize,
-        rigid=condensed.rigid,
-        ground=condensed.ground,
-        **_damping_model(system),
-    )
+    masses = np.array(condensed.masses)
+    with np.errstate(all="ignore"):
+        scale = condensed.stiffness.diagonal() / masses
+    bad = np.flatnonzero(~np.isfinite(scale))
+    if len(bad):
+        node = condensed.nodes[int(bad[0])]
+        raise UnsolvableError(
+            f"the stiffness at {node!r} over its mass, k/m, is beyond the largest floating-point number",
+            field=f"masses.{node}",
+            line=system.locate(("masses", node)) if system.locate is not None else None,
+        )
+    with np.errstate(all="ignore"):
+        found = natural_modes(
+            condensed.stiffness,
+            masses,
+            nodes=condensed.nodes,
+            C=condensed.damping,
+            count=count,
+            normalize=options.normalize,
+            rigid=condensed.rigid,
+            ground=condensed.ground,
+            **_damping_model(system),
+        )
+    _finite_modes(found)
     notes: list[Note | str] = []
-    if condensed.rigid:
-        parts = "a part" if condensed.rigid == 1 else f"{condensed.rigid} parts"
+    rigid = sum(m.rigid for m in found.modes)
+    if rigid:
+        parts = "a part" if condensed.rigid <= 1 else f"{condensed.rigid} parts"
         notes.append(f"{parts} of the network can move with no spring to a support: rigid-body modes (ω = 0)")
+    if found.damping == "projected":
+        notes.append(
+            "damping ratios from each mode's own share of the damping (φᵀCφ): the dampers are not "
+            "proportional, and the coupling they make between modes is left out above "
+            f"{_state_space_max()} masses"
+        )
     if any(m.repeated for m in found.modes):
         notes.append("repeated frequencies: their mode shapes are one M-orthonormal choice of many")
     warnings = _warnings(system, condensed.unused) if condensed.unused else ()
     return ModalResult(system=system, condensation=condensed, modes=found, notes=tuple(notes), warnings=warnings)
+
+
+def _state_space_max() -> int:
+    from .modes import STATE_SPACE_MAX
+
+    return STATE_SPACE_MAX
+
+
+def _finite_modes(found: Any) -> None:
+    """Every figure of every mode a finite number: JSON has no infinity, and none is right."""
+    for mode in found.modes:
+        for what, value in (
+            ("the damping ratio", mode.damping_ratio),
+            ("the damped angular frequency", mode.damped_omega),
+            ("the participation factor", mode.participation),
+            ("the effective mass", mode.effective_mass),
+        ):
+            if value is not None and not math.isfinite(value):
+                raise UnsolvableError(
+                    f"{what} of mode {mode.index} is beyond the largest floating-point number",
+                    field="damping" if "damp" in what else "masses",
+                )
 
 
 def _damping_model(system: MultiMass) -> dict[str, Any]:
@@ -435,6 +482,8 @@ def _several_motion(result: ModalResult, duration: float | None, points: int) ->
             file=system.file,
             line=system.line,
         )
+    if duration is not None and not (0.0 < duration < math.inf):
+        raise InputError(f"the duration must be a positive finite number of seconds, got {duration!r}")
     span = duration if duration is not None else DEFAULT_PERIODS * 2 * math.pi / first.omega
     at = {n: i for i, n in enumerate(c.nodes)}
     x0, v0 = np.zeros(len(c.nodes)), np.zeros(len(c.nodes))
@@ -442,9 +491,15 @@ def _several_motion(result: ModalResult, duration: float | None, points: int) ->
         x0[at[node]], v0[at[node]] = start, rate
     t = np.linspace(0.0, span, points)
     damping = _damping_model(system)
-    x, v, a = free_response(
-        c.stiffness, np.array(c.masses), c.damping, x0, v0, t, rigid=c.rigid, ground=c.ground, **damping
-    )
+    try:
+        with np.errstate(all="ignore"):
+            x, v, a = free_response(
+                c.stiffness, np.array(c.masses), c.damping, x0, v0, t, rigid=c.rigid, ground=c.ground, **damping
+            )
+    except SpringnetError as exc:
+        exc.file = exc.file or system.file
+        exc.line = exc.line or system.line
+        raise
     how = "state space" if result.modes.damping == "non-proportional" else "modal superposition"
     return Trajectory(system.name, system.source, system.kind, t, x, v, a, f"linear, {how}", nodes=c.nodes)
 

@@ -444,11 +444,11 @@ class Document:
         node = self.node(path, key=key)
         return node.start_mark.line + 1 + self.offset if node is not None else None
 
-    def scalar_text(self, path: Path) -> str | None:
-        """The text of the scalar at ``path`` exactly as written, if it is one."""
+    def scalar_text(self, path: Path, *, key: bool = False) -> str | None:
+        """The text of the scalar at ``path`` (of its key, if ``key``) exactly as written."""
         import yaml
 
-        node = self.node(path)
+        node = self.node(path, key=key)
         return node.value if isinstance(node, yaml.ScalarNode) else None
 
 
