@@ -398,11 +398,32 @@ class ModalResult:
         if matrices:
             out["matrices"] = {
                 "nodes": list(condensation.nodes),
-                "stiffness": condensation.stiffness.toarray().tolist(),
+                "stiffness": matrix_json(condensation.stiffness),
                 "mass": list(condensation.masses),
-                "damping": condensation.damping.toarray().tolist() if condensation.damping is not None else None,
+                "damping": matrix_json(condensation.damping) if condensation.damping is not None else None,
             }
         return out
+
+
+#: Matrices up to this size are written whole (rows of numbers); larger ones by their entries.
+DENSE_MATRIX_MAX = 1000
+
+
+def matrix_json(matrix: Any) -> Any:
+    """A sparse matrix for JSON: its rows when small, else ``{rows, cols, values}`` of the
+    entries that are not zero (the upper triangle and diagonal: it is symmetric)."""
+    if matrix.shape[0] <= DENSE_MATRIX_MAX:
+        return matrix.toarray().tolist()
+    import scipy.sparse as sp
+
+    upper = sp.triu(matrix, format="coo")
+    return {
+        "shape": list(matrix.shape),
+        "symmetric": True,
+        "rows": upper.row.tolist(),
+        "cols": upper.col.tolist(),
+        "values": upper.data.tolist(),
+    }
 
 
 def mode_dict(mode: Any, nodes: tuple[str, ...]) -> dict[str, Any]:
@@ -412,7 +433,7 @@ def mode_dict(mode: Any, nodes: tuple[str, ...]) -> dict[str, Any]:
         "omega": mode.omega,
         "frequency": mode.omega / (2 * math.pi),
         "period": 2 * math.pi / mode.omega if mode.omega > 0 else None,
-        "shape": dict(zip(nodes, mode.shape, strict=True)),
+        "shape": {node: value + 0.0 for node, value in zip(nodes, mode.shape, strict=True)},  # no -0.0
         "participation": mode.participation,
         "effective_mass": mode.effective_mass,
         "effective_mass_share": mode.effective_mass_share,
@@ -420,6 +441,8 @@ def mode_dict(mode: Any, nodes: tuple[str, ...]) -> dict[str, Any]:
     if mode.damping_ratio is not None:
         out["damping_ratio"] = mode.damping_ratio
         out["damped_omega"] = mode.damped_omega
+        if mode.natural_omega is not None and mode.natural_omega != mode.omega:
+            out["natural_omega"] = mode.natural_omega  # |λ| of the complex mode (non-proportional damping)
     if mode.rigid:
         out["rigid_body"] = True
     if mode.repeated:
