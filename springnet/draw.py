@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from typing import IO, Any
 
+from .graph import ground_map, to_networkx
 from .model import Result, Step, System
 from .units import si_label, stiffness_of
 
@@ -68,14 +69,8 @@ def _zigzag(p: Any, q: Any, offset: float, turns: int = 6) -> tuple[list[float],
 
 
 def _graph(system: System) -> Any:
-    import networkx as nx
-
-    graph = nx.MultiGraph()
-    graph.add_node(system.mass_node)
-    for support in system.ground:
-        graph.add_node(support)
-    for spring in system.springs:
-        graph.add_edge(spring.a, spring.b, key=spring.name, k=spring.k, kind="spring")
+    """The network as given, supports apart, with its dampers (``kind="damper"``)."""
+    graph = to_networkx(system, merge_supports=False)
     for damper in system.dampers:
         graph.add_edge(damper.a, damper.b, key=damper.name, k=damper.k, kind="damper")
     return graph
@@ -159,11 +154,7 @@ def _stages(system: System, steps: tuple[Step, ...]) -> list[tuple[str, Any]]:
     import networkx as nx
 
     graph = nx.MultiGraph()
-    supports = set(system.ground)
-
-    def at(n: str) -> str:
-        return "ground" if n in supports else n
-
+    at = ground_map(system, "ground")
     graph.add_node(system.mass_node)
     graph.add_node("ground")
     for s in system.springs:

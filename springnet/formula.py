@@ -81,7 +81,7 @@ def _series(members: list[Any]) -> Any:
 def _core(core: tuple[tuple[str, Any, Any, float], ...], mass: Any, exprs: dict[str, Any]) -> Any:
     import sympy
 
-    from .reduce import GROUND
+    from .graph import GROUND
 
     nodes = [mass] + sorted({n for _, a, b, _ in core for n in (a, b) if n is not GROUND and n != mass}, key=str)
     index = {n: i for i, n in enumerate(nodes)}

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from .errors import UnsolvableError
+from .graph import GROUND, Node, adjacency, node_map, reach
 from .model import Oscillation, Reduction, System
-from .reduce import GROUND, Node, node_map, reach
 
 
 @dataclass(frozen=True, slots=True)
@@ -77,20 +77,19 @@ def static_loads(system: System, reduction: Reduction, oscillation: Oscillation)
     where = node_map(system)
     ends = [(where(s.a), where(s.b)) for s in system.springs]
     idle = set(reduction.unused)  # no deflection: solving for them only risks a singular matrix
-    adjacency: dict[Node, list[Node]] = {}
-    for (a, b), spring in zip(ends, system.springs, strict=True):
-        if a != b and math.isfinite(spring.k) and spring.name not in idle:
-            adjacency.setdefault(a, []).append(b)
-            adjacency.setdefault(b, []).append(a)
-    held = reach(adjacency, system.mass_node)
+    loaded = [
+        i
+        for i, ((a, b), s) in enumerate(zip(ends, system.springs, strict=True))
+        if a != b and math.isfinite(s.k) and s.name not in idle
+    ]
+    held = reach(adjacency(ends[i] for i in loaded), [system.mass_node])
     edges: list[tuple[Node, Node, float]] = []
-    slot: list[int] = []  # each spring's edge in ``edges``, or -1: it carries nothing
-    for (a, b), s in zip(ends, system.springs, strict=True):
-        if a != b and math.isfinite(s.k) and a in held and s.name not in idle:
-            slot.append(len(edges))
-            edges.append((a, b, s.k))
-        else:
-            slot.append(-1)
+    slot = [-1] * len(ends)  # each spring's edge in ``edges``, or -1: it carries nothing
+    for i in loaded:
+        a, b = ends[i]
+        if a in held:
+            slot[i] = len(edges)
+            edges.append((a, b, system.springs[i].k))
     units = _UNITS[system.kind == "torsional"]
     force = system.force
     solution = nodal.solve(edges, system.mass_node, GROUND, force=force, unit=units[2])

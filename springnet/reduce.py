@@ -10,10 +10,12 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from collections.abc import Callable, Hashable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 
-from .errors import FreeBodyError, NotSeriesParallelError, RigidBodyError, UnsolvableError
-from .model import Reduction, Spring, Step, System
+from .errors import FreeBodyError, NotSeriesParallelError, UnsolvableError
+from .graph import GROUND, Node, join_rigid, main_block, reach
+from .graph import node_map as node_map  # where pipeline finds it
+from .model import Reduction, Step, System
 from .perf import no_gc
 
 #: How many springs and nodes an error message names before it says "and N more".
@@ -64,20 +66,6 @@ def series(k1: float, k2: float) -> float:
     return lo / (1.0 + lo / hi)
 
 
-class _Ground:
-    """The one fixed node that every support is merged into."""
-
-    __slots__ = ()
-
-    def __repr__(self) -> str:
-        return "ground"
-
-
-GROUND = _Ground()
-
-Node = Hashable
-
-
 class _Namer:
     """Names for the springs that reductions make: ``P1, …``, ``S1, …`` and ``N1`` (nodal).
 
@@ -119,13 +107,19 @@ class _Network:
         self.namer = _Namer(self.names)
         supports = set(system.ground)
         # The list's own search (in C) first: most networks have no rigid link.
-        merged = join_rigid(system, self.steps, self.unused) if math.inf in self.ks else {}
+        merged: Mapping[Node, Node] = {}
+        if math.inf in self.ks:
+            joins = join_rigid(system)
+            merged = joins.where
+            self.steps += [Step("rigid", (name,), None, None) for name in joins.links]
+            self.unused += joins.idle
         adj: dict[Node, dict[Node, int]] = {system.mass_node: {}, GROUND: {}}
         names, ks = self.names, self.ks
         more: dict[int, list[int]] = {}  # the springs beside an edge's first one
         a: Node
         b: Node
         for edge, (name, a, b, k) in enumerate(springs):
+            # graph.ground_map, written out: two calls a spring saved
             if a in supports:
                 a = GROUND
             if b in supports:
@@ -158,97 +152,6 @@ class _Network:
         self.adj = adj
 
 
-def join_rigid(system: System, steps: list[Step], unused: list[str]) -> dict[Node, Node]:
-    """Join the nodes of each rigid link into one: the node each joined node became.
-
-    Records a ``rigid`` step for each link in ``steps`` (a self-loop goes to ``unused``).
-    The joined node is the fixed node if a support is among them, else the mass's node
-    if it is, else the first to appear. A rigid link from the mass to a support leaves
-    nothing to vibrate: :class:`RigidBodyError`.
-    """
-    rigid = [s for s in system.springs if s.k == math.inf]
-    if not rigid:
-        return {}
-    supports = set(system.ground)
-    mass = system.mass_node
-    parent: dict[Node, Node] = {}
-
-    def find(n: Node) -> Node:
-        root = n
-        while parent.get(root, root) != root:
-            root = parent[root]
-        while parent.get(n, n) != root:
-            parent[n], n = root, parent[n]
-        return root
-
-    def rank(n: Node) -> int:
-        return 0 if n is GROUND else 1 if n == mass else 2
-
-    for i, spring in enumerate(rigid):
-        a = find(GROUND if spring.a in supports else spring.a)
-        b = find(GROUND if spring.b in supports else spring.b)
-        if a == b:  # already one node: a self-loop carries nothing, else it is redundant
-            if spring.a == spring.b or (spring.a in supports and spring.b in supports):
-                unused.append(spring.name)
-            else:
-                steps.append(Step("rigid", (spring.name,), None, None))
-            continue
-        if rank(b) < rank(a):
-            a, b = b, a
-        parent[b] = a
-        steps.append(Step("rigid", (spring.name,), None, None))
-        if find(mass) is GROUND:
-            raise _rigid_body(system, rigid[: i + 1])
-    return {n: find(n) for n in list(parent)}
-
-
-def _rigid_body(system: System, links: list[Spring]) -> RigidBodyError:
-    """The error for rigid ``links`` (the last closing the chain) that fix the mass to a
-    support: it names the chain of links from the mass to the support, and the last one's line."""
-    supports = set(system.ground)
-    ends: dict[Node, list[tuple[Node, str]]] = {}
-    for link in links:
-        a: Node = GROUND if link.a in supports else link.a
-        b: Node = GROUND if link.b in supports else link.b
-        ends.setdefault(a, []).append((b, link.name))
-        ends.setdefault(b, []).append((a, link.name))
-    came: dict[Node, tuple[Node, str] | None] = {system.mass_node: None}
-    queue: deque[Node] = deque([system.mass_node])
-    while queue and GROUND not in came:  # the shortest chain, breadth first
-        node = queue.popleft()
-        for other, name in ends.get(node, ()):
-            if other not in came:
-                came[other] = (node, name)
-                queue.append(other)
-    chain: list[str] = []
-    step = came.get(GROUND)
-    while step is not None:
-        chain.append(step[1])
-        step = came[step[0]]
-    last = links[-1]
-    index = next(i for i, s in enumerate(system.springs) if s is last)
-    line = system.locate(("springs", index)) if system.locate is not None else None
-    return RigidBodyError(
-        f"the mass is joined rigidly to a support (rigid links: {', '.join(reversed(chain))}): it cannot vibrate",
-        file=system.file,
-        line=line if line is not None else system.line,
-        field=f"springs[{index}]",
-    )
-
-
-def node_map(system: System) -> Callable[[str], Node]:
-    """Each node's place in the reduced network: :data:`GROUND` for a support, the node a
-    rigid link joined it to, or itself."""
-    supports = set(system.ground)
-    merged = join_rigid(system, [], [])
-
-    def where(node: str) -> Node:
-        n: Node = GROUND if node in supports else node
-        return merged.get(n, n)
-
-    return where
-
-
 METHODS = ("auto", "series-parallel", "nodal")
 
 
@@ -272,7 +175,7 @@ def _reduce(system: System, method: str) -> Reduction:
     adj = net.adj
     mass = system.mass_node
 
-    part = reach(adj, mass)
+    part = reach(adj, [mass])
     if GROUND not in part:
         raise _free_body(system, adj)
     detached = (
@@ -399,58 +302,6 @@ def _drop_hanging(net: _Network, mass: Node, held: set[int], enqueue: Callable[[
         enqueue(node)
 
 
-def main_block(adj: dict[Node, dict[Node, int]], mass: Node, ground: Node) -> set[int]:
-    """The springs (edge ids) of the biconnected block holding a virtual spring mass–ground.
-
-    A spring carries load only if it lies on a path from the mass to the ground that
-    repeats no node: exactly the springs of that block. Tarjan's depth-first search with a
-    stack of edges, iterative (no recursion limit), linear in the springs: 1.6 s for 10^6.
-    """
-    virtual = adj[mass].get(ground)
-    added = virtual is None
-    if added:
-        virtual = -1
-        adj[mass][ground] = adj[ground][mass] = -1
-    try:
-        disc = {mass: 0}  # discovery order
-        low = [0]  # by discovery order: the earliest node reachable by one back edge
-        edges: list[int] = []
-        stack = [(mass, -2, iter(adj[mass].items()))]
-        while stack:
-            node, via, neighbours = stack[-1]
-            d = disc[node]
-            for other, edge in neighbours:
-                if edge == via:
-                    continue
-                seen = disc.get(other)
-                if seen is None:
-                    disc[other] = len(low)
-                    low.append(len(low))
-                    edges.append(edge)
-                    stack.append((other, edge, iter(adj[other].items())))
-                    break
-                if seen < d:  # a back edge
-                    edges.append(edge)
-                    low[d] = min(low[d], seen)
-            else:
-                stack.pop()
-                if stack:
-                    parent = disc[stack[-1][0]]
-                    low[parent] = min(low[parent], low[d])
-                    if low[d] >= parent:  # ``node``'s subtree and its edge to the parent: a block
-                        cut = len(edges) - 1
-                        while edges[cut] != via:
-                            cut -= 1
-                        block = edges[cut:]
-                        del edges[cut:]
-                        if virtual in block:
-                            return {e for e in block if e != -1}
-        return set()
-    finally:
-        if added:
-            del adj[mass][ground], adj[ground][mass]
-
-
 def _nodal_core(
     system: System, net: _Network, left: list[int], unused: tuple[str, ...], *, forced: bool = False
 ) -> Reduction:
@@ -478,18 +329,6 @@ def _nodal_core(
 
 def _key(node: Node) -> tuple[bool, str]:
     return (node is not GROUND, str(node))
-
-
-def reach(adj: Mapping[Node, Iterable[Node]], start: Node) -> set[Node]:
-    """The nodes joined to ``start`` in an adjacency map (node → its neighbours)."""
-    seen = {start}
-    stack = [start]
-    while stack:
-        for other in adj.get(stack.pop(), ()):
-            if other not in seen:
-                seen.add(other)
-                stack.append(other)
-    return seen
 
 
 def _leaves_in_order(system: System, dropped: list[str], steps: list[Step]) -> tuple[str, ...]:
