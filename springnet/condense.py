@@ -17,11 +17,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from .errors import FieldError, RigidBodyError, UnsolvableError
+from .graph import GROUND
 from .model import MultiMass, Step
 from .reduce import parallel, series
-
-#: The one fixed node: every support merged into it.
-GROUND = object()
 
 
 @dataclass(frozen=True, slots=True)
