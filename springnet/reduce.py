@@ -166,8 +166,65 @@ def reduce_system(system: System, method: str = "auto") -> Reduction:
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {', '.join(METHODS)}, not {method!r}")
+    springs = system.springs
+    if len(springs) > PLAN_MAX_SPRINGS:
+        with no_gc():
+            return _reduce(system, method)
+    # The rules see only the network's shape: a network of a shape reduced before (a batch
+    # of one network with other values) replays those steps with its own stiffnesses.
+    shape = (
+        method,
+        system.kind,
+        system.mass_node,
+        system.ground,
+        *[(s.name, s.a, s.b, s.k == math.inf) for s in springs],
+    )
+    plan = _PLANS.get(shape)
+    if plan is not None:
+        return _replay(plan, system)
     with no_gc():
-        return _reduce(system, method)
+        reduction = _reduce(system, method)
+    if len(_PLANS) >= _PLANS_KEPT:
+        _PLANS.clear()
+    _PLANS[shape] = reduction
+    return reduction
+
+
+#: Networks of at most this many springs are remembered by their shape.
+PLAN_MAX_SPRINGS = 64
+_PLANS_KEPT = 512
+_PLANS: dict[tuple[object, ...], Reduction] = {}
+
+
+def _replay(plan: Reduction, system: System) -> Reduction:
+    """``plan``'s steps (a reduction of a network of the same shape) with ``system``'s
+    stiffnesses: the same rules in the same order, each k worked out as :func:`_reduce`
+    works it out, so the result is the one it would give, bit for bit."""
+    k = {s.name: s.k for s in system.springs}
+    new = tuple.__new__
+    steps = []
+    core = plan.core
+    for step in plan.steps:
+        rule, springs, result, _ = step
+        if rule == "series":
+            k1, k2 = k[springs[0]], k[springs[1]]
+            value = k1 / (1.0 + k1 / k2) if k1 < k2 else k2 / (1.0 + k2 / k1) if k1 else 0.0
+        elif rule == "parallel":
+            value = parallel([k[x] for x in springs])
+        elif rule == "dead-end":
+            value = k[springs[0]]
+        elif rule == "rigid":
+            steps.append(step)
+            continue
+        else:  # nodal: the core the rules left, solved with these values
+            core = tuple((name, a, b, k[name]) for name, a, b, _ in plan.core)
+            value = _core_keq(system, core)
+        if result is not None:
+            k[result] = value
+        steps.append(new(Step, (rule, springs, result, value)))
+    return Reduction(
+        keq=k[plan.spring], steps=tuple(steps), unused=plan.unused, method=plan.method, core=core, spring=plan.spring
+    )
 
 
 def _reduce(system: System, method: str) -> Reduction:
@@ -306,25 +363,29 @@ def _nodal_core(
     system: System, net: _Network, left: list[int], unused: tuple[str, ...], *, forced: bool = False
 ) -> Reduction:
     """Solve the springs the rules leave by nodal analysis: one ``nodal`` step."""
-    from . import nodal
-
     ends: dict[int, tuple[Node, Node]] = {}
     for u, row in net.adj.items():
         for v, edge in row.items():
             ends.setdefault(edge, (u, v))
     core = tuple((net.names[e], *ends[e], net.ks[e]) for e in left)
-    from .units import si_label, stiffness_of
-
-    unit = si_label(stiffness_of(system.kind))
-    try:
-        keq = nodal.keq([(a, b, k) for _, a, b, k in core], system.mass_node, GROUND, unit=unit)
-    except UnsolvableError as exc:
-        raise UnsolvableError(exc.message, file=system.file, line=system.line, field="springs") from None
+    keq = _core_keq(system, core)
     applied = not forced and any(s.rule != "rigid" for s in net.steps)
     name = net.namer.next("N")
     steps = (*net.steps, Step("nodal", tuple(c[0] for c in core), name, keq))
     method = "series-parallel+nodal" if applied else "nodal"
     return Reduction(keq=keq, steps=steps, unused=unused, method=method, core=core, spring=name)
+
+
+def _core_keq(system: System, core: tuple[tuple[str, Node, Node, float], ...]) -> float:
+    """keq of the core's springs (name, a, b, k) by nodal analysis."""
+    from . import nodal
+    from .units import si_label, stiffness_of
+
+    unit = si_label(stiffness_of(system.kind))
+    try:
+        return nodal.keq([(a, b, k) for _, a, b, k in core], system.mass_node, GROUND, unit=unit)
+    except UnsolvableError as exc:
+        raise UnsolvableError(exc.message, file=system.file, line=system.line, field="springs") from None
 
 
 def _key(node: Node) -> tuple[bool, str]:

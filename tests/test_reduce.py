@@ -332,3 +332,48 @@ def test_main_block_is_the_springs_on_paths_from_mass_to_ground() -> None:
         adj.setdefault(v, {})[u] = i
     assert main_block(adj, "mass", "ground") == {0, 1, 2, 3}
     assert "ground" not in adj["mass"]  # the virtual spring is taken away again
+
+
+@st.composite
+def shaped(draw: st.DrawFn) -> tuple[list[tuple[str, str]], list[str], list[bool]]:
+    """A network's shape: its edges (series-parallel, with bridges and grids added so that
+    a nodal core is left at times), its supports, and which edges are rigid links."""
+    springs, supports, _ = draw(networks())
+    edges = [(a, b) for a, b, _ in springs]
+    nodes = sorted({n for e in edges for n in e})
+    for _ in range(draw(st.integers(0, 4))):
+        a, b = draw(st.sampled_from(nodes)), draw(st.sampled_from(nodes))
+        edges.append((a, b))
+    rigid = [draw(st.integers(0, 9)) == 0 for _ in edges]
+    return edges, supports, rigid
+
+
+@settings(max_examples=300, deadline=None)
+@given(shaped(), st.data())
+def test_a_network_of_a_known_shape_replays_to_what_the_rules_give(shape: tuple, data: st.DataObject) -> None:
+    """The second network of a shape replays the first one's steps with its own values:
+    the result must be the plain reduction's, bit for bit, or the same error."""
+    from springnet import reduce as module
+
+    edges, supports, rigid = shape
+    method = data.draw(st.sampled_from(["auto", "nodal", "series-parallel"]))
+
+    def system() -> System:
+        ks = [math.inf if r else data.draw(stiffness) for r in rigid]
+        return System(
+            "s",
+            1.0,
+            tuple(Spring(f"k{i}", a, b, k) for i, ((a, b), k) in enumerate(zip(edges, ks, strict=True))),
+            ground=tuple(supports),
+        )
+
+    def outcome(run: object, s: System) -> object:
+        try:
+            return run(s, method)  # type: ignore[operator]
+        except Exception as exc:  # noqa: BLE001 - the same error either way
+            return (type(exc), str(exc))
+
+    module._PLANS.clear()
+    first, second = system(), system()
+    assert outcome(reduce_system, first) == outcome(module._reduce, first)
+    assert outcome(reduce_system, second) == outcome(module._reduce, second)
