@@ -665,7 +665,15 @@ def _several(sub: _Document, data: dict[str, Any], name: str, kind: str, where: 
         raise sub.error((key,), f"{key} maps each mass node to its {what}, e.g. {example}, got {_shown(value)}")
     ground = _ground(sub, data)
     masses: list[tuple[str, float]] = []
+    supports = set(ground)
     for node_key, given in value.items():
+        # The common form (a name and a plain positive number) in a few checks; anything
+        # else is checked field by field below.
+        number = type(given)
+        if type(node_key) is str and (number is float or number is int) and 0 < given <= _LARGEST and node_key:
+            if node_key not in supports:
+                masses.append((node_key, float(given)))
+                continue
         path: Path = (key, node_key)
         if isinstance(node_key, bool) or not isinstance(node_key, (str, int, float)) or node_key == "":
             raise sub.error((key,), f"a mass node's name must be text, got {_shown(node_key)}")
@@ -678,7 +686,7 @@ def _several(sub: _Document, data: dict[str, Any], name: str, kind: str, where: 
             m = _shape(sub, (*path, shape), shape, given[shape])
         else:
             m = _positive(sub, path, given, what, dimension=FIELD_DIMENSIONS[what])
-        if node in ground:
+        if node in supports:
             raise sub.error(
                 path, f"node {node!r} holds a {what} and is also a support: a mass fixed to the ground cannot move"
             )

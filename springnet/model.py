@@ -426,6 +426,13 @@ def matrix_json(matrix: Any) -> Any:
     }
 
 
+def _no_negative_zero(values: tuple[float, ...]) -> list[float]:
+    """``values`` with -0.0 written 0.0 (x + 0.0 does it; in NumPy, for a million at once)."""
+    import numpy as np
+
+    return (np.asarray(values, dtype=float) + 0.0).tolist()
+
+
 def mode_dict(mode: Any, nodes: tuple[str, ...]) -> dict[str, Any]:
     """One mode as a JSON object (SI)."""
     out: dict[str, Any] = {
@@ -433,7 +440,7 @@ def mode_dict(mode: Any, nodes: tuple[str, ...]) -> dict[str, Any]:
         "omega": mode.omega,
         "frequency": mode.omega / (2 * math.pi),
         "period": 2 * math.pi / mode.omega if mode.omega > 0 else None,
-        "shape": {node: value + 0.0 for node, value in zip(nodes, mode.shape, strict=True)},  # no -0.0
+        "shape": dict(zip(nodes, _no_negative_zero(mode.shape), strict=True)),
         "participation": mode.participation,
         "effective_mass": mode.effective_mass,
         "effective_mass_share": mode.effective_mass_share,
