@@ -8,16 +8,25 @@ Kamada–Kawai layout placing the nodes; both are imported only here. The file's
 from __future__ import annotations
 
 import math
+from collections.abc import Collection, Mapping
 from typing import IO, Any
 
-from .graph import ground_map, to_networkx
-from .model import Result, Step, System
+from .graph import fixed_name, ground_map, to_networkx
+from .model import ModalResult, MultiMass, Result, Step, System
 from .units import si_label, stiffness_of
 
 #: Past this many springs a diagram is a hairball: springnet refuses to draw it.
 MAX_DRAWN = 400
+#: Past this many nodes the layout is the spring layout, not Kamada–Kawai, whose cost grows
+#: steeply with a long chain: 4 s for 100 nodes in a chain, 58 s for 300 (0.07 s and 0.2 s).
+KAMADA_KAWAI_MAX = 60
 #: At most this many panels in a --steps picture (the first stages and the last).
 MAX_STAGES = 12
+#: Mode shapes drawn when no count is asked for, and the most drawn when one is.
+MODES_SHOWN = 6
+MAX_MODES_SHOWN = 24
+#: Past this many mass nodes a mode shape is a plain line: no markers, no node names.
+MODE_MARKERS_MAX = 60
 
 
 def _pyplot() -> Any:
@@ -68,18 +77,52 @@ def _zigzag(p: Any, q: Any, offset: float, turns: int = 6) -> tuple[list[float],
     return xs, ys
 
 
-def _graph(system: System) -> Any:
+def _network(system: System | MultiMass) -> System:
+    """``system`` as the network primitives of :mod:`.graph` take it: a system of several
+    masses as one System, its first mass node standing for the mass (the drawing puts a
+    block at every mass node all the same)."""
+    if isinstance(system, System):
+        return system
+    return System(
+        name=system.name,
+        mass=system.mass,
+        springs=system.springs,
+        mass_node=system.masses[0][0],
+        ground=system.ground,
+        kind=system.kind,
+        dampers=system.dampers,
+    )
+
+
+def _blocks(system: System | MultiMass) -> dict[str, str]:
+    """Each mass node of ``system`` and the label of its block: the node's name, and for
+    several masses its mass (its inertia when torsional)."""
+    if isinstance(system, System):
+        node = system.mass_node
+        return {node: "mass" if node == "mass" else f"{_clip(node)}\n(mass)"}
+    unit = si_label("moment of inertia" if system.kind == "torsional" else "mass")
+    return {node: f"{_clip(node)}\n{mass:.4g} {unit}" for node, mass in system.masses}
+
+
+def _graph(system: System | MultiMass) -> Any:
     """The network as given, supports apart, with its dampers (``kind="damper"``)."""
-    graph = to_networkx(system, merge_supports=False)
+    graph = to_networkx(_network(system), merge_supports=False)
+    graph.add_nodes_from(_blocks(system))
     for damper in system.dampers:
         graph.add_edge(damper.a, damper.b, key=damper.name, k=damper.k, kind="damper")
     return graph
 
 
-def _draw_graph(ax: Any, graph: Any, system: System, title: str, unit: str) -> None:
+def _draw_graph(
+    ax: Any, graph: Any, blocks: Mapping[Any, str], supports: Collection[Any], title: str, unit: str
+) -> None:
+    """``graph`` drawn on ``ax``: each node of ``blocks`` as a block with its label, each of
+    ``supports`` as ground, the rest as dots; springs as zigzags with their k."""
     import networkx as nx
 
-    if graph.number_of_nodes() > 2:
+    if graph.number_of_nodes() > KAMADA_KAWAI_MAX:
+        pos = nx.spring_layout(nx.Graph(graph), seed=1)
+    elif graph.number_of_nodes() > 2:
         try:
             pos = nx.kamada_kawai_layout(nx.Graph(graph))
         except Exception:  # noqa: BLE001 - a disconnected drawing falls back to the spring layout
@@ -87,7 +130,6 @@ def _draw_graph(ax: Any, graph: Any, system: System, title: str, unit: str) -> N
     else:
         nodes = list(graph)
         pos = {n: (0.0, float(-i)) for i, n in enumerate(nodes)}
-    supports = set(system.ground) | {"ground"}
     seen: dict[frozenset[Any], int] = {}
     for a, b, key, data in graph.edges(keys=True, data=True):
         pair = frozenset((a, b))
@@ -99,15 +141,15 @@ def _draw_graph(ax: Any, graph: Any, system: System, title: str, unit: str) -> N
         if data.get("kind") == "damper":
             (x0, y0), (x1, y1) = pos[a], pos[b]
             ax.plot([x0, x1], [y0, y1], "--", color="tab:orange", lw=1.5)
-            label = f"{_clip(key)}\nc={data['k']:.4g}"
+            label = f"{_clip(str(key))}\nc={data['k']:.4g}"
         elif math.isinf(data.get("k", 1.0)):
             (x0, y0), (x1, y1) = pos[a], pos[b]
             ax.plot([x0, x1], [y0, y1], "-", color="black", lw=4)
-            label = f"{_clip(key)}\nrigid"
+            label = f"{_clip(str(key))}\nrigid"
         else:
             xs, ys = _zigzag(pos[a], pos[b], offset)
             ax.plot(xs, ys, "-", color="tab:blue", lw=1.2)
-            label = f"{_clip(key)}\n{data['k']:.4g} {unit}"
+            label = f"{_clip(str(key))}\n{data['k']:.4g} {unit}"
         # At the spring as drawn, bowed aside like it and each at its own place along it, so
         # that parallel springs' labels do not cover one another.
         (x0, y0), (x1, y1) = pos[a], pos[b]
@@ -125,15 +167,17 @@ def _draw_graph(ax: Any, graph: Any, system: System, title: str, unit: str) -> N
             bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.8},
         )
     for node, (x, y) in pos.items():
-        if node == system.mass_node:
+        if node in blocks:
             ax.plot(x, y, "s", ms=22, color="tab:red")
-            ax.annotate(
-                str(node) if node == "mass" else f"{node}\n(mass)",
+            ax.annotate(  # the block grows to hold its label
+                blocks[node],
                 (x, y),
                 fontsize=7,
                 ha="center",
                 va="center",
                 color="white",
+                zorder=5,
+                bbox={"boxstyle": "square,pad=0.4", "fc": "tab:red", "ec": "darkred"},
             )
         elif node in supports:
             ax.plot(x, y, "^", ms=14, color="dimgray")
@@ -149,87 +193,226 @@ def _draw_graph(ax: Any, graph: Any, system: System, title: str, unit: str) -> N
     ax.axis("off")
 
 
-def _stages(system: System, steps: tuple[Step, ...]) -> list[tuple[str, Any]]:
-    """The network after each step of its reduction, as (title, graph) pairs."""
+def _contract(graph: Any, keep: Any, drop: Any) -> None:
+    """Node ``drop`` joined into ``keep`` (a rigid link between them), in place: each of
+    ``drop``'s springs moves to ``keep`` with its own key and data; one between the two
+    would be a loop on the joined node, which never stretches, and goes."""
+    for _, other, key, data in list(graph.edges(drop, keys=True, data=True)):
+        if other not in (drop, keep):
+            graph.add_edge(keep, other, key=key, **data)
+    graph.remove_node(drop)
+
+
+def _condensed(graph: Any, condensation: Any, fixed: str) -> Any:
+    """The network the condensed K stands for, on ``graph``'s nodes that are left: a spring
+    −K_ij between mass nodes i and j, and each mass node's stiffness to the support (K's
+    row sum) to ``fixed``; each spring is named ``K``. ``None`` when there are more of
+    them than a picture holds."""
+    import networkx as nx
+    import numpy as np
+
+    nodes = condensation.nodes
+    entries = condensation.stiffness.tocoo(copy=True)
+    entries.sum_duplicates()
+    pairs = [
+        (i, j, -v)
+        for i, j, v in zip(entries.row.tolist(), entries.col.tolist(), entries.data.tolist(), strict=True)
+        if i < j and v < 0.0  # off the diagonal a spring network's K is −k ≤ 0: a rounding's +ε is no spring
+    ]
+    ground = condensation.ground
+    if ground is None:
+        ground = np.asarray(condensation.stiffness.sum(axis=1)).ravel().tolist()
+    if len(pairs) + sum(1 for g in ground if g > 0.0) > MAX_DRAWN:
+        return None
+    out = nx.MultiGraph()
+    out.add_nodes_from(graph)
+    for i, j, k in pairs:
+        out.add_edge(nodes[i], nodes[j], key="K", k=k, kind="spring")
+    for node, g in zip(nodes, ground, strict=True):
+        if g > 0.0:
+            out.add_edge(node, fixed, key="K", k=g, kind="spring")
+    return out
+
+
+def _stages(system: System | MultiMass, steps: tuple[Step, ...], condensation: Any = None) -> list[tuple[str, Any]]:
+    """The network after each step of its reduction (or, for several masses, of its
+    condensation ``condensation``), as (title, graph) pairs; the supports are one node,
+    :func:`~springnet.graph.fixed_name`."""
     import networkx as nx
 
+    network = _network(system)
+    fixed = fixed_name(network)
+    at = ground_map(network, fixed)
+    masses = list(_blocks(system))
+    terminals = {fixed, *masses}
     graph = nx.MultiGraph()
-    at = ground_map(system, "ground")
-    graph.add_node(system.mass_node)
-    graph.add_node("ground")
+    graph.add_nodes_from(masses)
+    graph.add_node(fixed)
     for s in system.springs:
         graph.add_edge(at(s.a), at(s.b), key=s.name, k=s.k, kind="spring")
     where = {s.name: (at(s.a), at(s.b)) for s in system.springs}
     stages = [("as given", graph.copy())]
     for i, step in enumerate(steps, 1):
-        ends = [where[n] for n in step.springs if n in where]
-        for name, (a, b) in zip(step.springs, ends, strict=False):
+        found = [(name, where[name]) for name in step.springs if name in where]
+        ends = [e for _, e in found]
+        for name, (a, b) in found:
             if graph.has_edge(a, b, key=name):
                 graph.remove_edge(a, b, key=name)
+        note = ""
         if step.rule == "rigid" and ends:
             a, b = ends[0]
-            keep, drop = (a, b) if a in ("ground", system.mass_node) else (b, a)
+            keep, drop = (b, a) if b in terminals and a not in terminals else (a, b)
             if drop in graph and keep in graph and drop != keep:
-                graph = nx.contracted_nodes(graph, keep, drop, self_loops=False)
-                where = {n: tuple(keep if x == drop else x for x in e) for n, e in where.items()}  # type: ignore[misc]
+                _contract(graph, keep, drop)
+                where = {n: (keep if x == drop else x, keep if y == drop else y) for n, (x, y) in where.items()}
+        elif step.rule == "nodal" and condensation is not None:
+            # The core's massless nodes are gone: what is left is K between the masses.
+            graph.remove_nodes_from([n for n in list(graph) if n not in terminals])
+            condensed = _condensed(graph, condensation, fixed)
+            if condensed is None:
+                graph = nx.MultiGraph()
+                graph.add_nodes_from(terminals)
+                note = " (too many couplings to draw)"
+            else:
+                graph = condensed
         elif step.result is not None:
             if step.rule == "series":
                 shared = set(ends[0]) & set(ends[1]) if len(ends) == 2 else set()
-                outer = [n for e in ends for n in e if n not in shared] or [system.mass_node, "ground"]
+                outer = [n for e in ends for n in e if n not in shared] or [masses[0], fixed]
                 a, b = (outer + outer)[:2]
                 for middle in shared:
                     if middle in graph and graph.degree(middle) == 0:
                         graph.remove_node(middle)
             elif step.rule == "nodal":
-                a, b = system.mass_node, "ground"
+                a, b = masses[0], fixed
                 graph.remove_nodes_from([n for n in list(graph) if n not in (a, b)])
             else:
-                a, b = ends[0] if ends else (system.mass_node, "ground")
+                a, b = ends[0] if ends else (masses[0], fixed)
             graph.add_edge(a, b, key=step.result, k=step.k, kind="spring")
             where[step.result] = (a, b)
-        for n in [n for n in list(graph) if graph.degree(n) == 0 and n not in ("ground", system.mass_node)]:
+        for n in [n for n in list(graph) if graph.degree(n) == 0 and n not in terminals]:
             graph.remove_node(n)
         label = f"{i}. {step.rule} {', '.join(step.springs)}" + (f" → {step.result}" if step.result else "")
-        stages.append((label, graph.copy()))
+        stages.append((label + note, graph.copy()))
     if len(stages) > MAX_STAGES:
         stages = stages[: MAX_STAGES - 1] + stages[-1:]
     return stages
 
 
-def draw(results: list[Result], out: IO[bytes], fmt: str = "svg", *, steps: bool = False) -> None:
-    """A diagram of each network (one panel a system), or of one's reduction by stages."""
+def _title(r: Result | ModalResult, unit: str) -> str:
+    """A network panel's title: its keq and f, or for several masses the fundamental's f."""
+    if isinstance(r, ModalResult):
+        first = r.fundamental
+        found = f"f₁ = {first.frequency:.4g} Hz" if first is not None else "rigid-body modes only"
+        what = "inertias" if r.kind == "torsional" else "masses"
+        return f"{r.name}: {len(r.system.masses)} {what}, {found}"
+    keq = r.reduction.keq if r.reduction is not None else math.nan
+    return f"{r.name}: keq = {keq:.6g} {unit}, f = {r.oscillation.frequency:.4g} Hz"
+
+
+def draw(results: list[Result | ModalResult], out: IO[bytes], fmt: str = "svg", *, steps: bool = False) -> None:
+    """A diagram of each network (one panel a system), or of one's reduction by stages.
+
+    A system of several masses has a block at each mass node; its stages (``steps``) are
+    those of its condensation, the last (``nodal``, if the rules left a core) the network
+    that K between the masses stands for.
+    """
     plt = _pyplot()
-    networks = [r for r in results if isinstance(r.system, System)]
+    networks = [r for r in results if isinstance(r.system, (System, MultiMass))]
     if not networks:
         raise ValueError("nothing to draw: no spring network among the systems")
     for r in networks:
         if len(r.system.springs) > MAX_DRAWN:
             raise ValueError(f"{r.name}: {len(r.system.springs)} springs are too many to draw (at most {MAX_DRAWN})")
-    unit = si_label("stiffness")
     if steps:
         r = networks[0]
         unit = si_label(stiffness_of(r.kind))
-        stages = _stages(r.system, r.reduction.steps if r.reduction else ())
+        if isinstance(r, ModalResult):
+            stages = _stages(r.system, r.condensation.steps, r.condensation)
+            heading = (
+                f"{r.name}: condensation to K between {len(r.condensation.nodes)} masses ({r.condensation.method})"
+            )
+        else:
+            stages = _stages(r.system, r.reduction.steps if r.reduction else ())
+            heading = f"{r.name}: reduction to keq = {r.reduction.keq:.6g} {unit}" if r.reduction else r.name
+        blocks = _blocks(r.system)
+        supports = {fixed_name(_network(r.system))}
         columns = min(3, len(stages))
         rows = math.ceil(len(stages) / columns)
         fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.6 * rows), squeeze=False)
         for ax, (title, graph) in zip(axes.flat, stages, strict=False):
-            view = System(name=r.name, mass=r.system.mass, springs=(), mass_node=r.system.mass_node, ground=("ground",))
-            _draw_graph(ax, graph, view, title, unit)
+            _draw_graph(ax, graph, blocks, supports, title, unit)
         for ax in list(axes.flat)[len(stages) :]:
             ax.axis("off")
-        fig.suptitle(_clip(f"{r.name}: reduction to keq = {r.reduction.keq:.6g} {unit}" if r.reduction else r.name, 90))
+        fig.suptitle(_clip(heading, 90))
     else:
         columns = min(2, len(networks))
         rows = math.ceil(len(networks) / columns)
-        fig, axes = plt.subplots(rows, columns, figsize=(6 * columns, 5 * rows), squeeze=False)
+        # A panel grows with its nodes (up to 3 times), so that a big network's labels have room.
+        nodes = max(len({n for s in r.system.springs for n in (s.a, s.b)}) for r in networks)
+        scale = min(3.0, max(1.0, math.sqrt(nodes / 25)))
+        fig, axes = plt.subplots(rows, columns, figsize=(6 * scale * columns, 5 * scale * rows), squeeze=False)
         for ax, r in zip(axes.flat, networks, strict=False):
             unit = si_label(stiffness_of(r.kind))
-            keq = r.reduction.keq if r.reduction is not None else math.nan
-            title = f"{r.name}: keq = {keq:.6g} {unit}, f = {r.oscillation.frequency:.4g} Hz"
-            _draw_graph(ax, _graph(r.system), r.system, title, unit)
+            supports = set(r.system.ground)
+            _draw_graph(ax, _graph(r.system), _blocks(r.system), supports, _title(r, unit), unit)
         for ax in list(axes.flat)[len(networks) :]:
             ax.axis("off")
+    fig.tight_layout()
+    _save(fig, out, fmt)
+
+
+def draw_modes(result: ModalResult, out: IO[bytes], fmt: str = "png", *, count: int | None = None) -> None:
+    """The mode shapes of a system of several masses, one panel a mode: the shape's value at
+    each mass node (in the order of ``result.modes.nodes``) about a zero line, titled with
+    the mode's frequency. The first ``count`` modes (the first 6 when ``None``; at most 24);
+    past 60 nodes a shape is a plain line, with no node names."""
+    plt = _pyplot()
+    if count is not None and count < 1:
+        raise ValueError(f"count: at least one mode is drawn, got {count}")
+    modes = result.modes.modes
+    if not modes:
+        raise ValueError(f"{result.name}: no modes to draw")
+    shown = modes[: min(count if count is not None else MODES_SHOWN, MAX_MODES_SHOWN)]
+    nodes = result.modes.nodes
+    many = len(nodes) > MODE_MARKERS_MAX
+    columns = 1 if many or len(nodes) > 12 else min(2, len(shown))
+    rows = math.ceil(len(shown) / columns)
+    # One column shares its x axis (the node names once, at the bottom); two label each panel.
+    fig, axes = plt.subplots(
+        rows, columns, figsize=(6.5 * columns, 1.2 + 2.2 * rows), squeeze=False, sharex=columns == 1
+    )
+    xs = list(range(1, len(nodes) + 1))
+    names = [_clip(n) for n in nodes]
+    for place, (ax, mode) in enumerate(zip(axes.flat, shown, strict=False)):
+        ax.axhline(0, color="gray", lw=0.8)
+        if many:
+            ax.plot(xs, mode.shape, "-", color="tab:blue", lw=1.2)
+        else:
+            ax.vlines(xs, 0, mode.shape, color="tab:blue", lw=1)
+            ax.plot(xs, mode.shape, "-o", color="tab:blue", ms=4, lw=1.2)
+            ax.set_xticks(xs, names, rotation=90 if len(nodes) > 4 else 0)
+        if mode.rigid:
+            title = f"mode {mode.index}: f = 0 Hz (rigid-body)"
+        else:
+            title = f"mode {mode.index}: f = {mode.omega / (2 * math.pi):.4g} Hz"
+            if mode.damping_ratio is not None:
+                title += f", ζ = {mode.damping_ratio:.3g}"
+        if mode.repeated:
+            title += " (repeated)"
+        ax.set_title(title, fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.tick_params(labelsize=7)
+        if place % columns == 0:
+            ax.set_ylabel("shape", fontsize=8)
+        if place + columns >= len(shown):  # the lowest panel of its column
+            ax.set_xlabel(f"node (1 … {len(nodes)}, in order)" if many else "node", fontsize=8)
+    for ax in list(axes.flat)[len(shown) :]:
+        ax.axis("off")
+    heading = f"{result.name}: mode shapes" + ("" if result.kind == "translational" else f" ({result.kind})")
+    if len(shown) < len(modes):
+        heading += f", {len(shown)} of {len(modes)}"
+    fig.suptitle(_clip(heading, 90), fontsize=10)
     fig.tight_layout()
     _save(fig, out, fmt)
 

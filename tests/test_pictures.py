@@ -8,6 +8,7 @@ import io
 import json
 import math
 from pathlib import Path
+from typing import Any
 
 import pytest
 from typer.testing import CliRunner
@@ -165,3 +166,205 @@ def test_long_names_are_clipped_in_pictures_and_messages(tmp_path: Path) -> None
     assert done.exit_code == 0 and (tmp_path / "long.svg").stat().st_size > 0
     (warning,) = [line for line in done.stderr.splitlines() if ": warning: " in line]
     assert len(warning) < 400 and "…" in warning
+
+
+# Several masses, rigid links and mode shapes: drawn by the functions themselves, onto a stream.
+
+TWO_STOREY = """\
+name: two-storey
+masses: {floor1: 2000, floor2: "1.5 t"}
+springs: [[ground, floor1, 4e6], [floor1, floor2, 2e6]]
+"""
+CHAIN = (
+    "name: chain\nmasses: {"
+    + ", ".join(f"m{i}: 1" for i in range(100))
+    + "}\nsprings: [[ground, m0, 1000], "
+    + ", ".join(f"[m{i}, m{i + 1}, 1000]" for i in range(99))
+    + "]\n"
+)
+FREE_PAIR = "name: free pair\nmasses: {a: 1, b: 2}\nsprings: [[a, b, 100]]\n"
+SHAFT = """\
+name: shaft
+kind: torsional
+inertias: {rotor: "0.5 kg*m^2", flywheel: 2}
+springs: [[ground, rotor, 1000], [rotor, flywheel, 500]]
+"""
+# Massless nodes, a rigid link among them, a dead end, parallel springs and a core the rules
+# cannot reduce (condensed: a nodal step).
+CORE = """\
+name: core
+masses: {a: 1, b: 2}
+dampers: [[a, ground, 3]]
+springs:
+  - [ground, x, 100]
+  - [x, a, 100]
+  - [a, y, 5]
+  - [y, b, 7]
+  - [b, z, 3]
+  - [a, z, 3]
+  - [x, z, 1]
+  - [z, ground, 8]
+  - [a, b, 1]
+  - [a, b, 2]
+  - [b, w, 1]
+  - {name: r, between: [y, q], k: rigid}
+  - [q, ground, 4]
+"""
+
+
+def _modal(text: str) -> Any:
+    from springnet import solve_text
+    from springnet.model import ModalResult
+
+    (result,) = solve_text(text, "f.yaml")
+    assert isinstance(result, ModalResult), result
+    return result
+
+
+def _figures(monkeypatch: pytest.MonkeyPatch) -> list[Any]:
+    """The figures the drawing functions save, kept to be looked at (and saved all the same)."""
+    import springnet.draw as draw_module
+
+    kept: list[Any] = []
+    save = draw_module._save
+
+    def keep(fig: Any, out: Any, fmt: str) -> None:
+        kept.append(fig)
+        save(fig, out, fmt)
+
+    monkeypatch.setattr(draw_module, "_save", keep)
+    return kept
+
+
+def test_draw_steps_of_a_network_with_a_rigid_link(tmp_path: Path) -> None:
+    out = tmp_path / "x.svg"
+    done = runner.invoke(app, ["draw", str(ROOT / "examples" / "rigid-frame.yaml"), "--steps", "-o", str(out)])
+    assert done.exit_code == 0, done.stderr
+    assert out.read_bytes().startswith(SIGNATURES[".svg"])
+
+
+def test_a_rigid_link_joins_its_nodes_and_their_springs_keep_their_names() -> None:
+    from springnet.draw import _stages, draw
+
+    (result,) = [solve_system(s) for s in load((ROOT / "examples" / "rigid-frame.yaml").read_text())]
+    stages = _stages(result.system, result.reduction.steps)
+    title, joined = stages[1]
+    assert title == "1. rigid frame"
+    assert {(frozenset((a, b)), key) for a, b, key in joined.edges(keys=True)} == {
+        (frozenset(("motor", "frame-left")), "shaft-mount"),
+        (frozenset(("frame-left", "ground")), "iso-left"),
+        (frozenset(("frame-left", "ground")), "iso-right"),  # moved from frame-right, its name kept
+        (frozenset(("motor", "ground")), "stay"),
+    }
+    assert "frame-right" not in joined and "frame-left" in joined
+    assert [k for *_, k in stages[-1][1].edges(keys=True)] == ["P2"]
+    for fmt, signature in (("svg", SIGNATURES[".svg"]), ("png", SIGNATURES[".png"])):
+        stream = io.BytesIO()
+        draw([result], stream, fmt, steps=True)
+        assert stream.getvalue().startswith(signature)
+
+
+@pytest.mark.parametrize(
+    "text", [TWO_STOREY, CHAIN, FREE_PAIR, SHAFT, CORE], ids=["two", "chain", "free", "shaft", "core"]
+)
+@pytest.mark.parametrize("fmt", ["svg", "png"])
+def test_several_masses_draw_as_networks_stages_and_mode_shapes(text: str, fmt: str) -> None:
+    from springnet.draw import draw, draw_modes
+
+    result = _modal(text)
+    signature = SIGNATURES[f".{fmt}"]
+    for picture in (
+        lambda out: draw([result], out, fmt),
+        lambda out: draw([result], out, fmt, steps=True),
+        lambda out: draw_modes(result, out, fmt),
+    ):
+        stream = io.BytesIO()
+        picture(stream)
+        assert stream.getvalue().startswith(signature) and len(stream.getvalue()) > 5000
+
+
+def test_several_masses_have_a_block_each_labelled_with_its_mass() -> None:
+    from springnet.draw import _blocks, _graph
+
+    two = _modal(TWO_STOREY).system
+    assert _blocks(two) == {"floor1": "floor1\n2000 kg", "floor2": "floor2\n1500 kg"}
+    assert _blocks(_modal(SHAFT).system) == {"rotor": "rotor\n0.5 kg·m²", "flywheel": "flywheel\n2 kg·m²"}
+    graph = _graph(_modal(CORE).system)
+    assert {"a", "b", "x", "y", "z", "w", "q", "ground"} <= set(graph)
+    assert graph.edges["a", "ground", "c1"]["kind"] == "damper"
+
+
+def test_the_stages_of_a_condensation_end_in_the_network_k_stands_for() -> None:
+    from springnet.draw import _stages
+
+    result = _modal(CORE)
+    c = result.condensation
+    assert [s.rule for s in c.steps] == ["rigid", "parallel", "dead-end", "nodal"]
+    stages = _stages(result.system, c.steps, c)
+    assert [t.split(" ")[1] for t, _ in stages[1:]] == ["rigid", "parallel", "dead-end", "nodal"]
+    assert "q" not in stages[1][1] and "y" in stages[1][1]  # the rigid link joined q into y
+    assert stages[2][1].has_edge("a", "b", key="S1") and not stages[2][1].has_edge("a", "b", key="k9")
+    assert "w" in stages[2][1] and "w" not in stages[3][1]  # the dead end is gone
+    last = stages[-1][1]
+    assert set(last) == {"a", "b", "ground"}
+    K = c.stiffness.toarray()
+    assert last.edges["a", "b", "K"]["k"] == pytest.approx(-K[0, 1])
+    assert last.edges["a", "ground", "K"]["k"] == pytest.approx(K[0].sum())
+    assert last.edges["b", "ground", "K"]["k"] == pytest.approx(K[1].sum())
+
+
+def test_mode_shapes_are_a_panel_a_mode(monkeypatch: pytest.MonkeyPatch) -> None:
+    from springnet.draw import draw_modes
+
+    figures = _figures(monkeypatch)
+    draw_modes(_modal(FREE_PAIR), io.BytesIO(), "svg")
+    (fig,) = figures
+    assert [ax.get_title() for ax in fig.axes] == ["mode 1: f = 0 Hz (rigid-body)", "mode 2: f = 1.949 Hz"]
+    assert [t.get_text() for t in fig.axes[0].get_xticklabels()] == ["a", "b"]
+    (shape,) = [line for line in fig.axes[1].get_lines() if line.get_marker() == "o"]
+    assert list(shape.get_ydata()) == pytest.approx([1.0, -0.5])
+    assert any(line.get_ydata()[0] == 0 == line.get_ydata()[-1] for line in fig.axes[1].get_lines())  # the zero line
+
+    two = _modal(TWO_STOREY)
+    draw_modes(two, io.BytesIO(), "png", count=1)
+    assert [ax.get_title() for ax in figures[-1].axes] == [f"mode 1: f = {two.fundamental.frequency:.4g} Hz"]
+    draw_modes(two, io.BytesIO(), "png", count=10)  # more than there are: all of them
+    assert len(figures[-1].axes) == 2
+    with pytest.raises(ValueError, match="at least one mode"):
+        draw_modes(two, io.BytesIO(), "png", count=0)
+
+
+def test_mode_shapes_of_many_masses_are_lines_without_node_names(monkeypatch: pytest.MonkeyPatch) -> None:
+    from springnet.draw import draw_modes
+
+    figures = _figures(monkeypatch)
+    chain = _modal(CHAIN)
+    draw_modes(chain, io.BytesIO(), "png")
+    (fig,) = figures
+    assert len(fig.axes) == 6 and fig.axes[0].get_title().startswith("mode 1: f = ")
+    assert fig.get_suptitle() == "chain: mode shapes, 6 of 100"
+    for ax in fig.axes:
+        assert all(line.get_marker() in ("None", None, "") for line in ax.get_lines())
+        assert not any(t.get_text().startswith("m") for t in ax.get_xticklabels())
+    draw_modes(chain, io.BytesIO(), "png", count=100)
+    assert len(figures[-1].axes) == 24  # at most 24 panels
+
+
+def test_mode_shapes_of_a_score_of_masses_share_one_axis_of_node_names(monkeypatch: pytest.MonkeyPatch) -> None:
+    from springnet.draw import draw_modes
+
+    figures = _figures(monkeypatch)
+    twenty = (
+        "name: twenty\nmasses: {"
+        + ", ".join(f"m{i}: 1" for i in range(20))
+        + "}\nsprings: [[ground, m0, 1000], "
+        + ", ".join(f"[m{i}, m{i + 1}, 1000]" for i in range(19))
+        + "]\n"
+    )
+    draw_modes(_modal(twenty), io.BytesIO(), "svg", count=3)
+    (fig,) = figures
+    assert len(fig.axes) == 3
+    assert all(line.get_marker() == "o" for ax in fig.axes for line in ax.get_lines() if len(line.get_xdata()) == 20)
+    bottom = fig.axes[-1]
+    assert [t.get_text() for t in bottom.get_xticklabels()] == [f"m{i}" for i in range(20)]
+    assert bottom.get_xlabel() == "node" and fig.axes[0].get_xlabel() == ""
