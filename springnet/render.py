@@ -1,5 +1,11 @@
 """Rendering results: a rich table for people, JSON, NDJSON and CSV for programs.
 
+One writer a format, used by every command with its own records: :func:`write_json` (one
+array), :func:`write_ndjson`, :func:`write_csv` and :func:`write_table`. Each takes the
+items with what it writes of each, writes them as they come, and passes each item on once
+it is written, so that the command can count and tell of it (a table, which sizes its
+columns to all its rows, draws them once the last has come).
+
 Only this module imports rich, and only when a table is drawn, so that machine formats
 start quickly. Machine formats write numbers in full precision (``repr`` of the float:
 the shortest text that reads back as the same number); only the table rounds.
@@ -9,13 +15,24 @@ from __future__ import annotations
 
 import csv
 import io
-from collections.abc import Callable, Iterable, Iterator
-from typing import IO, Any
+import math
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from typing import IO, Any, TypeVar
 
 import orjson
 
-from .model import Outcome, Result, note_text
+from .model import Failure, ModalResult, Outcome, Result, note_text
 from .units import DIMENSIONS, quantity_text, stiffness_of, unit_label
+
+T = TypeVar("T")
+
+#: What a JSON writer writes of an item: its object, or its JSON text already made (by a
+#: worker process, with ``--jobs``).
+JSONRecord = dict[str, Any] | str
+
+#: What the CSV writer writes of an item: its rows, each a sequence of cells, or its line
+#: already made.
+CSVRecord = Iterable[Sequence[Any]] | str
 
 CSV_COLUMNS = ("name", "source", "keq", "mass", "omega", "frequency", "period", "error")
 
@@ -38,68 +55,105 @@ def _encoded(obj: dict[str, Any]) -> bytes:
 _DIRECT = 1 << 20
 
 
-def _write_object(out: IO[str], obj: dict[str, Any], before: str = "", after: str = "") -> None:
-    """``before``, ``obj`` as JSON, ``after``. A big object (a 10^6-step trace: 90 MB) is
-    written as the bytes orjson made, not decoded to text and encoded back: 0.08 s and
-    twice its size in memory saved."""
-    data = _encoded(obj)
+def _bytes_of(out: IO[str]) -> IO[bytes] | None:
+    """The bytes under ``out`` when a big object may go to them directly: a UTF-8 file's."""
     buffer = getattr(out, "buffer", None)
     encoding = str(getattr(out, "encoding", "")).lower().replace("-", "").replace("_", "")
-    if len(data) >= _DIRECT and buffer is not None and encoding == "utf8":
+    return buffer if buffer is not None and encoding == "utf8" else None
+
+
+def _put(out: IO[str], record: JSONRecord, raw: IO[bytes] | None, before: str = "", after: str = "") -> None:
+    """``before``, ``record`` as JSON, ``after``. A big object (a 10^6-step trace: 90 MB) is
+    written to ``raw`` (``out``'s bytes) as the bytes orjson made, not decoded to text and
+    encoded back: 0.08 s and twice its size in memory saved."""
+    if isinstance(record, str):
+        out.write(before + record + after)
+        return
+    data = _encoded(record)
+    if raw is not None and len(data) >= _DIRECT:
         out.write(before)
         out.flush()
-        buffer.write(data)
+        raw.write(data)
         out.write(after)
     else:
         out.write(before + data.decode() + after)
 
 
-def _object(outcome: Outcome, units: Any, *, steps: bool = True) -> dict[str, Any]:
-    obj = outcome.to_dict(steps=steps)
-    if units is None or units.plain or not isinstance(outcome, Result):
-        return obj
-    converted = units.convert(obj, outcome.kind)
-    if outcome.notes:
-        converted["notes"] = [note_text(n, units) for n in outcome.notes]
-    return converted
-
-
-def write_ndjson(outcomes: Iterable[Outcome], out: IO[str], units: Any = None) -> Iterator[Outcome]:
-    """One JSON object a line, flushed as each system is solved."""
-    for outcome in outcomes:
-        _write_object(out, _object(outcome, units), after="\n")
-        out.flush()
-        yield outcome
-        del outcome  # not held while the next system is read
-
-
-def write_json(outcomes: Iterable[Outcome], out: IO[str], units: Any = None) -> Iterator[Outcome]:
-    """One JSON array of result objects, written element by element."""
-    first = True
+def write_json(records: Iterable[tuple[T, JSONRecord]], out: IO[str]) -> Iterator[T]:
+    """One JSON array of the records' objects: opened before the first, each written as it
+    comes, closed after the last. ``records`` are (item, its object); each item is passed
+    on once its object is written."""
+    raw = _bytes_of(out)
+    before = "\n  "
     out.write("[")
-    for outcome in outcomes:
-        _write_object(out, _object(outcome, units), before="\n  " if first else ",\n  ")
-        first = False
-        yield outcome
-        del outcome
-    out.write("\n]\n" if not first else "]\n")
+    for item, record in records:
+        _put(out, record, raw, before)
+        before = ",\n  "
+        out.flush()
+        yield item
+        del item, record  # not held while the next is made
+    out.write("]\n" if before == "\n  " else "\n]\n")
     out.flush()
 
 
-def write_csv(outcomes: Iterable[Outcome], out: IO[str], units: Any = None) -> Iterator[Outcome]:
-    """A header, then one row a system; a failed system has only name, source and error.
+def write_ndjson(records: Iterable[tuple[T, JSONRecord]], out: IO[str]) -> Iterator[T]:
+    """One JSON object a line, flushed as each comes. ``records`` are (item, its object);
+    each item is passed on once its object is written."""
+    raw = _bytes_of(out)
+    for item, record in records:
+        _put(out, record, raw, after="\n")
+        out.flush()
+        yield item
+        del item, record
+    out.flush()
 
-    With output units, each numeric column's header carries its unit: ``keq[lbf/in]``.
-    """
+
+def write_csv(records: Iterable[tuple[T, CSVRecord]], out: IO[str], header: Sequence[str]) -> Iterator[T]:
+    """A header, then each record's rows as it comes. ``records`` are (item, its rows); each
+    item is passed on once its rows are written (an item may have none, or many)."""
     writer = csv.writer(out, lineterminator="\n")
-    plain = units is None or units.plain
-    writer.writerow(CSV_COLUMNS if plain else [units.csv_header(c) for c in CSV_COLUMNS])
-    for outcome in outcomes:
-        row = _object(outcome, units, steps=False)
-        writer.writerow(["" if row.get(c) is None else row[c] for c in CSV_COLUMNS])
-        yield outcome
-        del outcome, row
+    writer.writerow(header)
+    for item, rows in records:
+        if isinstance(rows, str):
+            out.write(rows + "\n")
+        else:
+            writer.writerows(rows)
+        out.flush()
+        yield item
+        del item, rows
     out.flush()
+
+
+def write_table(
+    items: Iterable[T], out: IO[str], draw: Callable[[list[T]], None], *, each: bool = False
+) -> Iterator[T]:
+    """Tables of ``items``, drawn by ``draw``; each item is passed on as it comes.
+
+    A table sizes its columns to all its rows, so ``draw`` gets every item once the last
+    has come (and draws what it will of none); with ``each``, every item has tables of its
+    own, drawn as it comes.
+    """
+    held: list[T] = []
+    for item in items:
+        if each:
+            draw([item])
+            out.flush()
+        else:
+            held.append(item)
+        yield item
+        del item
+    if not each:
+        draw(held)
+    out.flush()
+
+
+#: The writers of the formats of one JSON object an item.
+JSON_WRITERS = {"json": write_json, "ndjson": write_ndjson}
+
+
+def _si(units: Any) -> bool:
+    """Whether ``units`` (an OutputUnits, or None) leave everything in SI, as it is."""
+    return units is None or units.plain
 
 
 def _num(x: float) -> str:
@@ -446,31 +500,24 @@ def _plain(out: IO[str], headers: tuple[str, ...], rows: list[list[str]], left: 
         out.write(line(row) + "\n")
 
 
-def write_table(
-    outcomes: Iterable[Outcome],
-    out: IO[str],
-    *,
-    terminal: bool,
-    max_steps: int | None = DEFAULT_MAX_STEPS,
-    units: Any = None,
-) -> Iterator[Outcome]:
+def _draw_results(
+    outcomes: list[Outcome], out: IO[str], terminal: bool, max_steps: int | None = DEFAULT_MAX_STEPS, units: Any = None
+) -> None:
     """A table of the solved systems, then each one's reduction steps.
 
     On a terminal the tables are drawn by rich, with colour; elsewhere (``terminal=False``)
     they are plain aligned text. ``max_steps=None`` shows every step. Failed systems are
     a table of their own, with their errors (which the CLI also tells on stderr).
     """
-    results: list[Result] = []
-    failed: list[Any] = []
-    for outcome in outcomes:
-        if isinstance(outcome, Result):
-            results.append(outcome)
-        else:
-            failed.append(outcome)
-        yield outcome
-    if not results and not failed:
+    results = [o for o in outcomes if isinstance(o, Result)]
+    several = [o for o in outcomes if isinstance(o, ModalResult)]
+    failed = [o for o in outcomes if isinstance(o, Failure)]
+    if not results and not several and not failed:
         return
     sections = _summaries(results, units) if results else []
+    if several:  # (no table of modes yet)
+        rows = [[m.name, str(len(m.system.masses)), m.source] for m in several]
+        sections.append(("several masses (--format json lists their modes)", ("name", "masses", "source"), rows))
     if failed:
         rows = [[f.name or "", f.source, str(f.error)] for f in failed]
         sections.append(("failed" if results else None, ("name", "source", "error"), rows))
@@ -495,7 +542,6 @@ def write_table(
         for title, headers, extra in _extra_tables(r, units):
             out.write(f"\n{title}\n")
             _plain(out, headers, extra)
-    out.flush()
 
 
 def _console(out: IO[str]) -> Any:
@@ -568,105 +614,7 @@ def _rich_tables(
         console.print(f"… the steps of {more} more systems: --format json lists them, or pipe the table", style="dim")
 
 
-WRITERS = {"json": write_json, "ndjson": write_ndjson, "csv": write_csv}
-
-RESPONSE_COLUMNS = ("name", "t", "x", "v", "a")
-
-
-def _response_units(kind: str, units: Any) -> tuple[tuple[str, ...], tuple[float, ...]]:
-    """The units of t, x, v and a of a trajectory, and the factors from SI to them."""
-    time, ft = _in("time", units)
-    coordinate, fx = _in("length" if kind == "translational" else "angle", units)
-    return (time, coordinate, f"{coordinate}/{time}", f"{coordinate}/{time}²"), (ft, fx, fx / ft, fx / ft / ft)
-
-
-def _trajectory_in(item: Any, units: Any) -> Any:
-    """A trajectory with its samples in the output units (itself when there are none)."""
-    if units is None or units.plain:
-        return item
-    from dataclasses import replace
-
-    _, (ft, fx, fv, fa) = _response_units(item.kind, units)
-    return replace(item, t=item.t * ft, x=item.x * fx, v=item.v * fv, a=item.a * fa)
-
-
-def write_response(
-    items: Iterable[Any], out: IO[str], fmt: str, *, terminal: bool = False, units: Any = None
-) -> Iterator[Any]:
-    """Trajectories (or failures, passed on untouched) as CSV, JSON, NDJSON or tables.
-
-    CSV has the columns ``name,t,x,v,a``, one row a sample; JSON a list of
-    ``{name, source, motion, t, x, v, a}`` with arrays (``motion`` says how the motion was
-    found: closed form, or integrated); the table, a table of samples per system, its
-    title saying the same.
-    """
-    from .model import Failure
-
-    plain = units is None or units.plain
-    if fmt == "csv":
-        writer = csv.writer(out, lineterminator="\n")
-        if plain:
-            writer.writerow(RESPONSE_COLUMNS)
-        else:
-            straight, _ = _response_units("translational", units)
-            turning, _ = _response_units("torsional", units)
-            writer.writerow(
-                [
-                    "name",
-                    *(
-                        f"{c}[{a}]" if a == b else f"{c}[{a}; rotational {b}]"
-                        for c, a, b in zip(RESPONSE_COLUMNS[1:], straight, turning, strict=True)
-                    ),
-                ]
-            )
-    elif fmt == "json":
-        out.write("[")
-    first = True
-    for item in items:
-        if isinstance(item, Failure):
-            if fmt in ("json", "ndjson"):
-                text = _dumps(item.to_dict())
-                out.write(text + "\n" if fmt == "ndjson" else ("\n  " if first else ",\n  ") + text)
-                first = False
-            yield item
-            continue
-        solved, item = item, _trajectory_in(item, units)
-        if fmt == "csv":
-            name = item.name
-            writer.writerows(
-                (name, t, x, v, a)
-                for t, x, v, a in zip(item.t.tolist(), item.x.tolist(), item.v.tolist(), item.a.tolist(), strict=True)
-            )
-        elif fmt in ("json", "ndjson"):
-            obj = item.to_dict()
-            if not plain:
-                obj["units"] = dict(zip(RESPONSE_COLUMNS[1:], _response_units(item.kind, units)[0], strict=True))
-            text = _dumps(obj)
-            out.write(text + "\n" if fmt == "ndjson" else ("\n  " if first else ",\n  ") + text)
-        else:
-            _response_table(out, item, terminal, units)
-        first = False
-        out.flush()
-        yield solved
-    if fmt == "json":
-        out.write("]\n" if first else "\n]\n")
-    out.flush()
-
-
-def _response_table(out: IO[str], item: Any, terminal: bool, units: Any = None) -> None:
-    shown, _ = _response_units(item.kind, units)
-    headers = tuple(f"{c} ({u})" for c, u in zip(("t", "x", "v", "a"), shown, strict=True))
-    rows = [
-        [_num(c) for c in row]
-        for row in zip(item.t.tolist(), item.x.tolist(), item.v.tolist(), item.a.tolist(), strict=True)
-    ]
-    title = f"{item.name}: free motion ({item.source}), {item.motion}"
-    if terminal:
-        _print_table(_console(out), title, headers, rows)
-        return
-    out.write(f"{title}\n")
-    _plain(out, headers, rows)
-    out.write("\n")
+# Solve's results.
 
 
 def render(
@@ -684,67 +632,75 @@ def render(
     it, everything is in SI. A result that cannot be written in them is passed on as a
     failure.
     """
-    if units is not None and not units.plain:
-        outcomes = (writable(o, units) for o in outcomes)
     if fmt == "table":
-        return write_table(outcomes, out, terminal=terminal, max_steps=max_steps, units=units)
-    return WRITERS[fmt](outcomes, out, units)
-
-
-def write_rows(
-    rows: Iterable[dict[str, Any]],
-    columns: list[str],
-    out: IO[str],
-    fmt: str,
-    *,
-    terminal: bool = False,
-    units: dict[str, str] | None = None,
-    tags: dict[str, str] | None = None,
-) -> None:
-    """Plain records (a sweep, a design) as a table, CSV, JSON or NDJSON. ``units`` gives
-    the table's headers with their units; ``tags``, where output units were asked for,
-    the units of the machine formats' columns (CSV ``k3[lbf/in]``, a JSON ``units`` map:
-    a row's own ``units``, where it has one). The machine formats write each row as it
-    comes; a table, which sizes its columns, waits for the last."""
-
-    def tagged(row: dict[str, Any]) -> dict[str, Any]:
-        if not tags:
-            return {k: v for k, v in row.items() if k != "units"}
-        return {**row, "units": {c: u for c, u in row.get("units", tags).items() if c in row}}
-
+        checked = outcomes if _si(units) else (writable(o, units) for o in outcomes)
+        return write_table(checked, out, lambda held: _draw_results(held, out, terminal, max_steps, units))
     if fmt == "csv":
-        writer = csv.writer(out, lineterminator="\n")
-        writer.writerow([f"{c}[{tags[c]}]" if tags and c in tags else c for c in columns])
-        for row in rows:
-            writer.writerow(["" if row.get(c) is None else row[c] for c in columns])
-    elif fmt == "ndjson":
-        for row in rows:
-            out.write(_dumps(tagged(row)) + "\n")
-    elif fmt == "json":
-        first = True
-        out.write("[")
-        for row in rows:
-            out.write(("\n  " if first else ",\n  ") + _dumps(tagged(row)))
-            first = False
-        out.write("]\n" if first else "\n]\n")
-    else:
-        kept = list(rows)
-        shown = [c for c in columns if any(row.get(c) is not None for row in kept)]
-        cells = [
-            [_num(v) if isinstance(v, float) else ("" if v is None else str(v)) for v in (row.get(c) for c in shown)]
-            for row in kept
-        ]
-        headers = tuple((units or {}).get(c, c) for c in shown)
-        if terminal:
-            _print_table(_console(out), None, headers, cells, left={"name", "parameter", "quantity", "error"})
-        elif cells:
-            _plain(out, headers, cells, left={"name", "parameter", "quantity", "error"})
-    out.flush()
+        return write_csv(_records(outcomes, fmt, units), out, _csv_header(units))
+    return JSON_WRITERS[fmt](_records(outcomes, fmt, units), out)
+
+
+def _records(outcomes: Iterable[Outcome], fmt: str, units: Any) -> Iterator[tuple[Outcome, Any]]:
+    """Each outcome (its failure, where it cannot be written in ``units``) and what ``fmt``
+    writes of it: its object, or its CSV row."""
+    csv_row = fmt == "csv"
+    steps = not csv_row or not _si(units)  # the steps are checked in the units, if not written
+    for outcome in outcomes:
+        written, obj = _written(outcome, units, steps=steps)
+        yield written, ((_csv_row(obj),) if csv_row else obj)
+        del outcome, written, obj  # not held while the next system is read
+
+
+def _written(outcome: Outcome, units: Any, *, steps: bool = True) -> tuple[Outcome, dict[str, Any]]:
+    """``outcome`` and its object, its quantities in ``units`` (converted once); or, when one
+    of them overflows there, its failure and the failure's object."""
+    obj = outcome.to_dict(steps=steps)
+    if _si(units) or not isinstance(outcome, Result):
+        return outcome, obj
+    converted = units.convert(obj, outcome.kind)
+    problem = units.unrepresentable(obj, outcome.kind) if _overflows(obj, converted) else None
+    if problem is not None:  # (the number and its unit, found converting again: only here)
+        from .errors import UnsolvableError
+
+        system = outcome.system
+        line = system.line if system.line is not None else system.locate() if system.locate is not None else None
+        failure = Failure(outcome.name, outcome.source, UnsolvableError(problem, file=system.file, line=line))
+        return failure, failure.to_dict()
+    if outcome.notes:
+        converted["notes"] = [note_text(n, units) for n in outcome.notes]
+    return outcome, converted
+
+
+def _overflows(before: Any, after: Any) -> bool:
+    """Whether a finite number of ``before`` (an object in SI) is not finite in ``after``
+    (the same in the output units): beyond the range of floats there."""
+    if isinstance(before, float):
+        return isinstance(after, float) and math.isfinite(before) and not math.isfinite(after)
+    if isinstance(before, dict):
+        return isinstance(after, dict) and any(_overflows(v, after.get(k)) for k, v in before.items())
+    if isinstance(before, list):
+        return isinstance(after, list) and any(map(_overflows, before, after))
+    return False
+
+
+def writable(outcome: Outcome, units: Any) -> Outcome:
+    """``outcome``, or its failure when a number of it overflows in the output units."""
+    return outcome if _si(units) else _written(outcome, units)[0]
+
+
+def _csv_header(units: Any) -> Sequence[str]:
+    """Solve's CSV columns; with output units, each numeric one with its unit: ``keq[lbf/in]``."""
+    return CSV_COLUMNS if _si(units) else [units.csv_header(c) for c in CSV_COLUMNS]
+
+
+def _csv_row(obj: dict[str, Any]) -> list[Any]:
+    """A result's CSV row; a failed system has only name, source and error."""
+    return ["" if obj.get(c) is None else obj[c] for c in CSV_COLUMNS]
 
 
 def diagnostics(outcome: Outcome) -> tuple[str, ...]:
     """The lines standard error gets for ``outcome``: its error, or its warnings."""
-    if not isinstance(outcome, Result):
+    if isinstance(outcome, Failure):
         return (str(outcome.error),)
     if not outcome.warnings:
         return ()
@@ -760,60 +716,204 @@ Rendered = tuple[str, tuple[str, ...], bool]
 
 
 def rendered(outcome: Outcome, fmt: str, units: Any = None) -> Rendered:
-    """``outcome`` rendered (as :func:`render_one`), with its diagnostics and verdict."""
-    outcome = writable(outcome, units)
-    return render_one(outcome, fmt, units), diagnostics(outcome), not outcome.ok
-
-
-def writable(outcome: Outcome, units: Any) -> Outcome:
-    """``outcome``, or its failure when a number of it overflows in the output units."""
-    if units is None or units.plain or not isinstance(outcome, Result):
-        return outcome
-    problem = units.unrepresentable(outcome.to_dict(), outcome.kind)
-    if problem is None:
-        return outcome
-    from .errors import UnsolvableError
-    from .model import Failure
-
-    system = outcome.system
-    line = system.line if system.line is not None else system.locate() if system.locate is not None else None
-    return Failure(outcome.name, outcome.source, UnsolvableError(problem, file=system.file, line=line))
-
-
-def render_one(outcome: Outcome, fmt: str, units: Any = None) -> str:
-    """One outcome as its JSON object (json, ndjson) or CSV row (csv), without a newline."""
+    """``outcome`` as its JSON object (json, ndjson) or CSV row (csv), without a newline, as
+    :func:`render` writes it, with its diagnostics and verdict: what a worker process sends."""
+    outcome, obj = _written(outcome, units, steps=fmt != "csv" or not _si(units))
     if fmt == "csv":
-        row = _object(outcome, units, steps=False)
         buffer = io.StringIO()
         # A real line terminator, so that a field with a line break in it is quoted as
-        # write_csv quotes it; the framer adds the newline back.
-        csv.writer(buffer, lineterminator="\n").writerow(["" if row.get(c) is None else row[c] for c in CSV_COLUMNS])
-        return buffer.getvalue()[:-1]
-    return _dumps(_object(outcome, units))
+        # write_csv quotes it; the writer adds the newline back.
+        csv.writer(buffer, lineterminator="\n").writerow(_csv_row(obj))
+        text = buffer.getvalue()[:-1]
+    else:
+        text = _dumps(obj)
+    return text, diagnostics(outcome), not outcome.ok
 
 
 def write_rendered(items: Iterable[Rendered], out: IO[str], fmt: str, units: Any = None) -> Iterator[Rendered]:
-    """Outcomes already rendered by :func:`rendered`, framed as ``fmt`` wants; passes
+    """Outcomes already rendered by :func:`rendered`, written by ``fmt``'s writer; passes
     each one on as it is written."""
+    records = ((item, item[0]) for item in items)
     if fmt == "csv":
-        plain = units is None or units.plain
-        out.write(",".join(CSV_COLUMNS if plain else [units.csv_header(c) for c in CSV_COLUMNS]) + "\n")
-    first = True
-    if fmt == "json":
-        out.write("[")
+        return write_csv(records, out, _csv_header(units))
+    return JSON_WRITERS[fmt](records, out)
+
+
+# Response's trajectories.
+
+RESPONSE_COLUMNS = ("name", "t", "x", "v", "a")
+
+
+def _response_units(kind: str, units: Any) -> tuple[tuple[str, ...], tuple[float, ...]]:
+    """The units of t, x, v and a of a trajectory, and the factors from SI to them."""
+    time, ft = _in("time", units)
+    coordinate, fx = _in("length" if kind == "translational" else "angle", units)
+    return (time, coordinate, f"{coordinate}/{time}", f"{coordinate}/{time}²"), (ft, fx, fx / ft, fx / ft / ft)
+
+
+def _trajectory_in(item: Any, units: Any) -> Any:
+    """A trajectory with its samples in the output units (itself when there are none)."""
+    if _si(units):
+        return item
+    from dataclasses import replace
+
+    _, (ft, fx, fv, fa) = _response_units(item.kind, units)
+    return replace(item, t=item.t * ft, x=item.x * fx, v=item.v * fv, a=item.a * fa)
+
+
+def write_response(
+    items: Iterable[Any], out: IO[str], fmt: str, *, terminal: bool = False, units: Any = None
+) -> Iterator[Any]:
+    """Trajectories (or failures, passed on untouched) as CSV, JSON, NDJSON or tables.
+
+    CSV has the columns ``name,t,x,v,a``, one row a sample; JSON a list of
+    ``{name, source, motion, t, x, v, a}`` with arrays (``motion`` says how the motion was
+    found: closed form, or integrated); the table, a table of samples per system, its
+    title saying the same.
+    """
+    if fmt == "table":
+        return write_table(items, out, lambda held: _draw_response(held, out, terminal, units), each=True)
+    if fmt == "csv":
+        return write_csv(((item, _samples(item, units)) for item in items), out, _response_header(units))
+    return JSON_WRITERS[fmt](((item, _trajectory_object(item, units)) for item in items), out)
+
+
+def _response_header(units: Any) -> Sequence[str]:
+    if _si(units):
+        return RESPONSE_COLUMNS
+    straight, _ = _response_units("translational", units)
+    turning, _ = _response_units("torsional", units)
+    return [
+        "name",
+        *(
+            f"{c}[{a}]" if a == b else f"{c}[{a}; rotational {b}]"
+            for c, a, b in zip(RESPONSE_COLUMNS[1:], straight, turning, strict=True)
+        ),
+    ]
+
+
+def _samples(item: Any, units: Any) -> CSVRecord:
+    """A trajectory's CSV rows, one a sample (a failure has none)."""
+    if isinstance(item, Failure):
+        return ()
+    item = _trajectory_in(item, units)
+    name = item.name
+    return (
+        (name, t, x, v, a)
+        for t, x, v, a in zip(item.t.tolist(), item.x.tolist(), item.v.tolist(), item.a.tolist(), strict=True)
+    )
+
+
+def _trajectory_object(item: Any, units: Any) -> dict[str, Any]:
+    """A trajectory's JSON object, its samples as arrays, with a ``units`` map where output
+    units were asked for (or a failure's object)."""
+    if isinstance(item, Failure):
+        return item.to_dict()
+    obj: dict[str, Any] = _trajectory_in(item, units).to_dict()
+    if not _si(units):
+        obj["units"] = dict(zip(RESPONSE_COLUMNS[1:], _response_units(item.kind, units)[0], strict=True))
+    return obj
+
+
+def _draw_response(items: list[Any], out: IO[str], terminal: bool, units: Any = None) -> None:
+    """A table of each trajectory's samples (failures have none)."""
     for item in items:
-        text = item[0]
-        if fmt == "json":
-            out.write(("\n  " if first else ",\n  ") + text)
-        else:
-            out.write(text + "\n")
-            if fmt == "ndjson":
-                out.flush()
-        first = False
-        yield item
-    if fmt == "json":
-        out.write("]\n" if first else "\n]\n")
-    out.flush()
+        if isinstance(item, Failure):
+            continue
+        item = _trajectory_in(item, units)
+        shown, _ = _response_units(item.kind, units)
+        headers = tuple(f"{c} ({u})" for c, u in zip(("t", "x", "v", "a"), shown, strict=True))
+        rows = [
+            [_num(c) for c in row]
+            for row in zip(item.t.tolist(), item.x.tolist(), item.v.tolist(), item.a.tolist(), strict=True)
+        ]
+        title = f"{item.name}: free motion ({item.source}), {item.motion}"
+        if terminal:
+            _print_table(_console(out), title, headers, rows)
+            continue
+        out.write(f"{title}\n")
+        _plain(out, headers, rows)
+        out.write("\n")
+
+
+# Sweep's and design's rows.
+
+#: The text columns of a sweep's or design's table, aligned left.
+_ROW_LEFT = {"name", "parameter", "quantity", "error"}
+
+
+def write_rows(
+    rows: Iterable[dict[str, Any]],
+    columns: list[str],
+    out: IO[str],
+    fmt: str,
+    *,
+    terminal: bool = False,
+    units: Any = None,
+    dimensions: dict[str, list[str]] | None = None,
+    names: dict[str, str] | None = None,
+) -> Iterator[dict[str, Any]]:
+    """Plain records (a sweep, a design) as a table, CSV, JSON or NDJSON, each passed on as
+    it is written; their numbers already in ``units`` (see :func:`row_in_units`).
+
+    ``dimensions`` gives the dimensions of a column's numbers (a sweep of rotors and masses
+    has stiffnesses of two), for its unit in the table's header (``k3 (N/m)``) and, where
+    output units were asked for, in the machine formats (CSV ``k3[lbf/in]``, a JSON
+    ``units`` map: a row's own ``units``, where it has one); ``names``, the table's header
+    of a column without a unit.
+    """
+    headers = dict(names or {})
+    for column, dims in (dimensions or {}).items():
+        if dims:
+            headers[column] = f"{column} ({' or '.join(_in(d, units)[0] for d in dims)})"
+    tags = None
+    if units is not None:
+        tags = {column: " or ".join(units.unit(d) for d in dims) for column, dims in (dimensions or {}).items() if dims}
+    if fmt == "table":
+        return write_table(rows, out, lambda held: _draw_rows(held, columns, out, terminal, headers))
+    if fmt == "csv":
+        header = [f"{c}[{tags[c]}]" if tags and c in tags else c for c in columns]
+        return write_csv(
+            ((row, (["" if row.get(c) is None else row[c] for c in columns],)) for row in rows), out, header
+        )
+    return JSON_WRITERS[fmt](((row, _tagged(row, tags)) for row in rows), out)
+
+
+def row_in_units(row: dict[str, Any], kind: str, dimensions: dict[str, str], units: Any) -> dict[str, Any]:
+    """A sweep's or design's row with its quantities in the output units, and its own
+    ``units`` map for the machine formats (each row its own: a torsional κ is not in N/m);
+    without output units, the row as it is. ``dimensions``: the dimension of each key
+    beyond keq and frequency."""
+    if units is None:
+        return row
+    dims = {"keq": stiffness_of(kind), "frequency": "frequency", **dimensions}
+    converted = {k: v * units.factor(dims[k]) if k in dims and isinstance(v, float) else v for k, v in row.items()}
+    converted["units"] = {key: units.unit(d) for key, d in dims.items()}
+    return converted
+
+
+def _tagged(row: dict[str, Any], tags: dict[str, str] | None) -> dict[str, Any]:
+    """A row's JSON object: with its ``units`` map (its columns' only) where output units
+    were asked for, else without one."""
+    if not tags:
+        return {k: v for k, v in row.items() if k != "units"}
+    return {**row, "units": {c: u for c, u in row.get("units", tags).items() if c in row}}
+
+
+def _draw_rows(
+    rows: list[dict[str, Any]], columns: list[str], out: IO[str], terminal: bool, headers: dict[str, str] | None
+) -> None:
+    """The rows as one table, of the columns some row fills."""
+    shown = [c for c in columns if any(row.get(c) is not None for row in rows)]
+    cells = [
+        [_num(v) if isinstance(v, float) else ("" if v is None else str(v)) for v in (row.get(c) for c in shown)]
+        for row in rows
+    ]
+    heads = tuple((headers or {}).get(c, c) for c in shown)
+    if terminal:
+        _print_table(_console(out), None, heads, cells, left=_ROW_LEFT)
+    elif cells:
+        _plain(out, heads, cells, left=_ROW_LEFT)
 
 
 class ProgressCount:

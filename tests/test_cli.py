@@ -336,9 +336,17 @@ def test_kinds_in_the_json_and_the_table() -> None:
 
 
 def test_response_duration_must_be_finite() -> None:
-    for bad in ("nan", "inf"):
-        result = run("response", DAMPED, "--duration", bad)
-        assert result.exit_code == 2 and "--duration must be a finite number" in result.stderr
+    for command in ("response", "plot"):
+        for bad in ("nan", "inf"):
+            result = runner.invoke(app, [command, DAMPED, "--duration", bad], env={"COLUMNS": "200"})
+            assert result.exit_code == 2 and result.stdout == ""
+            usage, helped, top, message, bottom = result.stderr.splitlines()
+            assert usage == f"Usage: springnet {command} [OPTIONS] [FILE...]"
+            assert helped == f"Try 'springnet {command} --help' for help."
+            assert top.startswith("╭─ Error ─") and bottom.startswith("╰─")
+            assert (
+                message.strip("│ ") == f"Invalid value for '--duration': must be a finite number of seconds, got {bad}"
+            )
 
 
 def test_check_names_the_kind_of_pendulum() -> None:

@@ -106,9 +106,85 @@ def test_a_big_object_goes_to_a_utf8_files_bytes_as_it_would_as_text(tmp_path: P
     )
     for writer in (write_json, write_ndjson):
         as_text = io.StringIO()
-        list(writer(solve_text(text, "f.yaml"), as_text))
+        list(writer(((o, o.to_dict()) for o in solve_text(text, "f.yaml")), as_text))
         path = tmp_path / "out.json"
         with path.open("w", encoding="utf-8") as out:
-            list(writer(solve_text(text, "f.yaml"), out))
+            list(writer(((o, o.to_dict()) for o in solve_text(text, "f.yaml")), out))
         assert len(as_text.getvalue()) > 1 << 20
         assert path.read_text(encoding="utf-8") == as_text.getvalue()
+
+
+def test_the_writers_write_each_record_before_passing_its_item_on() -> None:
+    """Each writer is a generator: an item comes back once its record is written (and
+    flushed), so that a caller counts what is written; a JSON array is opened before the
+    first object and closed after the last."""
+    from springnet.render import write_csv, write_json, write_ndjson, write_table
+
+    records = [("a", {"n": 1}), ("b", '{"n":2}')]  # an object, or its JSON text already made
+    for writer, after_a, whole in (
+        (write_json, '[\n  {"n":1}', '[\n  {"n":1},\n  {"n":2}\n]\n'),
+        (write_ndjson, '{"n":1}\n', '{"n":1}\n{"n":2}\n'),
+    ):
+        out = io.StringIO()
+        written = writer(iter(records), out)
+        assert out.getvalue() == ""  # nothing before it is asked for the first
+        assert next(written) == "a" and out.getvalue() == after_a
+        assert list(written) == ["b"] and out.getvalue() == whole
+    out = io.StringIO()
+    assert list(write_json(iter([]), out)) == [] and out.getvalue() == "[]\n"
+
+    # CSV: an item's rows, none, or its line already made (a quoted line break in it).
+    rows = [("a", [(1, "x,y")]), ("fail", ()), ("c", [(2, None), (3, "z")]), ("d", '4,"line\nbreak"')]
+    out = io.StringIO()
+    written = write_csv(iter(rows), out, ("n", "s"))
+    assert next(written) == "a" and out.getvalue() == 'n,s\n1,"x,y"\n'
+    assert list(written) == ["fail", "c", "d"]
+    assert out.getvalue() == 'n,s\n1,"x,y"\n2,\n3,z\n4,"line\nbreak"\n'
+    assert list(csv.reader(io.StringIO(out.getvalue())))[-1] == ["4", "line\nbreak"]
+
+    # A table waits for the last item (its columns fit every row), or draws each as it comes.
+    drawn: list[list[str]] = []
+    table = write_table(iter("xyz"), io.StringIO(), drawn.append)
+    assert next(table) == "x" and drawn == []
+    assert list(table) == ["y", "z"] and drawn == [["x", "y", "z"]]
+    drawn.clear()
+    table = write_table(iter("xy"), io.StringIO(), drawn.append, each=True)
+    assert next(table) == "x" and drawn == [["x"]]
+    assert list(table) == ["y"] and drawn == [["x"], ["y"]]
+    drawn.clear()
+    assert list(write_table(iter(()), io.StringIO(), drawn.append)) == [] and drawn == [[]]
+
+
+def test_a_result_beyond_the_output_units_is_written_as_its_failure_in_every_format() -> None:
+    """Converted once for what is written, and checked on that conversion: a finite number
+    that overflows in the units asked for fails its system, with the same message
+    wherever it is written."""
+    from springnet import solve_text
+    from springnet.render import rendered, writable
+    from springnet.units import OutputUnits
+
+    text = "name: over\nmass: 1e-300\nsprings: [[mass, n, 1e300], [n, ground, 1e300]]\n---\nmass: 2\nsprings: [[mass, ground, 8]]\n"
+    units = OutputUnits("si", {"stiffness": "yN/m"})
+    over, fine = solve_text(text, "f.yaml")
+    problem = units.unrepresentable(over.to_dict(), over.kind)
+    assert problem is not None and units.unrepresentable(fine.to_dict(), fine.kind) is None
+    expected = f"f.yaml:1: {problem}"
+    assert str(writable(over, units).error) == expected and writable(fine, units) is fine
+    for fmt in ("json", "ndjson"):
+        out = io.StringIO()
+        passed = list(render([over, fine], out, fmt, units=units))
+        assert [o.ok for o in passed] == [False, True]
+        objects = (
+            json.loads(out.getvalue()) if fmt == "json" else [json.loads(line) for line in out.getvalue().splitlines()]
+        )
+        assert objects[0] == {"name": "over", "source": "f.yaml#1", "error": expected}
+        assert objects[1]["keq"] == 8 * units.factor("stiffness") and objects[1]["units"]["keq"] == "yN/m"
+        assert [rendered(o, fmt, units)[0] for o in (over, fine)] == [
+            json.dumps(obj, separators=(",", ":")) for obj in objects
+        ]
+    out = io.StringIO()
+    assert [o.ok for o in render([over, fine], out, "csv", units=units)] == [False, True]
+    failed, solved = list(csv.DictReader(io.StringIO(out.getvalue())))
+    assert failed["error"] == expected and failed["keq[yN/m; torsional N*m/rad]"] == ""
+    assert float(solved["keq[yN/m; torsional N*m/rad]"]) == 8 * units.factor("stiffness")
+    assert out.getvalue().splitlines()[1:] == [rendered(o, "csv", units)[0] for o in (over, fine)]

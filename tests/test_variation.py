@@ -154,10 +154,72 @@ def test_sweep_and_design_write_in_the_output_units() -> None:
     assert row["units"] == {"value": "kN/m", "target": "Hz", "achieved": "Hz"}
 
 
-@pytest.mark.parametrize("target", ["nan", "0", "-5", "0 Hz", "-1 s", "zeta=0", "zeta=nan", "5 kg", "fast"])
-def test_bad_targets_are_usage_errors(target: str) -> None:
-    done = runner.invoke(app, ["design", FIG, "--vary", "k3", "--target", target])
-    assert done.exit_code == 2 and done.stderr.startswith("springnet: --target") and done.stdout == ""
+def said(done) -> str:  # noqa: ANN001
+    """The message of a usage error as click tells it: after the command's usage, the text
+    in its error panel (its lines joined, should it wrap)."""
+    lines = done.stderr.splitlines()
+    assert done.exit_code == 2 and done.stdout == ""
+    assert lines[0].startswith("Usage: springnet ") and lines[1].startswith("Try 'springnet ")
+    assert lines[2].startswith("╭─ Error ─") and lines[-1].startswith("╰─")
+    return " ".join(line.strip("│ ") for line in lines[3:-1])
+
+
+def design_with(*args: str):  # noqa: ANN201
+    return runner.invoke(app, ["design", FIG, *args], env={"COLUMNS": "200"})
+
+
+NOT_A_TARGET = "Invalid value for '--target': must be a positive finite frequency, period or damping ratio, got "
+
+
+@pytest.mark.parametrize(
+    ("target", "message"),
+    [
+        *((t, f"{NOT_A_TARGET}{t!r}") for t in ("nan", "0", "-5", "0 Hz", "-1 s", "zeta=0", "zeta=nan")),
+        ("5 kg", "Invalid value for '--target': expected a frequency or a period, got mass ('5 kg')"),
+        ("fast", "Invalid value for '--target': cannot read 'fast' as a frequency: not a number followed by a unit"),
+        ("zeta=abc", "Invalid value for '--target': cannot read 'zeta=abc' as a number"),
+    ],
+)
+def test_bad_targets_are_usage_errors(target: str, message: str) -> None:
+    assert said(design_with("--vary", "k3", "--target", target)) == message
+
+
+def test_what_design_and_sweep_must_be_given_are_usage_errors() -> None:
+    assert (
+        said(design_with("--target", "5 Hz")) == "--vary PARAMETER is required: the spring, damper or quantity to find"
+    )
+    either = "give --target (a frequency, a period or 'zeta=…') or --target-ratio (a damping ratio)"
+    assert said(design_with("--vary", "k3")) == either
+    assert said(design_with("--vary", "k3", "--target", "5 Hz", "--target-ratio", "0.5")) == either
+    for ratio in ("-1", "nan", "inf"):
+        assert said(design_with("--vary", "c", "--target-ratio", ratio)) == (
+            f"Invalid value for '--target-ratio': must be a positive finite number, got {float(ratio)}"
+        )
+    assert said(design_with("--vary", "k3", "--target", "5 Hz", "--system", "nope")) == (
+        "Invalid value for '--system': nope: no system of that name (there are: fig-2-8)"
+    )
+
+    def sweep_with(*args: str) -> str:
+        return said(runner.invoke(app, ["sweep", FIG, *args], env={"COLUMNS": "200"}))
+
+    assert sweep_with() == "--vary PARAMETER=start:stop:step is required, e.g. --vary k3=100:2000:50"
+    assert sweep_with("--vary", "k3=5:1") == (
+        "Invalid value for '--vary': a range is start:stop:step, e.g. 100:2000:50 (or '100:2000:50 N/m'), got '5:1'"
+    )
+    assert sweep_with("--vary", "k3=1:2:1 kg") == (
+        "Invalid value for '--vary': the range's unit: expected a stiffness (force/length), got mass ('kg')"
+    )
+    assert sweep_with("--vary", "k3=1:2:1", "--system", "nope") == (
+        "Invalid value for '--system': nope: no system of that name (there are: fig-2-8)"
+    )
+
+
+def test_a_usage_error_wraps_in_a_narrow_terminal_and_says_the_same() -> None:
+    narrow = runner.invoke(app, ["sweep", FIG, "--vary", "k3=5:1"], env={"COLUMNS": "50"})
+    assert len(narrow.stderr.splitlines()) > 5 and max(map(len, narrow.stderr.splitlines())) <= 50
+    assert said(narrow) == (
+        "Invalid value for '--vary': a range is start:stop:step, e.g. 100:2000:50 (or '100:2000:50 N/m'), got '5:1'"
+    )
 
 
 def test_design_for_a_period_and_a_damping_ratio() -> None:

@@ -15,7 +15,7 @@ import typer
 from ..errors import SpringnetError
 from .app import EXIT_FAILED
 from .inputs import STDIN
-from .report import usage
+from .report import usage_line
 
 
 def _refuse_inputs(output: str, inputs: list[str] | None) -> None:
@@ -25,7 +25,7 @@ def _refuse_inputs(output: str, inputs: list[str] | None) -> None:
             continue
         with suppress(OSError):
             if os.path.samefile(source, output):
-                usage(f"--output {output} is one of the inputs: refusing to write over it")
+                usage_line(f"--output {output} is one of the inputs: refusing to write over it")
 
 
 @contextmanager
@@ -143,7 +143,7 @@ def need_extra(name: str) -> None:
 def picture_path(path: str, files: list[str] | None = None) -> None:
     """A picture's path: .svg, .png or .pdf, and not one of the inputs; matplotlib there."""
     if not path.lower().endswith((".svg", ".png", ".pdf")):
-        usage(f"--output {path}: a picture is .svg, .png or .pdf")
+        usage_line(f"--output {path}: a picture is .svg, .png or .pdf")
     need_extra("plot")
     _refuse_inputs(path, files)
 

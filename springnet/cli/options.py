@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Callable
 from enum import Enum
@@ -141,10 +142,20 @@ def _output_units(system: UnitSystem, overrides: dict[str, str | None]) -> Any:
 MAX_POINTS = 10_000_000
 
 
+def _finite_seconds(value: float | None) -> float | None:
+    """``--duration`` is finite, too: its range (at least 0) lets inf and NaN through."""
+    if value is not None and not math.isfinite(value):
+        raise typer.BadParameter(f"must be a finite number of seconds, got {value}")
+    return value
+
+
 Duration = Annotated[
     float | None,
     typer.Option(
-        "--duration", min=0.0, help="How long to follow the motion, in s. Default: five periods (at the amplitude)."
+        "--duration",
+        min=0.0,
+        callback=_finite_seconds,
+        help="How long to follow the motion, in s. Default: five periods (at the amplitude).",
     ),
 ]
 

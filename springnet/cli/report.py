@@ -6,11 +6,11 @@ import os
 import sys
 from collections.abc import Iterable, Iterator
 from contextlib import suppress
-from typing import IO, Any
+from typing import IO, Any, NoReturn
 
 import typer
 
-from ..model import Failure, Outcome, Pendulum, Result, System
+from ..model import Failure, MultiMass, Outcome, Pendulum, Result, System
 from ..perf import collected
 from .app import EXIT_BROKEN_PIPE, EXIT_FAILED, EXIT_OK, EXIT_USAGE
 from .options import Format
@@ -48,14 +48,14 @@ def shows_progress(out: IO[str]) -> bool:
 
 
 def counted(
-    items: Iterable[System | Pendulum | Failure], progress: Any, name: str
-) -> Iterator[System | Pendulum | Failure]:
+    items: Iterable[System | MultiMass | Pendulum | Failure], progress: Any, name: str
+) -> Iterator[System | MultiMass | Pendulum | Failure]:
     """``items`` read from file ``name``, each named on the progress display while it is
     solved, the file while the next is read."""
     progress.doing(f"reading {name}")
     for item in items:
         if not isinstance(item, Failure):
-            springs = f" ({counted_text(len(item.springs), 'spring')})" if isinstance(item, System) else ""
+            springs = f" ({counted_text(len(item.springs), 'spring')})" if not isinstance(item, Pendulum) else ""
             progress.doing(f"solving {item.source}{springs}")
         yield item
         del item  # not held while the next system is read
@@ -89,10 +89,28 @@ def reader_gone() -> int:
     return EXIT_BROKEN_PIPE
 
 
-def usage(message: str) -> Any:
-    """A usage error: the message on stderr, exit code 2."""
+#: click's usage error (typer ships its own copy of click, and names only BadParameter).
+UsageError: type[Exception] = next(c for c in typer.BadParameter.__mro__ if c.__name__ == "UsageError")
+
+
+def bad_value(option: str, message: str) -> NoReturn:
+    """A usage error about the value given to ``option``, told as click tells its own:
+    the command's usage, then ``Invalid value for '--target': message``; exit code 2."""
+    raise typer.BadParameter(message, param_hint=f"'{option}'")
+
+
+def usage_line(message: str) -> NoReturn:
+    """A usage error in one line, ``springnet: message`` on stderr, and exit code 2: for
+    where the output goes (``--output``), whose messages name whole paths, which click's
+    error panel would break across lines."""
     typer.echo(f"springnet: {message}", err=True)
     raise typer.Exit(EXIT_USAGE)
+
+
+def usage(message: str) -> NoReturn:
+    """A usage error not about one option's value (one missing, two that exclude each
+    other), told as click tells its own: the command's usage, then ``message``; exit code 2."""
+    raise UsageError(message)
 
 
 def progress_of(items: Iterable[Any], total: int, label: str) -> Iterator[Any]:
@@ -110,13 +128,21 @@ def write_records(
     rows: Iterable[dict[str, Any]],
     columns: list[str],
     fmt: Format,
-    headers: dict[str, str] | None = None,
-    tags: dict[str, str] | None = None,
+    units: Any = None,
+    dimensions: dict[str, list[str]] | None = None,
+    names: dict[str, str] | None = None,
 ) -> None:
+    """Sweep's or design's rows on stdout, each as it comes (a table once the last has);
+    see :func:`springnet.render.write_rows`."""
     from ..render import write_rows
 
+    out = sys.stdout
+    terminal = is_terminal(out)
     try:
-        write_rows(rows, columns, sys.stdout, fmt.value, terminal=is_terminal(sys.stdout), units=headers, tags=tags)
+        for _ in write_rows(
+            rows, columns, out, fmt.value, terminal=terminal, units=units, dimensions=dimensions, names=names
+        ):
+            pass
     except BrokenPipeError:
         raise typer.Exit(reader_gone()) from None
 

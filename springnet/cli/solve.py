@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import sys
 from collections.abc import Iterable, Iterator
 from typing import Annotated, Any
@@ -11,11 +10,11 @@ import typer
 
 from ..errors import SpringnetError
 from ..loader import iter_systems
-from ..model import Failure, Outcome, Result, System
+from ..model import Failure, MultiMass, Outcome, Pendulum
 from ..pipeline import Options, solve_items, solve_text
 from ..pipeline import response as trajectory
 from ..render import DEFAULT_MAX_STEPS, ProgressCount, diagnostics, render, write_response
-from .app import EXIT_FAILED, EXIT_OK, EXIT_USAGE, app
+from .app import EXIT_FAILED, EXIT_OK, app
 from .files import need_extra
 from .files import written as output_to
 from .inputs import each_file, read_whole, size_of, sources_of
@@ -184,10 +183,6 @@ def response(
     Example: springnet response examples/damped.yaml --duration 1 --points 200 --format csv
     """
 
-    if duration is not None and not math.isfinite(duration):
-        typer.echo(f"springnet: --duration must be a finite number of seconds, got {duration}", err=True)
-        raise typer.Exit(EXIT_USAGE)
-
     def trajectories(text: str, name: str) -> Iterator[Any]:
         for outcome in solve_text(text, name, Options(strict=strict)):
             if isinstance(outcome, Failure):
@@ -239,13 +234,15 @@ def check(files: Files = None, strict: Strict = False) -> None:
 
     def checked() -> Iterator[Outcome]:
         for outcome in each_file(sources_of(files), lambda text, name: solve_text(text, name, options)):
-            if isinstance(outcome, Result):
+            if not isinstance(outcome, Failure):
                 system = outcome.system
-                if isinstance(system, System):
-                    dampers = f", {counted_text(len(system.dampers), 'damper')}" if system.dampers else ""
-                    what = f"{counted_text(len(system.springs), 'spring')}{dampers}"
-                else:
+                if isinstance(system, Pendulum):
                     what = "simple pendulum" if system.kind == "pendulum" else "compound pendulum"
+                else:
+                    n = len(system.masses) if isinstance(system, MultiMass) else 0
+                    masses = f"{n:,} mass{'es' * (n != 1)}, " if n else ""
+                    dampers = f", {counted_text(len(system.dampers), 'damper')}" if system.dampers else ""
+                    what = f"{masses}{counted_text(len(system.springs), 'spring')}{dampers}"
                 warned = f" ({counted_text(len(outcome.warnings), 'warning')})" if outcome.warnings else ""
                 typer.echo(f"ok {outcome.source} {outcome.name}: {what}{warned}")
             else:

@@ -10,19 +10,22 @@ from typing import Annotated, Any
 import typer
 
 from ..errors import SpringnetError
-from ..model import Failure, Result
+from ..model import Failure, ModalResult, Result
 from ..perf import collect_automatically
 from ..pipeline import response as trajectory
 from ..pipeline import solve_text
+from ..render import row_in_units
 from ..units import stiffness_of
 from .app import EXIT_FAILED, EXIT_OK, app
 from .files import PerSystem, drawing, picture, picture_path
 from .inputs import each_file, sources_of
 from .options import Duration, Files, Format, PictureOutput, Points, Strict, with_units
-from .report import progress_of, usage, write_records
+from .report import bad_value, progress_of, usage, write_records
 
 
-def _solved(files: list[str] | None, only: str | None = None, strict: bool = False) -> tuple[list[Result], int]:
+def _solved_all(
+    files: list[str] | None, only: str | None = None, strict: bool = False
+) -> tuple[list[Result | ModalResult], int]:
     """Every system solved (only the one named ``only``, if given), failures and warnings
     told on stderr as solve tells them: (results, exit code so far). A system that was not
     asked for is not told of, and does not fail the run."""
@@ -32,7 +35,7 @@ def _solved(files: list[str] | None, only: str | None = None, strict: bool = Fal
     # Pictures and sweeps keep every result, and matplotlib's figures are full of cycles:
     # the collector runs by itself again here (the batch speed-up does not apply).
     collect_automatically()
-    results: list[Result] = []
+    results: list[Result | ModalResult] = []
     failed: list[Failure] = []
     options = Options(strict=strict)
     for outcome in each_file(sources_of(files), lambda text, name: solve_text(text, name, options)):
@@ -45,7 +48,7 @@ def _solved(files: list[str] | None, only: str | None = None, strict: bool = Fal
         failed = [f for f in failed if f.name == only or f.name is None]
         if not chosen and not failed:
             names = ", ".join(r.name for r in results)
-            usage(f"--system {only}: no system of that name (there are: {names})")
+            bad_value("--system", f"{only}: no system of that name (there are: {names})")
         results = chosen
     for failure in failed:
         typer.echo(str(failure.error), err=True)
@@ -53,6 +56,19 @@ def _solved(files: list[str] | None, only: str | None = None, strict: bool = Fal
         for line in diagnostics(result):
             typer.echo(line, err=True)
     return results, EXIT_FAILED if failed else EXIT_OK
+
+
+def _solved(
+    files: list[str] | None, only: str | None = None, strict: bool = False, *, done: str
+) -> tuple[list[Result], int]:
+    """As :func:`_solved_all`, for a command that takes one mass a system: a system of
+    several masses fails, said to be not ``done`` (plotted, swept, …)."""
+    results, code = _solved_all(files, only, strict)
+    one = [r for r in results if isinstance(r, Result)]
+    for r in results:
+        if isinstance(r, ModalResult):
+            typer.echo(f"{r.source}: {r.name}: several masses: not {done}", err=True)
+    return one, EXIT_FAILED if len(one) < len(results) else code
 
 
 @app.command()
@@ -69,7 +85,7 @@ def draw(
     from ..draw import draw as draw_networks
 
     picture_path(output, files)
-    results, code = _solved(files, strict=strict)
+    results, code = _solved_all(files, strict=strict)
     try:
         with drawing():
             picture(output, draw_networks, results, steps=steps)
@@ -97,7 +113,7 @@ def plot(
     from ..draw import plot_motion
 
     picture_path(output, files)
-    results, code = _solved(files, strict=strict)
+    results, code = _solved(files, strict=strict, done="plotted")
     moving = [r for r in results if r.motion is not None]
     for r in results:
         if r.motion is None:
@@ -161,11 +177,11 @@ def sweep(
     try:
         span = Range.parse(spec)
     except SpringnetError as exc:
-        usage(f"--vary: {exc.message}")
+        bad_value("--vary", exc.message)
     if chart is not None:
         picture_path(chart, files)
         names = PerSystem(chart)
-    results, code = _solved(files, only, strict)
+    results, code = _solved(files, only, strict, done="swept")
     plans: list[tuple[Result, Variation, str, list[float]]] = []  # each system, varied, its dimension, its values
     for r in results:
         try:
@@ -173,7 +189,7 @@ def sweep(
             dimension = variation.parameter.dimension
             plans.append((r, variation, dimension, span.values(dimension)))
         except RangeUnitError as exc:
-            usage(f"--vary: {exc.message}")
+            bad_value("--vary", exc.message)
         except SpringnetError as exc:
             typer.echo(_about(r, exc), err=True)
             code = EXIT_FAILED
@@ -182,7 +198,6 @@ def sweep(
         """Each point's row as it is solved: written at once (but for a table), and held
         only for the picture, so that a long sweep runs in bounded memory."""
         for r, variation, dimension, values in plans:
-            tags = _row_units(r.kind, {parameter: dimension}, units)
             drawn: list[dict[str, Any]] = []
             # In the range's own unit, a value is written as the range gives it: 1.3, not 1.3000000000000003.
             same = (
@@ -192,7 +207,7 @@ def sweep(
             solved = run_sweep(r.system, parameter, values, variation)
             points = progress_of(solved, len(values), f"{r.name}: {parameter}")
             for i, point in enumerate(points):
-                row = {"name": r.name, **_in_units(point.row(parameter), r.kind, {parameter: dimension}, units), **tags}
+                row = {"name": r.name, **row_in_units(point.row(parameter), r.kind, {parameter: dimension}, units)}
                 if written is not None:
                     row[parameter] = float(written[i])
                 if chart is not None:
@@ -213,7 +228,7 @@ def sweep(
         "frequency": ["frequency"],
     }
     columns = ["name", parameter, "keq", "frequency", "damping_ratio", "error"]
-    write_records(rows(), columns, fmt, _headers(labels, units, {"damping_ratio": "ζ"}), _tags(labels, units))
+    write_records(rows(), columns, fmt, units, labels, {"damping_ratio": "ζ"})
     raise typer.Exit(code)
 
 
@@ -225,48 +240,6 @@ def _about(r: Result, exc: SpringnetError) -> str:
         line = system.locate()
     where = f"{exc.file or system.file}:{line}" if line is not None else (exc.file or system.file or r.source)
     return f"{where}: {r.name}: {exc.message}"
-
-
-def _row_units(kind: str, dimensions: dict[str, str], units: Any) -> dict[str, Any]:
-    """A sweep's or design's row's ``units`` map for the machine formats, where output
-    units were asked for (each row its own: a torsional κ is not in N/m)."""
-    if units is None:
-        return {}
-    stiffness = stiffness_of(kind)
-    dims = {"keq": stiffness, "frequency": "frequency", **dimensions}
-    return {"units": {key: units.unit(d) for key, d in dims.items()}}
-
-
-def _in_units(row: dict[str, Any], kind: str, dimensions: dict[str, str], units: Any) -> dict[str, Any]:
-    """A sweep's or design's row with its quantities in the output units (``dimensions``:
-    the dimension of each key beyond keq, frequency, target and achieved)."""
-    if units is None:
-        return row
-    stiffness = stiffness_of(kind)
-    dims = {"keq": stiffness, "frequency": "frequency", **dimensions}
-    return {k: v * units.factor(dims[k]) if k in dims and isinstance(v, float) else v for k, v in row.items()}
-
-
-def _unit_shown(dimension: str, units: Any) -> str:
-    from ..units import DIMENSIONS, unit_label
-
-    return unit_label(units.unit(dimension) if units is not None else DIMENSIONS[dimension].si)
-
-
-def _headers(labels: dict[str, list[str]], units: Any, extra: dict[str, str]) -> dict[str, str]:
-    """The table's headers: each column with its unit (``k3 (N/m)``)."""
-    headers = dict(extra)
-    for column, dims in labels.items():
-        if dims:
-            headers[column] = f"{column} ({' or '.join(_unit_shown(d, units) for d in dims)})"
-    return headers
-
-
-def _tags(labels: dict[str, list[str]], units: Any) -> dict[str, str] | None:
-    """The units of the machine formats' columns, when a unit option was given."""
-    if units is None:
-        return None
-    return {column: " or ".join(units.unit(d) for d in dims) for column, dims in labels.items() if dims}
 
 
 #: What ``--target`` may name besides a frequency or a period: ``zeta=0.7``.
@@ -295,9 +268,9 @@ def _target(text: str) -> tuple[float, str]:
                     message = str(exc).replace("expected a frequency (cycles/time)", "expected a frequency or a period")
                     raise UnitError(message) from None
     except (UnitError, ValueError) as exc:
-        usage(f"--target: {exc if isinstance(exc, UnitError) else f'cannot read {text!r} as a number'}")
+        bad_value("--target", str(exc) if isinstance(exc, UnitError) else f"cannot read {text!r} as a number")
     if not (math.isfinite(value) and value > 0):
-        usage(f"--target must be a positive finite frequency, period or damping ratio, got {text!r}")
+        bad_value("--target", f"must be a positive finite frequency, period or damping ratio, got {text!r}")
     return value, quantity
 
 
@@ -345,8 +318,8 @@ def design(
     else:
         goal, quantity = float(target_ratio), "damping_ratio"  # type: ignore[arg-type]
         if not (math.isfinite(goal) and goal > 0):
-            usage(f"--target-ratio must be a positive finite number, got {target_ratio}")
-    results, code = _solved(files, only, strict)
+            bad_value("--target-ratio", f"must be a positive finite number, got {target_ratio}")
+    results, code = _solved(files, only, strict, done="designed")
     rows: list[dict[str, Any]] = []
     dimensions: dict[str, str] = {}
     for r in progress_of(results, len(results), "design"):
@@ -371,12 +344,11 @@ def design(
             "value": dimension,
             **({"target": goal_dimension, "achieved": goal_dimension} if goal_dimension else {}),
         }
-        tags = _row_units(r.kind, dims, units)
-        rows.extend({**_in_units(d.to_dict(), r.kind, dims, units), **tags} for d in found)
+        rows.extend(row_in_units(d.to_dict(), r.kind, dims, units) for d in found)
     goal_dims = {"frequency": ["frequency"], "period": ["time"]}.get(quantity, [])
     labels = {"value": sorted(set(dimensions.values())), "target": goal_dims, "achieved": goal_dims}
     columns = ["name", "parameter", "value", "target", "achieved", "quantity"]
-    write_records(rows, columns, fmt, _headers(labels, units, {}), _tags(labels, units))
+    write_records(rows, columns, fmt, units, labels)
     raise typer.Exit(code)
 
 
