@@ -434,18 +434,13 @@ class Trajectory:
     v: Any
     a: Any
     motion: str = "linear, closed form"
-    nodes: tuple[str, ...] = ()  # several masses: x, v and a have a column for each node
+    nodes: tuple[str, ...] = ()  # the mass node (several: x, v and a have a column for each); none for a pendulum
 
     def to_dict(self) -> dict[str, Any]:
-        return {
-            "name": self.name,
-            "source": self.source,
-            "motion": self.motion,
-            "t": self.t,
-            "x": self.x,
-            "v": self.v,
-            "a": self.a,
-        }
+        out: dict[str, Any] = {"name": self.name, "source": self.source, "motion": self.motion}
+        if self.x.ndim == 2:  # several masses: x[i][j] is node j's at t[i]
+            out["nodes"] = list(self.nodes)
+        return {**out, "t": self.t, "x": self.x, "v": self.v, "a": self.a}
 
 
 #: Without --duration, a response runs this many periods (a pendulum's, at its amplitude).
@@ -533,7 +528,7 @@ def response(result: Result | ModalResult, duration: float | None = None, points
         t = np.linspace(0.0, span, points)
         x, v, a = sample(result.motion, t)
         motion = f"linear, closed form ({result.motion.regime})"
-        return Trajectory(system.name, system.source, result.kind, t, x, v, a, motion)
+        return Trajectory(system.name, system.source, result.kind, t, x, v, a, motion, nodes=(system.mass_node,))
     omega, theta0, rate0 = result.oscillation.omega, result.motion.x0, result.motion.v0
     period = result.extra.get("period_at_amplitude", result.oscillation.period)
     span = DEFAULT_PERIODS * period if duration is None else duration

@@ -515,16 +515,19 @@ def _draw_results(
     if not results and not several and not failed:
         return
     sections = _summaries(results, units) if results else []
-    if several:  # (no table of modes yet)
-        rows = [[m.name, str(len(m.system.masses)), m.source] for m in several]
-        sections.append(("several masses (--format json lists their modes)", ("name", "masses", "source"), rows))
     if failed:
         rows = [[f.name or "", f.source, str(f.error)] for f in failed]
         sections.append(("failed" if results else None, ("name", "source", "error"), rows))
+    if several:  # each one's modes, after the one-mass systems' table and before the failed
+        at = len(sections) - (1 if failed else 0)
+        sections[at:at] = _modal_sections(several, units)
     if terminal:
         _rich_tables(out, results, max_steps, units, sections)
         return
     for i, (title, headers, rows) in enumerate(sections):
+        if not headers:  # a line of text: a note under the table before
+            out.write(f"{title}\n")
+            continue
         if i:
             out.write("\n")
         if title:
@@ -595,6 +598,9 @@ def _rich_tables(
 
     console = _console(out)
     for title, headers, rows in _summaries(results, units) if sections is None else sections:
+        if not headers:  # a line of text: a note under the table before
+            console.print(Text(title or "", style="dim"))
+            continue
         _print_table(console, title or "springnet", headers, rows)
     for r in results[:TERMINAL_STEP_TABLES]:
         rows, notes = _step_rows(r, max_steps, units)
@@ -625,37 +631,227 @@ def render(
     terminal: bool = False,
     max_steps: int | None = DEFAULT_MAX_STEPS,
     units: Any = None,
+    matrices: bool = False,
 ) -> Iterator[Outcome]:
     """Write ``outcomes`` to ``out`` in format ``fmt``, passing each one on as it is written.
 
     ``units`` (a :class:`springnet.units.OutputUnits`) converts what is written; without
     it, everything is in SI. A result that cannot be written in them is passed on as a
-    failure.
+    failure. ``matrices``: several-mass results carry their K, M and C (JSON formats).
     """
     if fmt == "table":
         checked = outcomes if _si(units) else (writable(o, units) for o in outcomes)
         return write_table(checked, out, lambda held: _draw_results(held, out, terminal, max_steps, units))
     if fmt == "csv":
         return write_csv(_records(outcomes, fmt, units), out, _csv_header(units))
-    return JSON_WRITERS[fmt](_records(outcomes, fmt, units), out)
+    return JSON_WRITERS[fmt](_records(outcomes, fmt, units, matrices), out)
 
 
-def _records(outcomes: Iterable[Outcome], fmt: str, units: Any) -> Iterator[tuple[Outcome, Any]]:
+# The modes of several-mass systems (and the one mode of a one-mass system).
+
+MODE_COLUMNS = (
+    "name",
+    "source",
+    "mode",
+    "omega",
+    "frequency",
+    "period",
+    "damping_ratio",
+    "participation",
+    "effective_mass",
+    "effective_mass_share",
+)
+
+
+def render_modes(
+    outcomes: Iterable[Outcome],
+    out: IO[str],
+    fmt: str,
+    *,
+    terminal: bool = False,
+    units: Any = None,
+    matrices: bool = False,
+) -> Iterator[Outcome]:
+    """Each system's modes: CSV a row a mode (:data:`MODE_COLUMNS`), JSON and NDJSON the
+    result objects (``modes`` listing them), the table a table of modes a system."""
+    if fmt == "table":
+        checked = outcomes if _si(units) else (writable(o, units) for o in outcomes)
+        return write_table(checked, out, lambda held: _draw_modes(held, out, terminal, units))
+    if fmt == "csv":
+        header = MODE_COLUMNS if _si(units) else [units.csv_header(c) for c in MODE_COLUMNS]
+        return write_csv(_mode_records(outcomes, units), out, header)
+    return JSON_WRITERS[fmt](_moded(_records(outcomes, fmt, units, matrices)), out)
+
+
+def _moded(records: Iterable[tuple[Outcome, Any]]) -> Iterator[tuple[Outcome, Any]]:
+    """Records whose objects list their modes: a one-mass result its one mode."""
+    for outcome, obj in records:
+        if isinstance(outcome, Result) and "modes" not in obj:
+            obj = {**obj, "modes": [single_mode(obj, outcome)]}
+        yield outcome, obj
+
+
+def single_mode(obj: dict[str, Any], result: Result) -> dict[str, Any]:
+    """The one mode of a one-mass result's object: it moves alone, with all its mass."""
+    inertia = obj.get("inertia", obj.get("mass"))
+    node = getattr(result.system, "mass_node", None)
+    mode: dict[str, Any] = {
+        "mode": 1,
+        "omega": obj["omega"],
+        "frequency": obj["frequency"],
+        "period": obj["period"],
+        "shape": {node: 1.0} if node is not None else {},
+        "participation": 1.0,
+        "effective_mass": inertia,
+        "effective_mass_share": 1.0,
+    }
+    if "damping_ratio" in obj:
+        mode["damping_ratio"] = obj["damping_ratio"]
+        mode["damped_omega"] = obj.get("damped_omega")
+    return mode
+
+
+def _mode_records(outcomes: Iterable[Outcome], units: Any) -> Iterator[tuple[Outcome, CSVRecord]]:
+    for outcome, obj in _moded(_records(outcomes, "json", units)):
+        if isinstance(outcome, Failure):
+            yield outcome, ()
+            continue
+        rows = [
+            [obj["name"], obj["source"], *("" if m.get(c) is None else m[c] for c in MODE_COLUMNS[2:])]
+            for m in obj["modes"]
+        ]
+        yield outcome, rows
+
+
+def _mode_table(obj: dict[str, Any], units: Any) -> tuple[tuple[str, ...], list[list[str]]]:
+    """A system's modes as table rows, its quantities as ``obj`` has them (in ``units``)."""
+    modes = obj["modes"]
+    rotational = obj.get("kind") == "torsional"
+    w, f, t = (_in(d, units)[0] for d in ("angular velocity", "frequency", "time"))
+    mass_unit = _in("moment of inertia" if rotational else "mass", units)[0]
+    damped = any(m.get("damping_ratio") is not None for m in modes)
+    nodes = list(modes[0]["shape"]) if modes else []
+    shapes = nodes if len(nodes) <= SHAPE_COLUMNS else []
+    headers = (
+        "mode",
+        f"f ({f})",
+        f"ω ({w})",
+        f"T ({t})",
+        *(("ζ", f"ω_d ({w})") if damped else ()),
+        "participation",
+        f"effective {'inertia' if rotational else 'mass'} ({mass_unit})",
+        "share",
+        *(f"φ {n}" for n in shapes),
+        "",
+    )
+    rows = []
+    for m in modes:
+        flags = [*(["rigid-body"] if m.get("rigid_body") else []), *(["repeated"] if m.get("repeated") else [])]
+        rows.append(
+            [
+                str(m["mode"]),
+                _num(m["frequency"]),
+                _num(m["omega"]),
+                _num(m["period"]) if m["period"] is not None else "∞",
+                *(
+                    (
+                        _num(m["damping_ratio"]) if m.get("damping_ratio") is not None else "",
+                        _num(m["damped_omega"]) if m.get("damped_omega") is not None else "",
+                    )
+                    if damped
+                    else ()
+                ),
+                _num(m["participation"]),
+                _num(m["effective_mass"]),
+                f"{100 * m['effective_mass_share']:.2f}%",
+                *(_num(m["shape"][n]) for n in shapes),
+                ", ".join(flags),
+            ]
+        )
+    return headers, rows
+
+
+#: A table of modes shows each node's shape value for systems of at most this many masses.
+SHAPE_COLUMNS = 6
+
+
+def _modal_sections(outcomes: Sequence[Outcome], units: Any) -> list[Section]:
+    """A section a system: its modes (with its fundamental, method and notes in the title)."""
+    sections: list[Section] = []
+    for outcome, obj in _moded(_records(outcomes, "json", units)):
+        if isinstance(outcome, Failure):
+            continue
+        count = len(obj["modes"][0]["shape"]) if obj["modes"] else 0
+        masses = "1 mass" if isinstance(outcome, Result) else f"{count} masses"
+        title = f"{outcome.name}: {masses}, f₁ = {_num(obj['frequency'])} {_in('frequency', units)[0]}"
+        if isinstance(outcome, ModalResult):
+            title += f" ({obj['method']}; damping {obj['damping_method']})"
+        headers, rows = _mode_table(obj, units)
+        sections.append((title, headers, rows))
+        for note in obj.get("notes", ()):
+            sections.append((f"  note: {note}", (), []))
+    return sections
+
+
+def _draw_modes(outcomes: list[Outcome], out: IO[str], terminal: bool, units: Any = None) -> None:
+    """A table of modes for each system, then the failed ones."""
+    sections = _modal_sections(outcomes, units)
+    failed = [o for o in outcomes if isinstance(o, Failure)]
+    if failed:
+        sections.append(
+            ("failed", ("name", "source", "error"), [[f.name or "", f.source, str(f.error)] for f in failed])
+        )
+    _print_sections(out, sections, terminal)
+
+
+def _print_sections(out: IO[str], sections: list[Section], terminal: bool) -> None:
+    """Sections as rich tables on a terminal, else as plain aligned text; a section with no
+    columns is a line of text."""
+    console = _console(out) if terminal else None
+    for i, (title, headers, rows) in enumerate(sections):
+        if not headers:
+            if console is not None:
+                from rich.text import Text
+
+                console.print(Text(title or "", style="dim"))
+            else:
+                out.write(f"{title}\n")
+            continue
+        if console is not None:
+            _print_table(console, title, headers, rows)
+            continue
+        if i:
+            out.write("\n")
+        if title:
+            out.write(f"{title}\n")
+        _plain(out, headers, rows)
+
+
+def _records(
+    outcomes: Iterable[Outcome], fmt: str, units: Any, matrices: bool = False
+) -> Iterator[tuple[Outcome, Any]]:
     """Each outcome (its failure, where it cannot be written in ``units``) and what ``fmt``
     writes of it: its object, or its CSV row."""
     csv_row = fmt == "csv"
     steps = not csv_row or not _si(units)  # the steps are checked in the units, if not written
     for outcome in outcomes:
-        written, obj = _written(outcome, units, steps=steps)
+        written, obj = _written(outcome, units, steps=steps, matrices=matrices)
         yield written, ((_csv_row(obj),) if csv_row else obj)
         del outcome, written, obj  # not held while the next system is read
 
 
-def _written(outcome: Outcome, units: Any, *, steps: bool = True) -> tuple[Outcome, dict[str, Any]]:
+def _written(
+    outcome: Outcome, units: Any, *, steps: bool = True, matrices: bool = False
+) -> tuple[Outcome, dict[str, Any]]:
     """``outcome`` and its object, its quantities in ``units`` (converted once); or, when one
-    of them overflows there, its failure and the failure's object."""
-    obj = outcome.to_dict(steps=steps)
-    if _si(units) or not isinstance(outcome, Result):
+    of them overflows there, its failure and the failure's object. ``matrices``: a
+    several-mass result's K, M and C too."""
+    obj = (
+        outcome.to_dict(steps=steps, matrices=matrices)
+        if isinstance(outcome, ModalResult)
+        else outcome.to_dict(steps=steps)
+    )
+    if _si(units) or isinstance(outcome, Failure):
         return outcome, obj
     converted = units.convert(obj, outcome.kind)
     problem = units.unrepresentable(obj, outcome.kind) if _overflows(obj, converted) else None
@@ -741,7 +937,7 @@ def write_rendered(items: Iterable[Rendered], out: IO[str], fmt: str, units: Any
 
 # Response's trajectories.
 
-RESPONSE_COLUMNS = ("name", "t", "x", "v", "a")
+RESPONSE_COLUMNS = ("name", "node", "t", "x", "v", "a")
 
 
 def _response_units(kind: str, units: Any) -> tuple[tuple[str, ...], tuple[float, ...]]:
@@ -766,7 +962,8 @@ def write_response(
 ) -> Iterator[Any]:
     """Trajectories (or failures, passed on untouched) as CSV, JSON, NDJSON or tables.
 
-    CSV has the columns ``name,t,x,v,a``, one row a sample; JSON a list of
+    CSV has the columns ``name,node,t,x,v,a``, one row a sample of a node (a system of
+    several masses gives each node's samples in turn; a pendulum's node is empty); JSON a list of
     ``{name, source, motion, t, x, v, a}`` with arrays (``motion`` says how the motion was
     found: closed form, or integrated); the table, a table of samples per system, its
     title saying the same.
@@ -785,9 +982,10 @@ def _response_header(units: Any) -> Sequence[str]:
     turning, _ = _response_units("torsional", units)
     return [
         "name",
+        "node",
         *(
             f"{c}[{a}]" if a == b else f"{c}[{a}; rotational {b}]"
-            for c, a, b in zip(RESPONSE_COLUMNS[1:], straight, turning, strict=True)
+            for c, a, b in zip(RESPONSE_COLUMNS[2:], straight, turning, strict=True)
         ),
     ]
 
@@ -798,9 +996,17 @@ def _samples(item: Any, units: Any) -> CSVRecord:
         return ()
     item = _trajectory_in(item, units)
     name = item.name
+    times = item.t.tolist()
+    if item.x.ndim == 1:
+        node = item.nodes[0] if item.nodes else ""
+        return (
+            (name, node, t, x, v, a)
+            for t, x, v, a in zip(times, item.x.tolist(), item.v.tolist(), item.a.tolist(), strict=True)
+        )
     return (
-        (name, t, x, v, a)
-        for t, x, v, a in zip(item.t.tolist(), item.x.tolist(), item.v.tolist(), item.a.tolist(), strict=True)
+        (name, node, t, x, v, a)
+        for j, node in enumerate(item.nodes)
+        for t, x, v, a in zip(times, item.x[:, j].tolist(), item.v[:, j].tolist(), item.a[:, j].tolist(), strict=True)
     )
 
 
@@ -811,7 +1017,7 @@ def _trajectory_object(item: Any, units: Any) -> dict[str, Any]:
         return item.to_dict()
     obj: dict[str, Any] = _trajectory_in(item, units).to_dict()
     if not _si(units):
-        obj["units"] = dict(zip(RESPONSE_COLUMNS[1:], _response_units(item.kind, units)[0], strict=True))
+        obj["units"] = dict(zip(RESPONSE_COLUMNS[2:], _response_units(item.kind, units)[0], strict=True))
     return obj
 
 
@@ -822,11 +1028,13 @@ def _draw_response(items: list[Any], out: IO[str], terminal: bool, units: Any = 
             continue
         item = _trajectory_in(item, units)
         shown, _ = _response_units(item.kind, units)
-        headers = tuple(f"{c} ({u})" for c, u in zip(("t", "x", "v", "a"), shown, strict=True))
-        rows = [
-            [_num(c) for c in row]
-            for row in zip(item.t.tolist(), item.x.tolist(), item.v.tolist(), item.a.tolist(), strict=True)
-        ]
+        if item.x.ndim == 2:  # several masses: each node's x, a column each (v and a in JSON or CSV)
+            headers = (f"t ({shown[0]})", *(f"x {n} ({shown[1]})" for n in item.nodes))
+            columns = [item.t.tolist(), *(item.x[:, j].tolist() for j in range(len(item.nodes)))]
+        else:
+            headers = tuple(f"{c} ({u})" for c, u in zip(("t", "x", "v", "a"), shown, strict=True))
+            columns = [item.t.tolist(), item.x.tolist(), item.v.tolist(), item.a.tolist()]
+        rows = [[_num(c) for c in row] for row in zip(*columns, strict=True)]
         title = f"{item.name}: free motion ({item.source}), {item.motion}"
         if terminal:
             _print_table(_console(out), title, headers, rows)

@@ -153,6 +153,54 @@ def _initial(rotational: bool) -> dict[str, Any]:
     }
 
 
+def _initials(rotational: bool) -> dict[str, Any]:
+    """``initial:`` of one mass ({x0, v0}), or of several: each mass node's own."""
+    one = _initial(rotational)
+    return {
+        "description": "the initial conditions of the free motion: {x0, v0}, or for several masses "
+        "each mass node's, e.g. {floor2: {x0: 0.01}}",
+        "oneOf": [one, {"type": "object", "additionalProperties": one, "minProperties": 1}],
+    }
+
+
+def _masses(what: str, value: dict[str, Any]) -> dict[str, Any]:
+    return {
+        "description": f"several {what}: each mass node and its {what[:-2] if what.endswith('ses') else what[:-1]}",
+        "type": "object",
+        "additionalProperties": value,
+        "minProperties": 1,
+    }
+
+
+RATIO = {"description": "a damping ratio ζ (0.02 is 2%)", "type": "number", "minimum": 0}
+DAMPING_MODEL = {
+    "description": "several masses: damping besides the dampers, of every mode ({modal: ζ}) or C = αM + βK "
+    "({rayleigh: {alpha, beta}}, or {rayleigh: {ratio, between: [f1, f2]}}: ζ at both frequencies)",
+    "type": "object",
+    "properties": {
+        "modal": RATIO,
+        "rayleigh": {
+            "type": "object",
+            "properties": {
+                "alpha": {"type": "number", "minimum": 0},
+                "beta": {"type": "number", "minimum": 0},
+                "ratio": RATIO,
+                "between": {
+                    "type": "array",
+                    "items": _quantity("a frequency", "2 Hz"),
+                    "minItems": 2,
+                    "maxItems": 2,
+                },
+            },
+            "additionalProperties": False,
+        },
+    },
+    "minProperties": 1,
+    "maxProperties": 1,
+    "additionalProperties": False,
+}
+
+
 GROUND = {
     "description": "the fixed supports (all one fixed node); default [ground]",
     "oneOf": [NODE, {"type": "array", "items": NODE, "minItems": 1}],
@@ -187,12 +235,14 @@ def build() -> dict[str, Any]:
                 "(else 9.80665 m/s²), or {value, at}",
                 **_at(WEIGHT),
             },
+            "masses": _masses("masses", MASS),
             "ground": GROUND,
             "springs": _edges("k", "stiffness", "2 kN/m", rigid=True),
             "dampers": _edges("c", "damping coefficient", "12 N*s/m"),
+            "damping": DAMPING_MODEL,
             "force": _signed("the static force at the mass for --loads", "10 N"),
             "gravity": GRAVITY,
-            "initial": _initial(False),
+            "initial": _initials(False),
         },
         ["mass", "springs"],
     )
@@ -200,14 +250,19 @@ def build() -> dict[str, Any]:
         "torsional",
         {
             "inertia": INERTIA,
+            "inertias": _masses(
+                "inertias", {"oneOf": [_quantity("moment of inertia", "0.01 kg*m^2"), {"type": "object"}]}
+            ),
             "ground": GROUND,
             "springs": _edges("k", "torsional stiffness", "50 N*m/rad", rigid=True, shaft=True),
             "dampers": _edges("c", "torsional damping coefficient", "0.5 N*m*s/rad"),
+            "damping": DAMPING_MODEL,
             "force": _signed("the static torque at the rotor for --loads", "2 N*m"),
-            "initial": _initial(True),
+            "initial": _initials(True),
         },
-        ["inertia", "springs"],
+        ["springs"],
     )
+    torsional["oneOf"] = [{"required": ["inertia"]}, {"required": ["inertias"]}]
     pendulum = _system(
         "pendulum",
         {"length": _quantity("length", "1 m"), "gravity": GRAVITY, "initial": _initial(True)},
@@ -235,7 +290,7 @@ def build() -> dict[str, Any]:
         {"oneOf": [{"required": ["mass"]}, {"required": ["weight"]}]},
     ]
     compound["required"] = [k for k in compound["required"] if k != "mass"]
-    translational["oneOf"] = [{"required": ["mass"]}, {"required": ["weight"]}]
+    translational["oneOf"] = [{"required": ["mass"]}, {"required": ["weight"]}, {"required": ["masses"]}]
     translational["required"] = [k for k in translational["required"] if k != "mass"]
     systems = [translational, torsional, pendulum, compound]
     return {

@@ -446,7 +446,7 @@ class OutputUnits:
                 out[key] = out[key] * self.factor(dimension)
                 units[key] = self.unit(dimension)
         stiffness = stiffness_of(kind)
-        nested = {
+        nested: dict[str, dict[str, str]] = {
             "steps": {"k": stiffness},
             "springs": {
                 "k": stiffness,
@@ -454,6 +454,14 @@ class OutputUnits:
                 "force": "torque" if rotational else "force",
                 "energy": "energy",
             },
+        }
+        nested["modes"] = {
+            "omega": "angular velocity",
+            "damped_omega": "angular velocity",
+            "natural_omega": "angular velocity",
+            "frequency": "frequency",
+            "period": "time",
+            "effective_mass": "moment of inertia" if kind == "torsional" else "mass",
         }
         for key, fields in nested.items():
             if key not in out:
@@ -478,6 +486,8 @@ class OutputUnits:
             out["constants"] = {k: (v * scale if k in ("C1", "C2") else v) for k, v in constants.items()}
             units["constants.C1"] = self.unit(coordinate)
             units["constants.C2"] = self.unit(coordinate) + ("/s" if "s" in constants else "")
+        if "matrices" in out:
+            units["matrices"] = "SI"
         out["units"] = units
         return out
 

@@ -298,7 +298,7 @@ def test_response_csv_json_and_exit_codes() -> None:
     result = run("response", DAMPED, "--duration", "1", "--points", "11")
     assert result.exit_code == 0, result.stderr
     rows = list(csv.DictReader(io.StringIO(result.stdout)))
-    assert list(rows[0]) == ["name", "t", "x", "v", "a"]
+    assert list(rows[0]) == ["name", "node", "t", "x", "v", "a"]
     assert len(rows) == 33 and rows[0]["name"] == "underdamped" and float(rows[10]["t"]) == 1.0
     assert float(rows[0]["x"]) == 0.01 and float(rows[0]["v"]) == 0.0
     (first, *_) = json.loads(run("response", DAMPED, "--points", "5", "-f", "json").stdout)

@@ -6,12 +6,14 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 from conftest import nodal_keq
 from typer.testing import CliRunner
 
 from springnet import Pendulum, load
 from springnet.cli import app
+from springnet.model import MultiMass
 
 EXAMPLES = sorted((Path(__file__).resolve().parent.parent / "examples").glob("*.yaml"))
 
@@ -28,6 +30,21 @@ def test_example_solves_and_matches_a_nodal_solve(path: Path) -> None:
     systems = load(path.read_text(), str(path))
     assert [o["name"] for o in objects] == [s.name for s in systems]
     for obj, system in zip(objects, systems, strict=True):
+        if isinstance(system, MultiMass):  # K and M assembled here, and a dense eigensolve
+            nodes = [n for n, _ in system.masses]
+            at = {n: i for i, n in enumerate(nodes)}
+            K = np.zeros((len(nodes), len(nodes)))
+            for s in system.springs:
+                i, j = at.get(s.a), at.get(s.b)
+                for p, q in ((i, j), (j, i)):
+                    if p is not None:
+                        K[p, p] += s.k
+                        if q is not None:
+                            K[p, q] -= s.k
+            root = np.diag([1 / math.sqrt(m) for _, m in system.masses])
+            omegas = np.sqrt(np.linalg.eigvalsh(root @ K @ root))
+            assert obj["keq"] is None and [m["omega"] for m in obj["modes"]] == pytest.approx(list(omegas), rel=1e-12)
+            continue
         if isinstance(system, Pendulum):  # Table 2.2: ω = √(g/l), or √(m·g·r/J) about the pivot
             if system.kind == "pendulum":
                 assert obj["omega"] == pytest.approx(math.sqrt(system.gravity / system.length), rel=1e-15)

@@ -577,7 +577,7 @@ def test_cli_response_of_a_pendulum_released_at_ninety_degrees(tmp_path) -> None
     assert speed == pytest.approx(math.sqrt(2 * G), rel=1e-7)  # 4.42869 rad/s, not ω₀θ₀ = 4.919
     assert abs(speed - math.sqrt(G) * math.pi / 2) > 0.49
     csv_out = runner.invoke(app, ["response", str(path), "--points", "3"]).stdout
-    assert csv_out.splitlines()[0] == "name,t,x,v,a"
+    assert csv_out.splitlines()[0] == "name,node,t,x,v,a"
     table = runner.invoke(app, ["response", str(path), "--points", "3", "-f", "table"]).stdout
     assert f"ninety: free motion ({path}#1), {MOTION_NONLINEAR}" in table
     ndjson = runner.invoke(app, ["response", str(path), "--points", "3", "-f", "ndjson"]).stdout

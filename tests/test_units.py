@@ -231,8 +231,8 @@ def test_response_samples_follow_the_unit_options() -> None:
     text = "mass: 1\nsprings: [[mass, ground, 100]]\ninitial: {x0: 0.0254, v0: 0}\n"
     done = CliRunner().invoke(app, ["response", "-", "--points", "3", "--duration", "0.1", "--units", "us"], input=text)
     rows = done.stdout.splitlines()
-    assert rows[0] == "name,t[s],x[in; rotational rad],v[in/s; rotational rad/s],a[in/s²; rotational rad/s²]"
-    t, x, v, a = (float(c) for c in rows[2].split(",")[1:])
+    assert rows[0] == "name,node,t[s],x[in; rotational rad],v[in/s; rotational rad/s],a[in/s²; rotational rad/s²]"
+    t, x, v, a = (float(c) for c in rows[2].split(",")[2:])
     # x = x0·cos(ωt), ω = 10 rad/s: in inches, x0 = 1 in.
     assert (t, x) == (0.05, pytest.approx(math.cos(0.5), rel=1e-14))
     assert v == pytest.approx(-10 * math.sin(0.5), rel=1e-14) and a == pytest.approx(-100 * math.cos(0.5), rel=1e-14)

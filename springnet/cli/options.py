@@ -44,6 +44,36 @@ Files = Annotated[
 ]
 
 
+class Normalize(str, Enum):
+    max = "max"
+    mass = "mass"
+
+
+Count = Annotated[
+    int | None,
+    typer.Option(
+        "--count",
+        "-n",
+        min=1,
+        max=100_000,
+        help="Several masses: the lowest N modes (default: all of a system of up to 1000 masses, else the lowest 10).",
+        show_default=False,
+    ),
+]
+
+NormalizeOption = Annotated[
+    Normalize,
+    typer.Option("--normalize", help="Mode shapes: max |φ| = 1, or mass: φᵀMφ = 1."),
+]
+
+Matrices = Annotated[
+    bool,
+    typer.Option(
+        "--matrices", help="Several masses, in JSON: the stiffness, mass and damping matrices between the masses (SI)."
+    ),
+]
+
+
 Output = Annotated[
     str | None,
     typer.Option(

@@ -13,12 +13,26 @@ from ..loader import iter_systems
 from ..model import Failure, MultiMass, Outcome, Pendulum
 from ..pipeline import Options, solve_items, solve_text
 from ..pipeline import response as trajectory
-from ..render import DEFAULT_MAX_STEPS, ProgressCount, diagnostics, render, write_response
+from ..render import DEFAULT_MAX_STEPS, ProgressCount, diagnostics, render, render_modes, write_response
 from .app import EXIT_FAILED, EXIT_OK, app
 from .files import need_extra
 from .files import written as output_to
 from .inputs import each_file, read_whole, size_of, sources_of
-from .options import MAX_JOBS, Duration, Files, Format, Method, Output, Points, Strict, with_units
+from .options import (
+    MAX_JOBS,
+    Count,
+    Duration,
+    Files,
+    Format,
+    Matrices,
+    Method,
+    Normalize,
+    NormalizeOption,
+    Output,
+    Points,
+    Strict,
+    with_units,
+)
 from .report import (
     PROGRESS_AFTER,
     counted,
@@ -64,6 +78,9 @@ def solve(
     units: Any = None,
     output: Output = None,
     strict: Strict = False,
+    count: Count = None,
+    normalize: NormalizeOption = Normalize.max,
+    matrices: Matrices = False,
     jobs: Annotated[
         int,
         typer.Option(
@@ -88,8 +105,16 @@ def solve(
     if formula:
         need_extra("formula")
     sources = sources_of(files)
-    options = Options(method=method.value, loads=loads, sensitivity=sensitivity, formula=formula, strict=strict)
-    if jobs > 1 and fmt is not Format.table:
+    options = Options(
+        method=method.value,
+        loads=loads,
+        sensitivity=sensitivity,
+        formula=formula,
+        strict=strict,
+        count=count,
+        normalize=normalize.value,
+    )
+    if jobs > 1 and fmt is not Format.table and not matrices:
         _solve_on(jobs, sources, options, fmt.value, chosen, output)
     with output_to(output, sources) as out:
         progress = ProgressCount(PROGRESS_AFTER, size_of(sources)) if shows_progress(out) else None
@@ -121,7 +146,46 @@ def solve(
             terminal=is_terminal(out),
             max_steps=None if all_steps else DEFAULT_MAX_STEPS,
             units=chosen,
+            matrices=matrices,
         )
+        code = report_quietly(written)
+    raise typer.Exit(code)
+
+
+@app.command()
+@with_units
+def modes(
+    files: Files = None,
+    count: Count = None,
+    normalize: NormalizeOption = Normalize.max,
+    matrices: Matrices = False,
+    fmt: Annotated[
+        Format,
+        typer.Option(
+            "--format",
+            "-f",
+            help="table; json or ndjson (each system's object, with its modes); csv (a row a mode).",
+        ),
+    ] = Format.table,
+    output: Output = None,
+    strict: Strict = False,
+    units: Any = None,
+) -> None:
+    """Each system's natural frequencies and mode shapes, with participation and effective mass.
+
+    Several masses (`masses:`, or `inertias:` for rotors) on one network: the massless nodes
+    are eliminated by the series and parallel rules and condensed exactly, then K φ = ω² M φ
+    is solved. A one-mass system has one mode. Exit code 1 when any system failed.
+
+    Example: springnet modes examples/two-storey.yaml
+
+    Example: springnet modes examples/two-storey.yaml --format csv
+    """
+    options = Options(strict=strict, count=count, normalize=normalize.value)
+    sources = sources_of(files)
+    with output_to(output, sources) as out:
+        outcomes = each_file(sources, lambda text, name: solve_text(text, name, options))
+        written = render_modes(outcomes, out, fmt.value, terminal=is_terminal(out), units=units, matrices=matrices)
         code = report_quietly(written)
     raise typer.Exit(code)
 
@@ -167,7 +231,7 @@ def response(
     duration: Duration = None,
     points: Points = 500,
     fmt: Annotated[
-        Format, typer.Option("--format", "-f", help="csv (name,t,x,v,a), json, ndjson, or table.")
+        Format, typer.Option("--format", "-f", help="csv (name,node,t,x,v,a), json, ndjson, or table.")
     ] = Format.csv,
     output: Output = None,
     strict: Strict = False,
