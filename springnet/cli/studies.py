@@ -71,6 +71,25 @@ def _solved(
     return one, EXIT_FAILED if len(one) < len(results) else code
 
 
+def _plot_modes(files: list[str] | None, output: str, *, each: bool, strict: bool, count: int | None) -> None:
+    """Each several-mass system's mode shapes: one picture, or one a system (NAME added)."""
+    from ..draw import draw_modes
+
+    results, code = _solved_all(files, strict=strict)
+    several = [r for r in results if isinstance(r, ModalResult)]
+    for r in results:
+        if not isinstance(r, ModalResult):
+            typer.echo(f"{r.source}: {r.name}: one mass: no mode shapes to draw", err=True)
+            code = EXIT_FAILED
+    if not several:
+        raise typer.Exit(EXIT_FAILED)
+    names = PerSystem(output)
+    for r in several:
+        with drawing():
+            picture(names.name(r.name) if each or len(several) > 1 else output, draw_modes, r, count=count)
+    raise typer.Exit(code)
+
+
 @app.command()
 def draw(
     files: Files = None,
@@ -105,14 +124,29 @@ def plot(
     duration: Duration = None,
     points: Points = 1000,
     strict: Strict = False,
+    modes: Annotated[
+        bool,
+        typer.Option("--modes", help="The mode shapes of each system of several masses, instead of the motion."),
+    ] = False,
+    count: Annotated[
+        int | None,
+        typer.Option(
+            "--count", "-n", min=1, max=24, help="With --modes: how many modes (default 6).", show_default=False
+        ),
+    ] = None,
 ) -> None:
-    """Plot x(t) from the initial conditions, with the decaying envelope when underdamped.
+    """Plot x(t) from the initial conditions, with the decaying envelope when underdamped;
+    or, with --modes, the mode shapes of systems of several masses.
 
     Example: springnet plot examples/damped.yaml -o damped.png
+
+    Example: springnet plot examples/two-storey.yaml --modes -o modes.png
     """
     from ..draw import plot_motion
 
     picture_path(output, files)
+    if modes:
+        _plot_modes(files, output, each=each, strict=strict, count=count)
     results, code = _solved(files, strict=strict, done="plotted")
     moving = [r for r in results if r.motion is not None]
     for r in results:
