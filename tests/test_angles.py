@@ -129,26 +129,29 @@ def test_an_angular_speed_given_in_hz_is_two_pi_rad_per_second() -> None:
         (
             "--stiffness-unit",
             "2 N/m",
-            "springnet: --stiffness-unit: give a unit alone (such as 'N/m'), not a quantity: got '2 N/m'\n",
+            "Invalid value for '--stiffness-unit': give a unit alone (such as 'N/m'), not a quantity: got '2 N/m'",
         ),
         (
             "--stiffness-unit",
             "0 N/m",
-            "springnet: --stiffness-unit: give a unit alone (such as 'N/m'), not a quantity: got '0 N/m'\n",
+            "Invalid value for '--stiffness-unit': give a unit alone (such as 'N/m'), not a quantity: got '0 N/m'",
         ),
         (
             "--frequency-unit",
             "kg",
-            "springnet: --frequency-unit: expected a frequency (cycles/time), got mass ('kg')\n",
+            "Invalid value for '--frequency-unit': expected a frequency (cycles/time), got mass ('kg')",
         ),
-        ("--length-unit", "", "springnet: --length-unit: cannot read an empty text as a unit of length\n"),
+        ("--length-unit", "", "Invalid value for '--length-unit': cannot read an empty text as a unit of length"),
     ],
 )
 def test_a_unit_option_with_a_magnitude_or_the_wrong_dimension_is_a_usage_error(
     option: str, unit: str, message: str
 ) -> None:
-    done = runner.invoke(app, ["solve", FIG, option, unit])
-    assert done.exit_code == 2 and done.stderr == message and done.stdout == ""
+    done = runner.invoke(app, ["solve", FIG, option, unit], env={"COLUMNS": "200"})
+    lines = done.stderr.splitlines()
+    assert done.exit_code == 2 and done.stdout == ""
+    assert lines[0].startswith("Usage: springnet solve") and lines[2].startswith("╭─ Error ─")
+    assert " ".join(line.strip("│ ") for line in lines[3:-1]) == message
 
 
 @pytest.mark.parametrize(

@@ -165,8 +165,9 @@ def test_output_units_in_json_and_csv(monkeypatch: pytest.MonkeyPatch) -> None:
     )
     table = runner.invoke(app, ["solve", FIG, "--units", "us"]).stdout
     assert "keq (lbf/in)" in table and "k (lbf/in)" in table
-    bad = runner.invoke(app, ["solve", FIG, "--stiffness-unit", "kg"])
-    assert bad.exit_code == 2 and "--stiffness-unit: expected a stiffness (force/length), got mass" in bad.stderr
+    bad = runner.invoke(app, ["solve", FIG, "--stiffness-unit", "kg"], env={"COLUMNS": "200"})
+    assert bad.exit_code == 2
+    assert "Invalid value for '--stiffness-unit': expected a stiffness (force/length), got mass" in bad.stderr
     rotor = json.loads(
         runner.invoke(
             app, ["solve", "examples/torsional.yaml", "-f", "json", "--torsional-stiffness-unit", "N*m/deg"]

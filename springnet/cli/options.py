@@ -10,8 +10,6 @@ from typing import Annotated, Any, TypeVar
 
 import typer
 
-from .app import EXIT_USAGE
-
 #: --jobs at most: more processes than this only share the same cores.
 MAX_JOBS = 4 * (os.cpu_count() or 1)
 
@@ -164,8 +162,11 @@ def _output_units(system: UnitSystem, overrides: dict[str, str | None]) -> Any:
     try:
         return OutputUnits(system.value, given)
     except UnitError as exc:
-        typer.echo(f"springnet: {exc}", err=True)
-        raise typer.Exit(EXIT_USAGE) from None
+        # "--stiffness-unit: give a unit alone …": the option, then what is wrong with its value.
+        option, _, why = str(exc).partition(": ")
+        if not option.startswith("--"):
+            option, why = "--units", str(exc)
+        raise typer.BadParameter(why, param_hint=f"'{option}'") from None
 
 
 #: The most samples a response or plot may ask for.
