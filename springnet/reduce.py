@@ -186,44 +186,97 @@ def reduce_system(system: System, method: str = "auto") -> Reduction:
         reduction = _reduce(system, method)
     if len(_PLANS) >= _PLANS_KEPT:
         _PLANS.clear()
-    _PLANS[shape] = reduction
+    _PLANS[shape] = _Plan.of(reduction, system)
     return reduction
 
 
 #: Networks of at most this many springs are remembered by their shape.
 PLAN_MAX_SPRINGS = 64
 _PLANS_KEPT = 512
-_PLANS: dict[tuple[object, ...], Reduction] = {}
+
+_SERIES, _PARALLEL, _PAIR, _COPY, _KEEP, _NODAL = range(6)
 
 
-def _replay(plan: Reduction, system: System) -> Reduction:
+class _Plan:
+    """A reduction's steps as operations on a list of values: the input's stiffnesses in
+    spring order, then each step's result (by position, not by name: no look-up a step)."""
+
+    __slots__ = ("ops", "reduction", "size", "spring")
+
+    def __init__(self, reduction: Reduction, ops: list[tuple[int, tuple[int, ...], int]], size: int, spring: int):
+        self.reduction = reduction
+        self.ops = ops
+        self.size = size
+        self.spring = spring
+
+    @classmethod
+    def of(cls, reduction: Reduction, system: System) -> _Plan:
+        at = {s.name: i for i, s in enumerate(system.springs)}
+        ops = []
+        for step in reduction.steps:
+            rule, springs, result = step.rule, step.springs, step.result
+            ins = tuple(at[x] for x in springs)
+            out = len(at)
+            if result is not None:
+                at[result] = out
+            if rule == "series":
+                ops.append((_SERIES, ins, out))
+            elif rule == "parallel":
+                ops.append((_PAIR if len(ins) == 2 else _PARALLEL, ins, out))
+            elif rule == "dead-end":
+                ops.append((_COPY, ins, -1))
+            elif rule == "rigid":
+                ops.append((_KEEP, ins, -1))
+            else:
+                ops.append((_NODAL, ins, out))
+        return cls(reduction, ops, len(at), at[reduction.spring])
+
+
+_PLANS: dict[tuple[object, ...], _Plan] = {}
+
+
+def _replay(plan: _Plan, system: System) -> Reduction:
     """``plan``'s steps (a reduction of a network of the same shape) with ``system``'s
     stiffnesses: the same rules in the same order, each k worked out as :func:`_reduce`
     works it out, so the result is the one it would give, bit for bit."""
-    k = {s.name: s.k for s in system.springs}
+    values = [s.k for s in system.springs]
+    values += [0.0] * (plan.size - len(values))
     new = tuple.__new__
+    old = plan.reduction
     steps = []
-    core = plan.core
-    for step in plan.steps:
-        rule, springs, result, _ = step
-        if rule == "series":
-            k1, k2 = k[springs[0]], k[springs[1]]
+    core = old.core
+    for (op, ins, out), step in zip(plan.ops, old.steps, strict=True):
+        if op == _SERIES:
+            k1, k2 = values[ins[0]], values[ins[1]]
             value = k1 / (1.0 + k1 / k2) if k1 < k2 else k2 / (1.0 + k2 / k1) if k1 else 0.0
-        elif rule == "parallel":
-            value = parallel([k[x] for x in springs])
-        elif rule == "dead-end":
-            value = k[springs[0]]
-        elif rule == "rigid":
+        elif op == _PAIR:  # two floats' sum is correctly rounded, as fsum's is
+            value = values[ins[0]] + values[ins[1]]
+            if value == math.inf:  # beyond the floats: parallel() says so
+                value = parallel([values[ins[0]], values[ins[1]]])
+        elif op == _PARALLEL:
+            value = parallel([values[i] for i in ins])
+        elif op == _COPY:
+            value = values[ins[0]]
+        elif op == _KEEP:
             steps.append(step)
             continue
         else:  # nodal: the core the rules left, solved with these values
-            core = tuple((name, a, b, k[name]) for name, a, b, _ in plan.core)
+            at = {s.name: s.k for s in system.springs}
+            for (_, _, result, _), (o, _, place) in zip(old.steps, plan.ops, strict=True):
+                if result is not None and place >= 0 and o != _KEEP:
+                    at[result] = values[place]
+            core = tuple((name, a, b, at[name]) for name, a, b, _ in old.core)
             value = _core_keq(system, core)
-        if result is not None:
-            k[result] = value
-        steps.append(new(Step, (rule, springs, result, value)))
+        if out >= 0:
+            values[out] = value
+        steps.append(new(Step, (step.rule, step.springs, step.result, value)))
     return Reduction(
-        keq=k[plan.spring], steps=tuple(steps), unused=plan.unused, method=plan.method, core=core, spring=plan.spring
+        keq=values[plan.spring],
+        steps=tuple(steps),
+        unused=old.unused,
+        method=old.method,
+        core=core,
+        spring=old.spring,
     )
 
 
