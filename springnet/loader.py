@@ -339,6 +339,10 @@ def edges_of(key: str, kind: str) -> _Edges:
 _QUICK_KEYS = {"k": frozenset(("name", "between", "k")), "c": frozenset(("name", "between", "c"))}
 
 
+#: The default names of the first edges (k1, k2, …; c1, c2, …), made once.
+_DEFAULT_NAMES = {prefix: [f"{prefix}{i}" for i in range(1, 257)] for prefix in ("k", "c")}
+
+
 def _springs(doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS) -> tuple[Spring, ...]:
     key, value_key, prefix = edges.key, edges.value, edges.value
     if key not in data:
@@ -351,6 +355,7 @@ def _springs(doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS) -> t
             return ()
         raise doc.error((key,), "the list is empty: the mass needs at least one spring")
     quick = _QUICK_KEYS[value_key]
+    defaults = _DEFAULT_NAMES[prefix]
     new = tuple.__new__
     springs: list[Spring] = []
     explicit: dict[str, int] = {}  # names given in the file, and where
@@ -380,7 +385,8 @@ def _springs(doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS) -> t
         ):
             # tuple.__new__, not Spring(...): the named tuple's own __new__ is Python code,
             # twice the cost at 10^6 springs.
-            spring = new(Spring, (name or f"{prefix}{i + 1}", a, b, k if type(k) is float else float(k)))
+            default = defaults[i] if i < len(defaults) else f"{prefix}{i + 1}"
+            spring = new(Spring, (name or default, a, b, k if type(k) is float else float(k)))
         else:
             spring = _spring(doc, i, item, explicit, edges)
             name = spring.name if spring.name else None
@@ -588,7 +594,7 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
     if kind == "torsional" and "mass" in data and "inertia" not in data:
         raise sub.error(("mass",), "a torsional system has 'inertia' (kg·m²), not 'mass'", key=True)
     for wrong, right, other in (("inertias", "masses", "torsional"), ("masses", "inertias", "translational")):
-        if wrong in data and wrong not in KINDS[kind]:
+        if wrong in data and wrong not in KINDS[kind]:  # (two look-ups of a dict: no cost to speak of)
             raise sub.error(
                 (wrong,), f"a {kind} system has {right!r}; {wrong!r} is for a {other} one ('kind: {other}')", key=True
             )
