@@ -441,7 +441,7 @@ def mode_dict(mode: Any, nodes: tuple[str, ...]) -> dict[str, Any]:
         "frequency": mode.omega / (2 * math.pi),
         "period": 2 * math.pi / mode.omega if mode.omega > 0 else None,
         "shape": dict(zip(nodes, _no_negative_zero(mode.shape), strict=True)),
-        "participation": mode.participation,
+        "participation": mode.participation + 0.0,  # no -0.0 (a mode the support's motion does not excite)
         "effective_mass": mode.effective_mass,
         "effective_mass_share": mode.effective_mass_share,
     }

@@ -961,6 +961,12 @@ def free_response(
             qdd = -damp * qd - lam * q
         else:
             assert B is not None
+            if n > STATE_SPACE_MAX:  # a dense eig of the 2n state matrix: 2 s at 600 masses, 55 s at 2000
+                raise UnsolvableError(
+                    f"the free motion of {n} masses with dampers that are not proportional is solved in the "
+                    f"state space, for at most {STATE_SPACE_MAX} masses: use a damping model "
+                    "(damping: {modal: …} or {rayleigh: …}) or fewer masses"
+                )
             Chat = V.T @ B @ V
             Chat = (Chat + Chat.T) * 0.5 + np.diag(extra)
             q, qd = _state_response(omega, Chat, q0, p0, tau)

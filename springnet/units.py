@@ -306,6 +306,7 @@ OUTPUT_KEYS = {
     "keq": ("stiffness", "torsional stiffness"),
     "mass": ("mass", "mass"),
     "inertia": ("moment of inertia", "moment of inertia"),
+    "effective_mass": ("mass", "moment of inertia"),  # a mode's, in the modes' CSV
     "inertia_pivot": ("moment of inertia", "moment of inertia"),
     "omega": ("angular velocity", "angular velocity"),
     "damped_omega": ("angular velocity", "angular velocity"),
