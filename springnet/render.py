@@ -790,6 +790,8 @@ def _modal_sections(outcomes: Sequence[Outcome], units: Any) -> list[Section]:
         sections.append((title, headers, rows))
         for note in obj.get("notes", ()):
             sections.append((f"  note: {note}", (), []))
+        if count > SHAPE_COLUMNS:
+            sections.append((f"  the shapes of {count} masses: --format json, or plot --modes", (), []))
     return sections
 
 
