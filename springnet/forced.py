@@ -1,0 +1,256 @@
+"""Forced vibration: the steady response to a harmonic force or to harmonic motion of the supports.
+
+Pure functions over the matrices a network gives (K, the masses, C, and each node's spring and
+damper to the support): the steady state of M ẍ + C ẋ + K x = F e^{iωt} is X = Z(ω)⁻¹ F with
+the dynamic stiffness Z(ω) = K − ω²M + iωC. For one mass this is the textbook's closed form,
+X = (F/k) / √((1 − r²)² + (2ζr)²), and the transmissibility
+T = √(1 + (2ζr)²) / √((1 − r²)² + (2ζr)²) (r = ω/ωₙ) — of the force to the supports under a
+force, of the motion under motion of the supports.
+
+An undamped system driven at a natural frequency has no steady state: its amplitude grows
+without bound. That is said (:class:`Resonance`), never written as a huge number or NaN.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .errors import UnsolvableError
+
+Array = NDArray[np.float64]
+Complex = NDArray[np.complex128]
+
+#: Systems up to this many masses are solved densely a frequency; larger ones by sparse LU.
+DENSE_MAX = 200
+
+
+class Resonance(UnsolvableError):
+    """An undamped system driven at one of its natural frequencies: no steady state."""
+
+
+@dataclass(frozen=True, slots=True)
+class Network:
+    """What the steady state needs of a network: K (n×n, dense or scipy.sparse), the n
+    masses, C (or ``None``), and each node's stiffness and damping to the supports (the
+    springs and dampers that join it to them; they carry the supports' motion and the force
+    transmitted to them)."""
+
+    stiffness: Any
+    masses: Array
+    damping: Any
+    ground_stiffness: Array
+    ground_damping: Array
+
+    @property
+    def size(self) -> int:
+        return int(self.masses.size)
+
+
+def network(
+    stiffness: Any,
+    masses: ArrayLike,
+    damping: Any = None,
+    ground_stiffness: ArrayLike | None = None,
+    ground_damping: ArrayLike | None = None,
+) -> Network:
+    """A :class:`Network` from its matrices; the ground terms default to K's (and C's) row sums."""
+    m = np.asarray(masses, dtype=float)
+    n = m.size
+
+    def row_sums(matrix: Any) -> Array:
+        return np.asarray(matrix.sum(axis=1), dtype=float).ravel() if matrix is not None else np.zeros(n)
+
+    kg = np.asarray(ground_stiffness, dtype=float) if ground_stiffness is not None else row_sums(stiffness)
+    cg = np.asarray(ground_damping, dtype=float) if ground_damping is not None else row_sums(damping)
+    return Network(stiffness, m, damping, np.maximum(kg, 0.0), np.maximum(cg, 0.0))
+
+
+def dynamic_stiffness(net: Network, omega: float) -> Any:
+    """Z(ω) = K − ω²M + iωC: dense below :data:`DENSE_MAX` masses, else sparse (CSC)."""
+    import scipy.sparse as sp
+
+    n = net.size
+    if n <= DENSE_MAX:
+        K = net.stiffness.toarray() if sp.issparse(net.stiffness) else np.asarray(net.stiffness, dtype=float)
+        Z = K.astype(complex) - (omega * omega) * np.diag(net.masses)
+        if net.damping is not None:
+            C = net.damping.toarray() if sp.issparse(net.damping) else np.asarray(net.damping, dtype=float)
+            Z = Z + 1j * omega * C
+        return Z
+    Z = sp.csc_matrix(net.stiffness, dtype=complex) - (omega * omega) * sp.diags(net.masses.astype(complex))
+    if net.damping is not None:
+        Z = Z + 1j * omega * sp.csc_matrix(net.damping, dtype=complex)
+    return sp.csc_matrix(Z)
+
+
+def _solve(Z: Any, rhs: Complex, omega: float) -> Complex:
+    """Z⁻¹·rhs, or :class:`Resonance` when Z is singular (undamped, at a natural frequency)."""
+    import scipy.linalg as la
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as sla
+
+    try:
+        if sp.issparse(Z):
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # a singular Z is said below, as a resonance
+                x = sla.splu(Z).solve(rhs)
+        else:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                lu = la.lu_factor(Z, check_finite=False)
+            pivots = np.abs(np.diag(lu[0]))
+            if pivots.min() <= np.finfo(float).eps * max(pivots.max(), 1e-300) * Z.shape[0]:
+                raise la.LinAlgError("singular")
+            x = la.lu_solve(lu, rhs, check_finite=False)
+    except (la.LinAlgError, RuntimeError, ValueError):
+        raise _resonance(omega) from None
+    if not np.all(np.isfinite(x)):
+        raise _resonance(omega)
+    return np.asarray(x, dtype=complex)
+
+
+def _resonance(omega: float) -> Resonance:
+    return Resonance(
+        f"at {omega / (2 * math.pi):.6g} Hz the undamped system is at resonance: the amplitude grows "
+        "without bound (no steady state); add damping, or choose another frequency"
+    )
+
+
+@dataclass(frozen=True, slots=True)
+class Steady:
+    """The steady state at ω: each node's complex amplitude X (x = Re(X e^{iωt})), and the
+    complex force on the supports (what the mounts pass on)."""
+
+    omega: float
+    displacement: Complex
+    transmitted: complex
+
+
+def under_force(net: Network, omega: float, force: ArrayLike) -> Steady:
+    """The steady state under the harmonic forces ``force`` (a complex amplitude per node)."""
+    F = np.asarray(force, dtype=complex)
+    X = _solve(dynamic_stiffness(net, omega), F, omega)
+    transmitted = complex(np.sum((net.ground_stiffness + 1j * omega * net.ground_damping) * X))
+    return Steady(omega, X, transmitted)
+
+
+def under_base_motion(net: Network, omega: float, amplitude: complex = 1.0) -> Steady:
+    """The steady state when every support moves as ``amplitude``·e^{iωt} (a displacement):
+    the masses' absolute motion, and the force the supports exert on the network."""
+    drive = (net.ground_stiffness + 1j * omega * net.ground_damping) * amplitude
+    X = _solve(dynamic_stiffness(net, omega), drive.astype(complex), omega)
+    transmitted = complex(np.sum((net.ground_stiffness + 1j * omega * net.ground_damping) * (X - amplitude)))
+    return Steady(omega, X, transmitted)
+
+
+def one_mass(k: float, m: float, c: float, omega: float) -> tuple[float, float, float]:
+    """(|X|·k/F, the phase lag of X behind F (rad, 0…π), the transmissibility T) of one mass,
+    in the closed forms (r = ω/ωₙ, ζ = c/2√(km))."""
+    r = omega / math.sqrt(k / m)
+    zeta = c / (2.0 * math.sqrt(k * m))
+    denominator = math.hypot(1.0 - r * r, 2.0 * zeta * r)
+    if denominator == 0.0:
+        raise _resonance(omega)
+    return 1.0 / denominator, math.atan2(2.0 * zeta * r, 1.0 - r * r), math.hypot(1.0, 2.0 * zeta * r) / denominator
+
+
+@dataclass(frozen=True, slots=True)
+class Peak:
+    """A resonance peak of a response's magnitude: where, how high, and the damping the
+    half-power points give (ζ ≈ (ω₂ − ω₁)/2ωₚ, Q = 1/2ζ); ``None`` where a half-power
+    point lies outside the band searched."""
+
+    frequency: float  # Hz
+    magnitude: float
+    damping_ratio: float | None
+    quality_factor: float | None
+
+
+def band(low: float, high: float, points: int, spacing: str = "log") -> Array:
+    """``points`` frequencies from ``low`` to ``high`` (rad/s, or any unit), log or linear."""
+    if spacing == "log":
+        return np.geomspace(low, high, points)
+    return np.linspace(low, high, points)
+
+
+def refined(grid: Array, natural: Sequence[float], ratios: Sequence[float | None]) -> Array:
+    """``grid`` with points added about each natural frequency inside it (at ωₙ and at
+    ωₙ(1 ± kζ) for k = ½, 1, 2), so that no resonance peak falls between two points."""
+    low, high = grid[0], grid[-1]
+    extra = []
+    for w, z in zip(natural, ratios, strict=True):
+        if not low <= w <= high:
+            continue
+        zeta = z if z is not None and z > 0 else 1e-3
+        extra.append(w)
+        for k in (0.5, 1.0, 2.0):
+            extra += [w * (1 - k * zeta), w * (1 + k * zeta)]
+    if not extra:
+        return grid
+    both = np.concatenate([grid, np.clip(np.array(extra), low, high)])
+    return np.unique(both)
+
+
+def peaks(omegas: Array, magnitude: Any, evaluate: Any = None) -> list[Peak]:
+    """The peaks of ``magnitude`` sampled at ``omegas`` (rad/s, ascending): each interior
+    local maximum, sharpened by golden-section search on ``evaluate`` (ω → |H|) when given,
+    with its half-power band found by bisection on ``evaluate``."""
+    mags = np.asarray(magnitude, dtype=float)
+    found: list[Peak] = []
+    for i in range(1, len(mags) - 1):
+        if not (mags[i] > mags[i - 1] and mags[i] >= mags[i + 1]):
+            continue
+        w, top = float(omegas[i]), float(mags[i])
+        if evaluate is not None:
+            w, top = _golden(evaluate, float(omegas[i - 1]), float(omegas[i + 1]))
+        half = top / math.sqrt(2.0)
+        lo = _crossing(evaluate, omegas, mags, i, half, -1) if evaluate is not None else None
+        hi = _crossing(evaluate, omegas, mags, i, half, +1) if evaluate is not None else None
+        zeta = (hi - lo) / (2.0 * w) if lo is not None and hi is not None else None
+        found.append(Peak(w / (2 * math.pi), top, zeta, 1.0 / (2.0 * zeta) if zeta else None))
+    return found
+
+
+def _golden(f: Any, a: float, b: float) -> tuple[float, float]:
+    g = (math.sqrt(5.0) - 1.0) / 2.0
+    c, d = b - g * (b - a), a + g * (b - a)
+    fc, fd = f(c), f(d)
+    for _ in range(80):
+        if fc > fd:
+            b, d, fd = d, c, fc
+            c = b - g * (b - a)
+            fc = f(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + g * (b - a)
+            fd = f(d)
+        if b - a <= 1e-13 * b:
+            break
+    w = (a + b) / 2.0
+    return w, float(f(w))
+
+
+def _crossing(f: Any, omegas: Array, mags: Array, i: int, level: float, way: int) -> float | None:
+    """Where |H| falls to ``level`` on the ``way`` side (−1 below, +1 above) of peak ``i``."""
+    j = i
+    while 0 <= j + way < len(mags) and mags[j + way] > level:
+        j += way
+    if not 0 <= j + way < len(mags):
+        return None
+    a, b = float(omegas[j]), float(omegas[j + way])
+    for _ in range(100):
+        mid = (a + b) / 2.0
+        if f(mid) > level:
+            a = mid
+        else:
+            b = mid
+        if abs(b - a) <= 1e-14 * abs(b):
+            break
+    return (a + b) / 2.0
