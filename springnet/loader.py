@@ -16,7 +16,7 @@ from typing import Any
 
 from . import yamlio
 from .errors import FieldError, InputError, SpringnetError, clipped
-from .model import Failure, MultiMass, Pendulum, Spring, System
+from .model import Excitation, Failure, MultiMass, Pendulum, Spring, System
 from .perf import no_gc
 from .yamlio import field_name
 
@@ -40,8 +40,21 @@ KINDS: dict[str, tuple[str, ...]] = {
         "force",
         "gravity",
         "initial",
+        "excitation",
     ),
-    "torsional": ("name", "kind", "inertia", "inertias", "ground", "springs", "dampers", "damping", "force", "initial"),
+    "torsional": (
+        "name",
+        "kind",
+        "inertia",
+        "inertias",
+        "ground",
+        "springs",
+        "dampers",
+        "damping",
+        "force",
+        "initial",
+        "excitation",
+    ),
     "pendulum": ("name", "kind", "length", "gravity", "initial"),
     "compound": (
         "name",
@@ -652,6 +665,7 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
         dampers=dampers,
         initial=_initial(sub, data, rotational=torsional),
         gravity=gravity,
+        excitation=_excitation(sub, data, [at], torsional) if "excitation" in data else None,
         **where,
     )
 
@@ -724,6 +738,7 @@ def _several(sub: _Document, data: dict[str, Any], name: str, kind: str, where: 
             dampers=dampers,
             initial=x,
             gravity=gravity,
+            excitation=_excitation(sub, data, [node], torsional) if "excitation" in data else None,
             **where,
         )
     if "force" in data or "gravity" in data:
@@ -743,8 +758,54 @@ def _several(sub: _Document, data: dict[str, Any], name: str, kind: str, where: 
         dampers=dampers,
         initial=tuple(initial),
         damping=_damping_model(sub, data),
+        excitation=_excitation(sub, data, [n for n, _ in masses], torsional) if "excitation" in data else None,
         **where,
     )
+
+
+_EXCITATION = "{force: {amplitude: 250 N, at: NODE}} or {base: {displacement: 1 mm}}, and frequency: 1500 rpm"
+
+
+def _excitation(sub: _Document, data: dict[str, Any], nodes: list[str], torsional: bool) -> Excitation:
+    """``excitation:``: a harmonic force at a mass node, or motion of the supports."""
+    path: Path = ("excitation",)
+    value = data["excitation"]
+    if not isinstance(value, dict) or not value:
+        raise sub.error(path, f"give {_EXCITATION}; got {_shown(value)}")
+    _check_keys(sub, path, value, ("force", "base", "frequency"))
+    if ("force" in value) == ("base" in value):
+        raise sub.error(path, "give a force ('force: {amplitude, at}') or motion of the supports ('base: ...'): one")
+    frequency = None
+    if "frequency" in value:
+        frequency = _positive(sub, (*path, "frequency"), value["frequency"], "the frequency", dimension="frequency")
+    if "force" in value:
+        given = value["force"]
+        where: Path = (*path, "force")
+        if not isinstance(given, dict) or "amplitude" not in given:
+            raise sub.error(where, f"give {{amplitude: ..., at: NODE}}, got {_shown(given)}")
+        _check_keys(sub, where, given, ("amplitude", "at"))
+        what = "torque" if torsional else "force"
+        amplitude = _positive(sub, (*where, "amplitude"), given["amplitude"], f"the {what}", dimension=what)
+        at = _node(sub, (*where, "at"), given["at"]) if "at" in given else nodes[0]
+        if at not in nodes:
+            raise sub.error(
+                (*where, "at"), f"node {at!r} holds no mass: the force acts at a mass node ({', '.join(nodes[:6])})"
+            )
+        return Excitation("force", amplitude, "force", at, frequency)
+    given = value["base"]
+    where = (*path, "base")
+    quantities = ("displacement", "velocity") if torsional else ("displacement", "velocity", "acceleration")
+    if not isinstance(given, dict) or len(given) != 1:
+        raise sub.error(where, f"give one of {', '.join(quantities)}, e.g. {{displacement: 1 mm}}; got {_shown(given)}")
+    _check_keys(sub, where, given, quantities)
+    ((quantity, amount),) = given.items()
+    dimension = {
+        "displacement": "angle" if torsional else "length",
+        "velocity": "angular velocity" if torsional else "velocity",
+        "acceleration": "acceleration",
+    }[quantity]
+    amplitude = _positive(sub, (*where, quantity), amount, f"the support's {quantity}", dimension=dimension)
+    return Excitation("base", amplitude, quantity, None, frequency)
 
 
 def _initials(

@@ -24,6 +24,20 @@ class Spring(NamedTuple):
 
 
 @dataclass(frozen=True, slots=True)
+class Excitation:
+    """A harmonic drive: a force at a node (``kind`` "force", ``amplitude`` in N, or N·m on
+    a rotor), or motion of every support (``kind`` "base": ``quantity`` displacement,
+    velocity or acceleration, ``amplitude`` in m, m/s or m/s²; rad and rad/s on a rotor).
+    ``frequency`` (Hz) is the running frequency, if given."""
+
+    kind: str
+    amplitude: float
+    quantity: str = "force"
+    at: str | None = None
+    frequency: float | None = None
+
+
+@dataclass(frozen=True, slots=True)
 class System:
     """One inertia on a network of springs, as the input describes it.
 
@@ -52,6 +66,7 @@ class System:
     gravity: float | None = None
     locate: Callable[..., int | None] | None = field(default=None, compare=False, repr=False)
     origin: Any = field(default=None, compare=False, repr=False)  # loader.Origin: to build it anew
+    excitation: Excitation | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -78,6 +93,7 @@ class MultiMass:
     damping: tuple[Any, ...] | None = None
     locate: Callable[..., int | None] | None = field(default=None, compare=False, repr=False)
     origin: Any = field(default=None, compare=False, repr=False)
+    excitation: Excitation | None = None
 
     @property
     def mass(self) -> float:
@@ -351,6 +367,7 @@ class ModalResult:
     modes: Any
     notes: tuple[Note | str, ...] = ()
     warnings: tuple[str, ...] = ()
+    steady_state: dict[str, Any] | None = None  # at the excitation's running frequency
     ok: bool = field(default=True, init=False)
 
     @property
@@ -386,6 +403,8 @@ class ModalResult:
             out["damping_ratio"] = first.damping_ratio
         out["damping_method"] = self.modes.damping
         out["modes"] = [mode_dict(m, self.modes.nodes) for m in self.modes.modes]
+        if self.steady_state is not None:
+            out["steady_state"] = self.steady_state
         if self.notes:
             out["notes"] = [note_text(n) for n in self.notes]
         if self.warnings:

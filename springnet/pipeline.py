@@ -384,6 +384,9 @@ def solve_item(item: System | Pendulum | MultiMass | Failure, options: Options |
         return item
     try:
         result = solve_several(item, options) if isinstance(item, MultiMass) else solve_system(item, options)
+        excitation = getattr(item, "excitation", None)
+        if excitation is not None and excitation.frequency is not None:
+            result = _with_steady_state(result, excitation.frequency)
         if result.warnings and options is not None and options.strict:
             raise _strict(item, result)
         return result
@@ -542,3 +545,311 @@ def response(result: Result | ModalResult, duration: float | None = None, points
         motion = dynamics.MOTION_NONLINEAR
     x, v, a = dynamics.pendulum_motion(omega, theta0, rate0, t)
     return Trajectory(system.name, system.source, result.kind, t, x, v, a, motion)
+
+
+# Forced vibration: the glue between a solved system and springnet.forced.
+
+QUANTITIES = ("receptance", "mobility", "accelerance", "transmissibility")
+
+
+def _with_steady_state(result: Result | ModalResult, frequency: float) -> Result | ModalResult:
+    """``result`` with its steady state at the running frequency (``steady_state``)."""
+    from dataclasses import replace
+
+    state = steady_state(result, frequency)
+    notes = result.notes
+    if state.get("resonance"):
+        notes = (
+            *notes,
+            Note(
+                "undamped and driven at {0}, a natural frequency: no steady state, the amplitude grows without bound",
+                ((frequency, "frequency"),),
+            ),
+        )
+    for key in ("transmitted_force", "amplification"):
+        if key in state and not math.isfinite(state[key]):
+            raise UnsolvableError(f"the steady state's {key.replace('_', ' ')} is beyond the floats")
+    if isinstance(result, ModalResult):
+        return replace(result, steady_state=state, notes=notes)
+    return replace(result, extra={**result.extra, "steady_state": state}, notes=notes)
+
+
+def forced_network(result: Result | ModalResult) -> Any:
+    """The matrices of a solved system, as :mod:`springnet.forced` takes them (SI)."""
+    import numpy as np
+
+    from . import forced
+
+    if isinstance(result, ModalResult):
+        c = result.condensation
+        K, masses = c.stiffness, np.array(c.masses)
+        C = c.damping.toarray() if c.damping is not None else None
+        extra = _model_damping(result)
+        if extra is not None:
+            C = extra if C is None else C + extra
+        return forced.network(K, masses, C, c.ground)
+    system = result.system
+    if isinstance(system, Pendulum) or result.reduction is None:
+        raise InputError("a pendulum is not driven here: forced vibration is for spring networks")
+    k, m = result.reduction.keq, system.mass
+    damping = result.damping.c if result.damping is not None else 0.0
+    return forced.network(np.array([[k]]), [m], np.array([[damping]]) if damping else None, [k], [damping])
+
+
+def _model_damping(result: ModalResult) -> Any:
+    """The damping matrix of a damping model (``damping:``), or ``None``: αM + βK (Rayleigh),
+    or M Φ diag(2ζω) Φᵀ M from every mode (modal)."""
+    import numpy as np
+
+    from .modes import natural_modes
+
+    model = _damping_model(result.system)
+    c = result.condensation
+    if "rayleigh" in model:
+        alpha, beta = model["rayleigh"]
+        return alpha * np.diag(c.masses) + beta * c.stiffness.toarray()
+    if "modal_ratio" in model:
+        n = len(c.nodes)
+        if n > 1000:
+            raise UnsolvableError("modal damping of more than 1000 masses is not built for a forced response")
+        every = natural_modes(
+            c.stiffness, np.array(c.masses), nodes=c.nodes, normalize="mass", rigid=c.rigid, ground=c.ground
+        )
+        M = np.array(c.masses)
+        Phi = np.array([mode.shape for mode in every.modes]).T  # φᵀMφ = 1
+        weights = np.array([2.0 * model["modal_ratio"] * mode.omega for mode in every.modes])
+        MPhi = M[:, None] * Phi
+        return (MPhi * weights) @ MPhi.T
+    return None
+
+
+def _drive_nodes(result: Result | ModalResult) -> tuple[tuple[str, ...], Any]:
+    """(the mass nodes, the excitation) of a solved system."""
+    if isinstance(result, ModalResult):
+        return result.condensation.nodes, result.system.excitation
+    system = result.system
+    if not isinstance(system, System):
+        raise InputError("a pendulum is not driven here: forced vibration is for spring networks")
+    return (system.mass_node,), system.excitation
+
+
+def response_at(result: Result | ModalResult, omega: float, quantity: str = "receptance") -> tuple[Any, str]:
+    """Each mass node's complex response per unit of the drive at ``omega`` (rad/s), and
+    what is driven ("force" at a node, or "base" motion; a unit force at the first mass
+    without an excitation). Transmissibility under a force is the supports' force per unit
+    force (one value, for the node "supports")."""
+    import numpy as np
+
+    from . import forced
+
+    net = forced_network(result)
+    nodes, excitation = _drive_nodes(result)
+    if excitation is not None and excitation.kind == "base":
+        steady = forced.under_base_motion(net, omega, 1.0)
+        X = steady.displacement  # per unit support displacement
+        if quantity == "transmissibility":
+            return X, "base"
+        return _derived(X, omega, quantity), "base"
+    F = np.zeros(len(nodes), dtype=complex)
+    F[nodes.index(excitation.at) if excitation is not None and excitation.at in nodes else 0] = 1.0
+    steady = forced.under_force(net, omega, F)
+    if quantity == "transmissibility":
+        return np.array([steady.transmitted]), "force"
+    return _derived(steady.displacement, omega, quantity), "force"
+
+
+def _derived(X: Any, omega: float, quantity: str) -> Any:
+    if quantity == "mobility":
+        return 1j * omega * X
+    if quantity == "accelerance":
+        return -(omega * omega) * X
+    return X
+
+
+def steady_state(result: Result | ModalResult, frequency: float) -> dict[str, Any]:
+    """The steady state at ``frequency`` (Hz) under the system's excitation: each mass
+    node's amplitude and phase lag, the force passed to the supports, the transmissibility
+    and the isolation (1 − T); ``{"frequency", "resonance": true}`` for an undamped system
+    driven at a natural frequency."""
+    import numpy as np
+
+    from . import forced
+
+    nodes, excitation = _drive_nodes(result)
+    assert excitation is not None
+    omega = 2.0 * math.pi * frequency
+    net = forced_network(result)
+    out: dict[str, Any] = {"frequency": frequency, "excitation": excitation.kind}
+    try:
+        if excitation.kind == "force":
+            F = np.zeros(len(nodes), dtype=complex)
+            F[nodes.index(excitation.at or nodes[0])] = excitation.amplitude
+            steady = forced.under_force(net, omega, F)
+            T = abs(steady.transmitted) / excitation.amplitude
+        else:
+            scale = {"displacement": 1.0, "velocity": 1.0 / omega, "acceleration": 1.0 / (omega * omega)}
+            Y = excitation.amplitude * scale[excitation.quantity]
+            steady = forced.under_base_motion(net, omega, Y)
+            T = None
+    except forced.Resonance:
+        return {**out, "resonance": True}
+    X = steady.displacement
+    out["amplitude"] = {n: float(abs(x)) for n, x in zip(nodes, X, strict=True)}
+    out["phase"] = {n: float(-np.angle(x)) + 0.0 for n, x in zip(nodes, X, strict=True)}  # the lag behind the drive
+    out["transmitted_force"] = abs(steady.transmitted)
+    if T is not None:
+        at = nodes.index(excitation.at or nodes[0])
+        static = excitation.amplitude / net.ground_stiffness.sum() if len(nodes) == 1 else None
+        if static is not None:
+            out["amplification"] = float(abs(X[at]) / static)
+        out["transmissibility"] = T
+        out["isolation"] = 1.0 - T
+    else:
+        out["transmissibility"] = {n: float(abs(x)) / Y for n, x in zip(nodes, X, strict=True)}
+        out["isolation"] = {n: 1.0 - float(abs(x)) / Y for n, x in zip(nodes, X, strict=True)}
+    return out
+
+
+@dataclass(frozen=True)
+class FrequencyResponse:
+    """A system's complex response over a band: ``values[i, j]`` at ``frequency[i]`` (Hz)
+    for ``nodes[j]``, per unit of the drive (see :func:`response_at`); each node's
+    resonance peaks; and the frequencies left out as resonances of an undamped system."""
+
+    name: str
+    source: str
+    quantity: str
+    excitation: str
+    nodes: tuple[str, ...]
+    frequency: Any
+    values: Any
+    peaks: dict[str, list[Any]]
+    skipped: tuple[float, ...] = ()
+
+    def to_dict(self) -> dict[str, Any]:
+        import numpy as np
+
+        response = {}
+        for j, node in enumerate(self.nodes):
+            column = self.values[:, j]
+            response[node] = {
+                "magnitude": np.abs(column),
+                "phase": np.angle(column),
+                "real": column.real.copy(),
+                "imag": column.imag.copy(),
+            }
+        out: dict[str, Any] = {
+            "name": self.name,
+            "source": self.source,
+            "quantity": self.quantity,
+            "excitation": self.excitation,
+            "nodes": list(self.nodes),
+            "frequency": self.frequency,
+            "response": response,
+            "peaks": {
+                node: [
+                    {
+                        "frequency": p.frequency,
+                        "magnitude": p.magnitude,
+                        "damping_ratio": p.damping_ratio,
+                        "quality_factor": p.quality_factor,
+                    }
+                    for p in found
+                ]
+                for node, found in self.peaks.items()
+            },
+        }
+        if self.skipped:
+            out["resonances_skipped"] = list(self.skipped)
+        return out
+
+
+#: Peaks are sharpened by search (golden section, bisection for the half-power points) on at
+#: most this many nodes; beyond, from the grid alone.
+SHARPENED_NODES = 8
+
+
+def frequency_response(
+    result: Result | ModalResult,
+    low: float,
+    high: float,
+    points: int = 400,
+    *,
+    spacing: str = "log",
+    quantity: str = "receptance",
+    at: str | None = None,
+) -> FrequencyResponse:
+    """The response of ``result`` from ``low`` to ``high`` Hz: ``points`` frequencies (log or
+    linear), with more about each natural frequency so that no peak falls between two."""
+    import numpy as np
+
+    from . import forced
+
+    if quantity not in QUANTITIES:
+        raise InputError(f"the quantity is one of {', '.join(QUANTITIES)}, got {quantity!r}")
+    if not (0.0 < low < high < math.inf):
+        raise InputError(f"the band must run from a positive frequency up to a higher one, got {low!r} to {high!r}")
+    nodes, excitation = _drive_nodes(result)
+    net = forced_network(result)
+    if isinstance(result, ModalResult):
+        natural = [m.omega for m in result.modes.modes if m.omega > 0]
+        ratios = [m.damping_ratio for m in result.modes.modes if m.omega > 0]
+    else:
+        natural = [result.oscillation.omega]
+        ratios = [result.damping.ratio if result.damping is not None else None]
+    grid = forced.refined(forced.band(2 * math.pi * low, 2 * math.pi * high, points, spacing), natural, ratios)
+    base = excitation is not None and excitation.kind == "base"
+    F = np.zeros(len(nodes), dtype=complex)
+    F[nodes.index(excitation.at) if excitation is not None and excitation.at in nodes else 0] = 1.0
+
+    def at_omega(w: float) -> Any:
+        if base:
+            X = forced.under_base_motion(net, w, 1.0).displacement
+            return X if quantity == "transmissibility" else _derived(X, w, quantity)
+        steady = forced.under_force(net, w, F)
+        if quantity == "transmissibility":
+            return np.array([steady.transmitted])
+        return _derived(steady.displacement, w, quantity)
+
+    shown = ("supports",) if quantity == "transmissibility" and not base else nodes
+    if at is not None:
+        if at not in shown:
+            raise InputError(f"--at {at}: not a mass node of {result.name} ({', '.join(shown[:6])})")
+        pick = [shown.index(at)]
+    else:
+        pick = list(range(len(shown)))
+    kept, rows, skipped = [], [], []
+    for w in grid:
+        try:
+            rows.append(at_omega(float(w))[pick])
+            kept.append(w)
+        except forced.Resonance:
+            skipped.append(float(w) / (2 * math.pi))
+    omegas = np.array(kept)
+    values = np.array(rows) if rows else np.zeros((0, len(pick)), dtype=complex)
+    if values.size and not np.all(np.isfinite(values)):
+        raise UnsolvableError("the response is beyond the range of floating-point numbers in this band")
+    chosen = tuple(shown[j] for j in pick)
+    found: dict[str, list[Any]] = {}
+    for column, node in enumerate(chosen):
+        index = pick[column]
+
+        def magnitude(w: float, index: int = index) -> float:
+            try:
+                return float(abs(at_omega(w)[index]))
+            except forced.Resonance:
+                return math.inf
+
+        sharpen = magnitude if len(chosen) <= SHARPENED_NODES else None
+        found[node] = forced.peaks(omegas, np.abs(values[:, column]), sharpen) if len(omegas) >= 3 else []
+    return FrequencyResponse(
+        name=result.name,
+        source=result.source,
+        quantity=quantity,
+        excitation="base" if base else "force",
+        nodes=chosen,
+        frequency=omegas / (2 * math.pi),
+        values=values,
+        peaks=found,
+        skipped=tuple(skipped),
+    )

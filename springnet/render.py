@@ -1208,3 +1208,55 @@ class ProgressCount:
             self._closed = True
             if self._live is not None:
                 self._live.stop()
+
+
+# Frequency responses.
+
+FRF_COLUMNS = ("name", "source", "frequency", "node", "magnitude", "phase", "real", "imag")
+
+
+def write_frf(items: Iterable[Any], out: IO[str], fmt: str, *, terminal: bool = False) -> Iterator[Any]:
+    """Frequency responses (or failures, passed on) as CSV (a row a frequency of a node:
+    :data:`FRF_COLUMNS`), JSON or NDJSON (each system's object, with its peaks), or a table
+    of each system's peaks."""
+    if fmt == "table":
+        return write_table(items, out, lambda held: _draw_frf(held, out, terminal))
+    if fmt == "csv":
+        return write_csv(((item, _frf_rows(item)) for item in items), out, FRF_COLUMNS)
+    return JSON_WRITERS[fmt](((item, item.to_dict()) for item in items), out)
+
+
+def _frf_rows(item: Any) -> CSVRecord:
+    if isinstance(item, Failure):
+        return ()
+    hz = item.frequency.tolist()
+    return (
+        (item.name, item.source, f, node, abs(h), math.atan2(h.imag, h.real), h.real, h.imag)
+        for j, node in enumerate(item.nodes)
+        for f, h in zip(hz, item.values[:, j].tolist(), strict=True)
+    )
+
+
+def _draw_frf(items: list[Any], out: IO[str], terminal: bool) -> None:
+    sections: list[Section] = []
+    for item in items:
+        if isinstance(item, Failure):
+            sections.append(("failed", ("name", "source", "error"), [[item.name or "", item.source, str(item.error)]]))
+            continue
+        rows = [
+            [
+                node,
+                _num(p.frequency),
+                _num(p.magnitude),
+                _num(p.damping_ratio) if p.damping_ratio is not None else "",
+                _num(p.quality_factor) if p.quality_factor is not None else "",
+            ]
+            for node, found in item.peaks.items()
+            for p in found
+        ]
+        title = f"{item.name}: {item.quantity} under a {'support motion' if item.excitation == 'base' else 'force'}"
+        title += f", {len(item.frequency)} frequencies; its peaks (the curve: --format csv or json)"
+        sections.append((title, ("node", "f (Hz)", "magnitude (SI)", "ζ (half-power)", "Q"), rows))
+        if item.skipped:
+            sections.append((f"  undamped: no steady state at {', '.join(_num(f) for f in item.skipped)} Hz", (), []))
+    _print_sections(out, sections, terminal)

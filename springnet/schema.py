@@ -201,6 +201,37 @@ DAMPING_MODEL = {
 }
 
 
+def _excitation(rotational: bool) -> dict[str, Any]:
+    force = "torque" if rotational else "force"
+    base = {
+        "displacement": _quantity("the supports' angle" if rotational else "the supports' displacement", "1 mm"),
+        "velocity": _quantity("the supports' speed", "5 mm/s"),
+    }
+    if not rotational:
+        base["acceleration"] = _quantity("the supports' acceleration", "0.5 g")
+    return {
+        "description": f"a harmonic drive: a {force} at a mass node, or motion of every support",
+        "type": "object",
+        "properties": {
+            "force": {
+                "type": "object",
+                "properties": {"amplitude": _quantity(f"the {force}'s amplitude", "250 N"), "at": NODE},
+                "required": ["amplitude"],
+                "additionalProperties": False,
+            },
+            "base": {
+                "type": "object",
+                "properties": base,
+                "minProperties": 1,
+                "maxProperties": 1,
+                "additionalProperties": False,
+            },
+            "frequency": _quantity("the running frequency", "1500 rpm"),
+        },
+        "additionalProperties": False,
+    }
+
+
 GROUND = {
     "description": "the fixed supports (all one fixed node); default [ground]",
     "oneOf": [NODE, {"type": "array", "items": NODE, "minItems": 1}],
@@ -243,6 +274,7 @@ def build() -> dict[str, Any]:
             "force": _signed("the static force at the mass for --loads", "10 N"),
             "gravity": GRAVITY,
             "initial": _initials(False),
+            "excitation": _excitation(False),
         },
         ["mass", "springs"],
     )
@@ -259,6 +291,7 @@ def build() -> dict[str, Any]:
             "damping": DAMPING_MODEL,
             "force": _signed("the static torque at the rotor for --loads", "2 N*m"),
             "initial": _initials(True),
+            "excitation": _excitation(True),
         },
         ["springs"],
     )

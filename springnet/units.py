@@ -217,9 +217,19 @@ def to_si(text: str, dimension: str) -> float:
 
     An angle is in rad, an angular speed in rad/s and a frequency in Hz (cycles per
     second), each converted to the other through 2π: ``"3000 rpm"`` is 50 Hz as a
-    frequency and 314.16 rad/s as an angular speed; ``"5 Hz"`` is 31.416 rad/s.
+    frequency and 314.16 rad/s as an angular speed; ``"5 Hz"`` is 31.416 rad/s. As an
+    acceleration, ``g`` is standard gravity (``"0.5 g"``: 4.903 m/s²), not the gram.
     """
+    if dimension == "acceleration":
+        match = _IN_G.match(text)
+        if match:
+            return float(match[1]) * STANDARD_GRAVITY
     return _magnitude(_parse(text, _article(dimension)), dimension, text)
+
+
+# An acceleration in g: a number, then g alone.
+_IN_G = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*g\s*\Z")
+STANDARD_GRAVITY = 9.80665
 
 
 def _magnitude(quantity: Any, dimension: str, shown: str) -> float:

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import math
 import sys
 from collections.abc import Iterable, Iterator
+from enum import Enum
 from typing import Annotated, Any
 
 import typer
@@ -13,7 +15,7 @@ from ..loader import iter_systems
 from ..model import Failure, MultiMass, Outcome, Pendulum
 from ..pipeline import Options, solve_items, solve_text
 from ..pipeline import response as trajectory
-from ..render import DEFAULT_MAX_STEPS, ProgressCount, diagnostics, render, render_modes, write_response
+from ..render import DEFAULT_MAX_STEPS, ProgressCount, diagnostics, render, render_modes, write_frf, write_response
 from .app import EXIT_FAILED, EXIT_OK, app
 from .files import need_extra
 from .files import written as output_to
@@ -314,3 +316,99 @@ def check(files: Files = None, strict: Strict = False) -> None:
             yield outcome
 
     raise typer.Exit(report_quietly(checked()))
+
+
+class Spacing(str, Enum):
+    log = "log"
+    linear = "linear"
+
+
+class Quantity(str, Enum):
+    receptance = "receptance"
+    mobility = "mobility"
+    accelerance = "accelerance"
+    transmissibility = "transmissibility"
+
+
+def _hz(value: str, option: str) -> float:
+    """A frequency option: a number in Hz, or a number and a unit (``1500 rpm``, ``10 rad/s``)."""
+    from ..units import UnitError, to_si
+
+    try:
+        number = float(value)
+    except ValueError:
+        try:
+            number = to_si(value, "frequency")
+        except UnitError as exc:
+            raise typer.BadParameter(str(exc), param_hint=f"'{option}'") from None
+    if not (0.0 < number < math.inf):
+        raise typer.BadParameter(f"must be a positive finite frequency, got {value!r}", param_hint=f"'{option}'")
+    return number
+
+
+@app.command()
+def frf(
+    files: Files = None,
+    low: Annotated[
+        str, typer.Option("--from", help="The band's lowest frequency: Hz, or with a unit (`60 rpm`).")
+    ] = "1",
+    high: Annotated[str, typer.Option("--to", help="The band's highest frequency.")] = "100",
+    points: Annotated[int, typer.Option("--points", min=3, max=1_000_000, help="How many frequencies.")] = 400,
+    spacing: Annotated[Spacing, typer.Option("--spacing", help="log or linear.")] = Spacing.log,
+    quantity: Annotated[
+        Quantity,
+        typer.Option(
+            "--quantity",
+            help="receptance (x/F), mobility (v/F), accelerance (a/F), or transmissibility (of the force to "
+            "the supports; of the supports' motion, under base motion).",
+        ),
+    ] = Quantity.receptance,
+    at: Annotated[str | None, typer.Option("--at", help="Only this mass node.", show_default=False)] = None,
+    fmt: Annotated[
+        Format,
+        typer.Option(
+            "--format", "-f", help="csv (name,source,frequency,node,magnitude,phase,real,imag), json, ndjson, table."
+        ),
+    ] = Format.csv,
+    output: Output = None,
+    strict: Strict = False,
+) -> None:
+    """The complex frequency response of each system over a band, with its resonance peaks.
+
+    Driven as the file's `excitation:` says (a force at a node, or motion of the supports),
+    else by a unit force at the (first) mass. Frequencies are refined about every natural
+    frequency, so that no peak falls between two points; each peak's damping comes from its
+    half-power points. Magnitudes are in SI (m/N, m/s/N, m/s²/N; a ratio for
+    transmissibility); the phase in rad.
+
+    Example: springnet frf examples/two-storey.yaml --from 1 --to 30 --points 200 --format table
+    """
+    from ..pipeline import frequency_response
+
+    f_low, f_high = _hz(low, "--from"), _hz(high, "--to")
+    if f_low >= f_high:
+        raise typer.BadParameter(f"must be above --from ({low})", param_hint="'--to'")
+    options = Options(strict=strict)
+
+    def responses(text: str, name: str) -> Iterator[Any]:
+        for outcome in solve_text(text, name, options):
+            if isinstance(outcome, Failure):
+                yield outcome
+                continue
+            for line in diagnostics(outcome):
+                typer.echo(line, err=True)
+            try:
+                yield frequency_response(
+                    outcome, f_low, f_high, points, spacing=spacing.value, quantity=quantity.value, at=at
+                )
+            except SpringnetError as exc:
+                system = outcome.system
+                exc.file = exc.file or system.file
+                exc.line = exc.line or system.line
+                yield Failure(outcome.name, outcome.source, exc)
+
+    sources = sources_of(files)
+    with output_to(output, sources) as out:
+        written = write_frf(each_file(sources, responses), out, fmt.value, terminal=is_terminal(out))
+        code = report_quietly(written)
+    raise typer.Exit(code)

@@ -1,0 +1,202 @@
+"""Forced vibration from the input: `excitation:`, the steady state in `solve`, and `frf`,
+against the closed forms and a complex solve written here."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import textwrap
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from springnet import Failure, solve_text
+from springnet.cli import app
+
+runner = CliRunner()
+
+G = 9.80665
+
+
+def isolator(zeta: float = 0.05, excitation: str = "{force: {amplitude: 250 N}, frequency: 1500 rpm}") -> str:
+    """A 100 kg machine on mounts that sag 25 mm under it."""
+    k = 100 * G / 0.025
+    c = 2 * zeta * math.sqrt(k * 100)
+    return f"name: machine\nmass: 100\nsprings: [[mass, ground, {k!r}]]\ndampers: [[mass, ground, {c!r}]]\nexcitation: {excitation}\n"
+
+
+def closed(r: float, zeta: float) -> tuple[float, float]:
+    d = math.sqrt((1 - r * r) ** 2 + (2 * zeta * r) ** 2)
+    return 1 / d, math.sqrt(1 + (2 * zeta * r) ** 2) / d
+
+
+def test_the_issue_s_isolator_passes_2_percent_of_the_force() -> None:
+    done = runner.invoke(app, ["solve", "-", "-f", "json"], input=isolator())
+    assert done.exit_code == 0, done.stderr
+    (obj,) = json.loads(done.stdout)
+    state = obj["steady_state"]
+    assert obj["frequency"] == pytest.approx(3.15, abs=0.005)
+    assert state["transmissibility"] == pytest.approx(0.0206, abs=5e-5)
+    assert state["isolation"] == pytest.approx(0.979, abs=5e-4)
+    r = 25.0 / obj["frequency"]
+    amplification, T = closed(r, 0.05)
+    k = 100 * G / 0.025
+    assert state["amplitude"]["mass"] == pytest.approx(250 / k * amplification, rel=1e-9)
+    assert state["amplification"] == pytest.approx(amplification, rel=1e-9)
+    assert state["transmitted_force"] == pytest.approx(250 * T, rel=1e-9)
+    assert state["phase"]["mass"] == pytest.approx(math.atan2(2 * 0.05 * r, 1 - r * r), rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("base", "to_displacement"),
+    [
+        ("{displacement: 1 mm}", lambda w: 1e-3),
+        ("{velocity: 5 mm/s}", lambda w: 5e-3 / w),
+        ("{acceleration: 0.5 g}", lambda w: 0.5 * G / w**2),
+    ],
+)
+def test_moving_supports_give_the_transmissibility_of_motion(base: str, to_displacement: object) -> None:
+    (result,) = solve_text(isolator(0.1, f"{{base: {base}, frequency: 10 Hz}}"), "b.yaml")
+    assert not isinstance(result, Failure), result
+    state = result.to_dict()["steady_state"]
+    w = 2 * math.pi * 10
+    _, T = closed(10 / result.oscillation.frequency, 0.1)
+    Y = to_displacement(w)  # type: ignore[operator]
+    assert state["transmissibility"]["mass"] == pytest.approx(T, rel=1e-9)
+    assert state["amplitude"]["mass"] == pytest.approx(T * Y, rel=1e-9)
+
+
+def test_several_masses_steady_state_is_the_complex_solve() -> None:
+    text = textwrap.dedent(
+        """\
+        masses: {floor1: 2000, floor2: 1500}
+        springs: [[ground, floor1, 4.0e6], [floor1, floor2, 2.0e6], [floor2, x, 1e6], [x, ground, 1e6]]
+        dampers: [[ground, floor1, 8000], [floor1, floor2, 500]]
+        excitation: {force: {amplitude: 250 N, at: floor2}, frequency: 6 Hz}
+        """
+    )
+    (result,) = solve_text(text, "t.yaml")
+    state = result.to_dict()["steady_state"]
+    w = 2 * math.pi * 6
+    K = np.array([[6e6, -2e6], [-2e6, 2e6 + 5e5]])
+    C = np.array([[8500.0, -500.0], [-500.0, 500.0]])
+    X = np.linalg.solve(K - w * w * np.diag([2000.0, 1500.0]) + 1j * w * C, np.array([0, 250.0]))
+    assert [state["amplitude"][n] for n in ("floor1", "floor2")] == pytest.approx(np.abs(X), rel=1e-9)
+    # The supports take the springs' and dampers' forces to them: 4e6 + iω·8000 at floor1, 5e5 at floor2.
+    passed = (4e6 + 1j * w * 8000) * X[0] + 5e5 * X[1]
+    assert state["transmitted_force"] == pytest.approx(abs(passed), rel=1e-9)
+    assert state["transmissibility"] == pytest.approx(abs(passed) / 250, rel=1e-9)
+
+
+def test_undamped_at_resonance_is_said_clearly() -> None:
+    text = "mass: 1\nsprings: [[mass, ground, 400]]\nexcitation: {force: {amplitude: 1}, frequency: '20 rad/s'}\n"
+    done = runner.invoke(app, ["solve", "-", "-f", "json"], input=text)
+    assert done.exit_code == 0, done.stderr
+    (obj,) = json.loads(done.stdout)
+    assert obj["steady_state"] == {
+        "frequency": pytest.approx(20 / (2 * math.pi)),
+        "excitation": "force",
+        "resonance": True,
+    }
+    assert any("no steady state" in note for note in obj["notes"])
+
+
+@pytest.mark.parametrize(
+    ("excitation", "message"),
+    [
+        (
+            "{force: {amplitude: 1, at: x}}",
+            "f.yaml:5: excitation.force.at: node 'x' holds no mass: the force acts at a mass node (mass)",
+        ),
+        (
+            "{force: {amplitude: 1}, base: {displacement: 1 mm}}",
+            "f.yaml:5: excitation: give a force ('force: {amplitude, at}') or motion of the supports ('base: ...'): one",
+        ),
+        (
+            "{base: {displacement: 1 mm, velocity: 2 mm/s}}",
+            "f.yaml:5: excitation.base: give one of displacement, velocity, acceleration, e.g. {displacement: 1 mm}; "
+            "got a mapping",
+        ),
+        (
+            "{force: {amplitude: 1}, frequency: 5 kg}",
+            "f.yaml:5: excitation.frequency: expected a frequency (cycles/time), got mass ('5 kg')",
+        ),
+        (
+            "{force: {amplitude: -3 N}}",
+            "f.yaml:5: excitation.force.amplitude: the force must be a positive finite number, got '-3 N'",
+        ),
+    ],
+)
+def test_bad_excitations_are_located(excitation: str, message: str) -> None:
+    text = isolator(excitation=excitation)
+    text = "# a machine\n" * 0 + text
+    lines = text.splitlines()
+    assert lines[4].startswith("excitation")
+    assert [str(o.error) for o in solve_text(text, "f.yaml") if isinstance(o, Failure)] == [message]
+
+
+def test_frf_csv_is_the_closed_form_at_every_frequency() -> None:
+    done = runner.invoke(app, ["frf", "-", "--from", "0.5", "--to", "60", "--points", "50"], input=isolator(0.02))
+    assert done.exit_code == 0, done.stderr
+    rows = list(csv.reader(io.StringIO(done.stdout)))
+    assert rows[0] == ["name", "source", "frequency", "node", "magnitude", "phase", "real", "imag"]
+    k = 100 * G / 0.025
+    fn = math.sqrt(k / 100) / (2 * math.pi)
+    assert len(rows) > 51  # 50, and more about the resonance
+    for name, _, f, node, magnitude, phase, real, imag in rows[1:]:
+        assert (name, node) == ("machine", "mass")
+        amplification, _ = closed(float(f) / fn, 0.02)
+        assert float(magnitude) * k == pytest.approx(amplification, rel=1e-9)
+        assert complex(float(real), float(imag)) == pytest.approx(
+            float(magnitude) * np.exp(1j * float(phase)), rel=1e-9
+        )
+
+
+def test_frf_json_has_peaks_with_their_half_power_damping() -> None:
+    done = runner.invoke(app, ["frf", "-", "--from", "1", "--to", "10", "-f", "json"], input=isolator(0.02))
+    (obj,) = json.loads(done.stdout)
+    (peak,) = obj["peaks"]["mass"]
+    assert peak["damping_ratio"] == pytest.approx(0.02, rel=0.01)
+    assert peak["quality_factor"] == pytest.approx(1 / (2 * peak["damping_ratio"]))
+    assert len(obj["frequency"]) == len(obj["response"]["mass"]["magnitude"])
+
+
+def test_frf_transmissibility_of_the_isolator() -> None:
+    done = runner.invoke(
+        app,
+        [
+            "frf",
+            "-",
+            "--from",
+            "25",
+            "--to",
+            "26",
+            "--points",
+            "3",
+            "--spacing",
+            "linear",
+            "--quantity",
+            "transmissibility",
+        ],
+        input=isolator(),
+    )
+    rows = list(csv.reader(io.StringIO(done.stdout)))
+    assert rows[1][2:4] == ["25.0", "supports"] and float(rows[1][4]) == pytest.approx(0.0206, abs=5e-5)
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--from", "0"], "Invalid value for '--from': must be a positive finite frequency, got '0'"),
+        (["--from", "10", "--to", "5"], "Invalid value for '--to': must be above --from (10)"),
+        (["--from", "3 kg"], "Invalid value for '--from': expected a frequency (cycles/time), got mass ('3 kg')"),
+    ],
+)
+def test_frf_band_errors_are_usage_errors(args: list[str], message: str) -> None:
+    done = runner.invoke(app, ["frf", "-", *args], input=isolator(), env={"COLUMNS": "200"})
+    assert done.exit_code == 2
+    lines = done.stderr.splitlines()
+    assert " ".join(line.strip("│ ") for line in lines[3:-1]) == message
