@@ -186,6 +186,9 @@ def main() -> None:
     write_mass_chain(chain, 100_000)
     mass_grid = DATA / "mass-grid-100.yaml"
     write_mass_grid(mass_grid, 100)
+    frf_chain = DATA / "mass-chain-1e3-damped.yaml"
+    write_mass_chain(frf_chain, 1000)
+    frf_chain.write_text(frf_chain.read_text() + "dampers: [[ground, m1, 5.0]]\n")
 
     baseline, base_rss = timed([sys.executable, "-c", "import typer, rich, networkx, yaml"], repeat)
     rows = [("python -c 'import typer, rich, networkx, yaml'", baseline, base_rss, "")]
@@ -205,6 +208,11 @@ def main() -> None:
             "modes: chain of 10^5 masses, lowest 10, --format json",
             [str(SCRIPT), "modes", str(chain), "--count", "10", "-f", "json"],
             "≤ 5 s",
+        ),
+        (
+            "frf: chain of 1000 masses, 1000 frequencies, --format csv",
+            [str(SCRIPT), "frf", str(frf_chain), "--from", "0.01", "--to", "10", "--points", "1000", "-f", "csv"],
+            "≤ 3 s",
         ),
         (
             "modes: 100×100 grid, a mass at every node, lowest 10",

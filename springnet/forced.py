@@ -36,6 +36,16 @@ class Resonance(UnsolvableError):
 
 
 @dataclass(frozen=True, slots=True)
+class _Pattern:
+    """K, M and C on one sparsity pattern (CSC), so that Z(ω) is one sum of three arrays."""
+
+    template: Any
+    k: Array
+    m: Array
+    c: Array
+
+
+@dataclass(frozen=True, slots=True)
 class Network:
     """What the steady state needs of a network: K (n×n, dense or scipy.sparse), the n
     masses, C (or ``None``), and each node's stiffness and damping to the supports (the
@@ -84,10 +94,41 @@ def dynamic_stiffness(net: Network, omega: float) -> Any:
             C = net.damping.toarray() if sp.issparse(net.damping) else np.asarray(net.damping, dtype=float)
             Z = Z + 1j * omega * C
         return Z
-    Z = sp.csc_matrix(net.stiffness, dtype=complex) - (omega * omega) * sp.diags(net.masses.astype(complex))
-    if net.damping is not None:
-        Z = Z + 1j * omega * sp.csc_matrix(net.damping, dtype=complex)
-    return sp.csc_matrix(Z)
+    pattern = _pattern(net)
+    Z = pattern.template.copy()
+    Z.data = pattern.k - (omega * omega) * pattern.m + (1j * omega) * pattern.c
+    return Z
+
+
+_PATTERNS: dict[int, tuple[Network, _Pattern]] = {}
+
+
+def _pattern(net: Network) -> _Pattern:
+    """K, M and C of ``net`` on their common pattern, made once a network."""
+    import scipy.sparse as sp
+
+    kept = _PATTERNS.get(id(net))
+    if kept is not None and kept[0] is net:
+        return kept[1]
+    n = net.size
+    K = sp.csc_matrix(net.stiffness, dtype=float)
+    M = sp.diags(net.masses.astype(float), format="csc")
+    C = sp.csc_matrix(net.damping, dtype=float) if net.damping is not None else sp.csc_matrix((n, n))
+    ones = (abs(K) + M + abs(C)).tocsc()
+    ones.sort_indices()
+    ones.data[:] = 1.0
+
+    rows = ones.indices
+    cols = np.repeat(np.arange(n), np.diff(ones.indptr))
+
+    def on(matrix: Any) -> Array:
+        """The matrix's values at the pattern's entries, in its order (zero where it has none)."""
+        return np.asarray(sp.csr_matrix(matrix)[rows, cols], dtype=float).ravel()
+
+    pattern = _Pattern(ones.astype(complex), on(K), on(M), on(C))
+    _PATTERNS.clear()  # one network at a time: a band is swept over one
+    _PATTERNS[id(net)] = (net, pattern)
+    return pattern
 
 
 def _solve(Z: Any, rhs: Complex, omega: float) -> Complex:
@@ -180,17 +221,20 @@ def band(low: float, high: float, points: int, spacing: str = "log") -> Array:
     return np.linspace(low, high, points)
 
 
-def refined(grid: Array, natural: Sequence[float], ratios: Sequence[float | None]) -> Array:
-    """``grid`` with points added about each natural frequency inside it (at ωₙ and at
-    ωₙ(1 ± kζ) for k = ½, 1, 2), so that no resonance peak falls between two points."""
+def refined(grid: Array, natural: Sequence[float], ratios: Sequence[float | None], budget: int | None = None) -> Array:
+    """``grid`` with points added about each natural frequency inside it, so that no
+    resonance peak falls between two points: at ωₙ itself (not where an undamped system
+    has no steady state), then at ωₙ(1 ± kζ) for k = ½, 1, 2, the lowest modes first, at
+    most ``budget`` points in all (default: as many as the grid has)."""
     low, high = grid[0], grid[-1]
-    extra = []
-    for w, z in zip(natural, ratios, strict=True):
-        if not low <= w <= high:
-            continue
-        zeta = z if z is not None and z > 0 else 1e-3
-        extra.append(w)
-        for k in (0.5, 1.0, 2.0):
+    budget = len(grid) if budget is None else budget
+    inside = [(w, z) for w, z in zip(natural, ratios, strict=True) if low <= w <= high]
+    extra: list[float] = [w for w, z in inside if z is not None and z > 0][:budget]
+    for k in (1.0, 0.5, 2.0):
+        for w, z in inside:
+            if len(extra) + 2 > budget:
+                break
+            zeta = z if z is not None and z > 0 else 1e-3
             extra += [w * (1 - k * zeta), w * (1 + k * zeta)]
     if not extra:
         return grid

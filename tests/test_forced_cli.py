@@ -200,3 +200,12 @@ def test_frf_band_errors_are_usage_errors(args: list[str], message: str) -> None
     assert done.exit_code == 2
     lines = done.stderr.splitlines()
     assert " ".join(line.strip("│ ") for line in lines[3:-1]) == message
+
+
+def test_frf_csv_is_the_same_whether_names_need_quoting_or_not() -> None:
+    """The quick path (lines made directly) writes what the csv module writes."""
+    plain = runner.invoke(app, ["frf", "-", "--points", "20"], input=isolator(0.1)).stdout
+    quoted = runner.invoke(app, ["frf", "-", "--points", "20"], input=isolator(0.1).replace("machine", '"a,b"'))
+    rows = list(csv.reader(io.StringIO(quoted.stdout)))
+    assert rows[1][0] == "a,b"
+    assert [r[2:] for r in rows] == [r[2:] for r in csv.reader(io.StringIO(plain))]
