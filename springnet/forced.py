@@ -137,6 +137,8 @@ def _solve(Z: Any, rhs: Complex, omega: float) -> Complex:
     import scipy.sparse as sp
     import scipy.sparse.linalg as sla
 
+    if not np.all(np.isfinite(Z.data if sp.issparse(Z) else Z)):  # ω²m past the floats: not a resonance
+        raise _beyond(omega)
     try:
         if sp.issparse(Z):
             with warnings.catch_warnings():
@@ -152,9 +154,17 @@ def _solve(Z: Any, rhs: Complex, omega: float) -> Complex:
             x = la.lu_solve(lu, rhs, check_finite=False)
     except (la.LinAlgError, RuntimeError, ValueError):
         raise _resonance(omega) from None
-    if not np.all(np.isfinite(x)):
-        raise _resonance(omega)
+    except OverflowError:  # pragma: no cover - numpy raises none; kept for other backends
+        raise _beyond(omega) from None
+    if not np.all(np.isfinite(x)):  # not a resonance: numbers past the floats
+        raise _beyond(omega)
     return np.asarray(x, dtype=complex)
+
+
+def _beyond(omega: float) -> UnsolvableError:
+    return UnsolvableError(
+        f"at {omega / (2 * math.pi):.6g} Hz the response is beyond the range of floating-point numbers"
+    )
 
 
 def _resonance(omega: float) -> Resonance:
@@ -229,8 +239,17 @@ def refined(grid: Array, natural: Sequence[float], ratios: Sequence[float | None
     low, high = grid[0], grid[-1]
     budget = len(grid) if budget is None else budget
     inside = [(w, z) for w, z in zip(natural, ratios, strict=True) if low <= w <= high]
-    extra: list[float] = [w for w, z in inside if z is not None and z > 0][:budget]
-    for k in (1.0, 0.5, 2.0):
+    # Every mode its own points, whatever the budget: at ωₙ (just below it when undamped) and
+    # at ωₙ(1 ± 2ζ) on either side, so that each peak is a local maximum of the samples.
+    extra: list[float] = []
+    for w, z in inside:
+        if z is not None and z > 0:
+            width = 2 * z if z < 0.25 else 0.5
+            extra += [w, w * (1 - width), w * (1 + width)]
+        else:
+            extra += [w * (1 - 1e-6), w * (1 - 1e-3), w * (1 + 1e-3)]
+    budget += len(extra)
+    for k in (1.0, 0.5):
         for w, z in inside:
             if len(extra) + 2 > budget:
                 break

@@ -687,8 +687,19 @@ def steady_state(result: Result | ModalResult, frequency: float) -> dict[str, An
             steady = forced.under_force(net, omega, F)
             T = abs(steady.transmitted) / excitation.amplitude
         else:
-            scale = {"displacement": 1.0, "velocity": 1.0 / omega, "acceleration": 1.0 / (omega * omega)}
-            Y = excitation.amplitude * scale[excitation.quantity]
+            # The supports' displacement from what is given: V/ω or A/ω² (computed only as asked).
+            if excitation.quantity == "velocity":
+                Y = excitation.amplitude / omega
+            elif excitation.quantity == "acceleration":
+                Y = excitation.amplitude / omega / omega
+            else:
+                Y = excitation.amplitude
+            if not (0.0 < Y < math.inf):
+                over = "ω²" if excitation.quantity == "acceleration" else "ω"
+                raise UnsolvableError(
+                    f"the supports' displacement, {excitation.quantity} / {over} at {frequency!r} Hz, "
+                    "is beyond the range of floating-point numbers"
+                )
             steady = forced.under_base_motion(net, omega, Y)
             T = None
     except forced.Resonance:
@@ -725,6 +736,7 @@ class FrequencyResponse:
     values: Any
     peaks: dict[str, list[Any]]
     skipped: tuple[float, ...] = ()
+    beyond: tuple[float, ...] = ()  # frequencies whose response floats cannot hold: left out
 
     def to_dict(self) -> dict[str, Any]:
         import numpy as np
@@ -761,12 +773,16 @@ class FrequencyResponse:
         }
         if self.skipped:
             out["resonances_skipped"] = list(self.skipped)
+        if self.beyond:
+            out["beyond_floats_skipped"] = list(self.beyond)
         return out
 
 
 #: Peaks are sharpened by search (golden section, bisection for the half-power points) on at
-#: most this many nodes; beyond, from the grid alone.
+#: most this many nodes of systems of at most this many masses (each search solves the
+#: system some 200 times); beyond, they are read from the grid, without a half-power ζ.
 SHARPENED_NODES = 8
+SHARPENED_SIZE = 50
 
 
 def frequency_response(
@@ -798,6 +814,11 @@ def frequency_response(
         natural = [result.oscillation.omega]
         ratios = [result.damping.ratio if result.damping is not None else None]
     grid = forced.refined(forced.band(2 * math.pi * low, 2 * math.pi * high, points, spacing), natural, ratios)
+    undamped = all(not z for z in ratios)
+    if undamped:  # no steady state at the natural frequencies themselves
+        skipped_at = [w / (2 * math.pi) for w in natural if 2 * math.pi * low <= w <= 2 * math.pi * high]
+    else:
+        skipped_at = []
     base = excitation is not None and excitation.kind == "base"
     F = np.zeros(len(nodes), dtype=complex)
     F[nodes.index(excitation.at) if excitation is not None and excitation.at in nodes else 0] = 1.0
@@ -814,17 +835,29 @@ def frequency_response(
     shown = ("supports",) if quantity == "transmissibility" and not base else nodes
     if at is not None:
         if at not in shown:
+            if shown == ("supports",):
+                raise InputError(f"--at {at}: a force's transmissibility is of the supports' force alone")
             raise InputError(f"--at {at}: not a mass node of {result.name} ({', '.join(shown[:6])})")
         pick = [shown.index(at)]
     else:
         pick = list(range(len(shown)))
-    kept, rows, skipped = [], [], []
+    kept: list[float] = []
+    rows: list[Any] = []
+    skipped: list[float] = list(skipped_at)
+    beyond: list[float] = []
     for w in grid:
         try:
             rows.append(at_omega(float(w))[pick])
             kept.append(w)
         except forced.Resonance:
             skipped.append(float(w) / (2 * math.pi))
+        except UnsolvableError:  # ω²m or the response past the floats there: left out, and said
+            beyond.append(float(w) / (2 * math.pi))
+    if beyond and not kept:
+        raise UnsolvableError(
+            f"the response is beyond the range of floating-point numbers at every frequency of the band "
+            f"({low!r} to {high!r} Hz)"
+        )
     omegas = np.array(kept)
     values = np.array(rows) if rows else np.zeros((0, len(pick)), dtype=complex)
     if values.size and not np.all(np.isfinite(values)):
@@ -839,9 +872,14 @@ def frequency_response(
                 return float(abs(at_omega(w)[index]))
             except forced.Resonance:
                 return math.inf
+            except UnsolvableError:
+                return 0.0
 
-        sharpen = magnitude if len(chosen) <= SHARPENED_NODES else None
-        found[node] = forced.peaks(omegas, np.abs(values[:, column]), sharpen) if len(omegas) >= 3 else []
+        sharpen = magnitude if len(chosen) <= SHARPENED_NODES and net.size <= SHARPENED_SIZE else None
+        peaks = forced.peaks(omegas, np.abs(values[:, column]), sharpen) if len(omegas) >= 3 else []
+        if undamped:  # a peak of an undamped system is a resonance: no width, no ζ to measure
+            peaks = [forced.Peak(p.frequency, p.magnitude, None, None) for p in peaks]
+        found[node] = peaks
     return FrequencyResponse(
         name=result.name,
         source=result.source,
@@ -851,5 +889,6 @@ def frequency_response(
         frequency=omegas / (2 * math.pi),
         values=values,
         peaks=found,
-        skipped=tuple(skipped),
+        skipped=tuple(sorted(set(skipped))),
+        beyond=tuple(beyond),
     )

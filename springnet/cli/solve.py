@@ -376,10 +376,10 @@ def frf(
     """The complex frequency response of each system over a band, with its resonance peaks.
 
     Driven as the file's `excitation:` says (a force at a node, or motion of the supports),
-    else by a unit force at the (first) mass. Frequencies are refined about every natural
-    frequency, so that no peak falls between two points; each peak's damping comes from its
-    half-power points. Magnitudes are in SI (m/N, m/s/N, m/s²/N; a ratio for
-    transmissibility); the phase in rad.
+    else by a unit force at the (first) mass. Every natural frequency in the band gets points
+    of its own (at it and either side), so that no resonance falls between two; a peak's
+    damping comes from its half-power points (systems of up to 50 masses). Magnitudes are in
+    SI (m/N, m/s/N, m/s²/N; a ratio for transmissibility); the phase in rad.
 
     Example: springnet frf examples/two-storey.yaml --from 1 --to 30 --points 200 --format table
     """
