@@ -446,6 +446,40 @@ def plot_motion(trajectories: list[Any], results: list[Result], out: IO[bytes], 
     _save(fig, out, fmt)
 
 
+#: A Bode picture draws at most this many nodes' curves (a system's first ones).
+BODE_CURVES = 8
+
+
+def plot_bode(responses: list[Any], out: IO[bytes], fmt: str = "png") -> None:
+    """A Bode plot of frequency responses (:class:`springnet.pipeline.FrequencyResponse`):
+    the magnitude on a log scale above, the phase below, each resonance peak marked."""
+    import numpy as np
+
+    plt = _pyplot()
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    quantities = set()
+    for response in responses:
+        quantities.add(response.quantity)
+        for j, node in enumerate(response.nodes[:BODE_CURVES]):
+            h = response.values[:, j]
+            label = _clip(f"{response.name}: {node}" if len(responses) > 1 else str(node))
+            (line,) = top.loglog(response.frequency, np.abs(h), lw=1.2, label=label)
+            bottom.semilogx(response.frequency, np.degrees(np.unwrap(np.angle(h))), lw=1.0, color=line.get_color())
+            for peak in response.peaks.get(node, ()):
+                top.plot([peak.frequency], [peak.magnitude], "v", color=line.get_color(), ms=5)
+        for f in response.skipped:
+            top.axvline(f, color="red", lw=0.6, ls=":")
+    top.set_ylabel(f"|{' / '.join(sorted(quantities))}| (SI)")
+    top.set_title("frequency response" + (f": {_clip(responses[0].name)}" if len(responses) == 1 else ""))
+    top.grid(alpha=0.3, which="both")
+    top.legend(fontsize=8)
+    bottom.set_ylabel("phase (°)")
+    bottom.set_xlabel("f (Hz)")
+    bottom.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    _save(fig, out, fmt)
+
+
 def plot_sweep(name: str, parameter: str, rows: list[dict[str, Any]], out: IO[bytes], fmt: str = "png") -> None:
     """f against the parameter (and ζ on a second axis when the system is damped)."""
     plt = _pyplot()

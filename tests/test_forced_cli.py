@@ -209,3 +209,12 @@ def test_frf_csv_is_the_same_whether_names_need_quoting_or_not() -> None:
     rows = list(csv.reader(io.StringIO(quoted.stdout)))
     assert rows[1][0] == "a,b"
     assert [r[2:] for r in rows] == [r[2:] for r in csv.reader(io.StringIO(plain))]
+
+
+def test_frf_draws_a_bode_plot(tmp_path: object) -> None:
+    from pathlib import Path
+
+    path = Path(str(tmp_path)) / "bode.svg"
+    done = runner.invoke(app, ["frf", "examples/two-storey.yaml", "--from", "1", "--to", "30", "-o", str(path)])
+    assert done.exit_code == 0, done.stderr
+    assert done.stderr.startswith(f"wrote {path} (") and path.read_text().lstrip().startswith("<?xml")

@@ -381,7 +381,12 @@ def frf(
     damping comes from its half-power points (systems of up to 50 masses). Magnitudes are in
     SI (m/N, m/s/N, m/s²/N; a ratio for transmissibility); the phase in rad.
 
+    With `-o bode.png` (or .svg, .pdf) it draws a Bode plot instead: the magnitude on a
+    log scale and the phase, each peak marked.
+
     Example: springnet frf examples/two-storey.yaml --from 1 --to 30 --points 200 --format table
+
+    Example: springnet frf examples/two-storey.yaml --from 1 --to 30 -o bode.png
     """
     from ..pipeline import frequency_response
 
@@ -408,6 +413,23 @@ def frf(
                 yield Failure(outcome.name, outcome.source, exc)
 
     sources = sources_of(files)
+    if output is not None and output.lower().endswith((".svg", ".png", ".pdf")):  # a Bode plot
+        from ..draw import plot_bode
+        from .files import drawing, picture, picture_path
+
+        picture_path(output, files)
+        drawn, code = [], EXIT_OK
+        for item in each_file(sources, responses):
+            if isinstance(item, Failure):
+                typer.echo(str(item.error), err=True)
+                code = EXIT_FAILED
+            else:
+                drawn.append(item)
+        if not drawn:
+            raise typer.Exit(EXIT_FAILED)
+        with drawing():
+            picture(output, plot_bode, drawn)
+        raise typer.Exit(code)
     with output_to(output, sources) as out:
         written = write_frf(each_file(sources, responses), out, fmt.value, terminal=is_terminal(out))
         code = report_quietly(written)
