@@ -651,9 +651,30 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
     springs = _springs(sub, data, spring_kind)
     torsional = kind == "torsional"
     dampers = _springs(sub, data, TORSION_DAMPERS if torsional else DAMPERS) if "dampers" in data else ()
-    force = _force(sub, data["force"], "torque" if torsional else "force") if "force" in data else 1.0
     if _may_hide_controls(sub):
         _printable(sub, name, at, ground, springs, dampers)
+    one = (mass, at, ground, springs, dampers, _initial(sub, data, rotational=torsional), gravity)
+    return _one_mass(sub, data, name, kind, where, *one)
+
+
+def _one_mass(
+    sub: _Document,
+    data: dict[str, Any],
+    name: str,
+    kind: str,
+    where: dict[str, Any],
+    mass: float,
+    at: str,
+    ground: tuple[str, ...],
+    springs: tuple[Spring, ...],
+    dampers: tuple[Spring, ...],
+    initial: tuple[float, float] | None,
+    gravity: float | None,
+) -> System:
+    """A one-mass system, its static force and excitation read here (from ``mass:`` or a
+    ``masses:`` of one entry alike)."""
+    torsional = kind == "torsional"
+    force = _force(sub, data["force"], "torque" if torsional else "force") if "force" in data else 1.0
     return System(
         name=name,
         mass=mass,
@@ -663,7 +684,7 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
         force=force,
         kind=kind,
         dampers=dampers,
-        initial=_initial(sub, data, rotational=torsional),
+        initial=initial,
         gravity=gravity,
         excitation=_excitation(sub, data, [at], torsional) if "excitation" in data else None,
         **where,
@@ -724,23 +745,9 @@ def _several(sub: _Document, data: dict[str, Any], name: str, kind: str, where: 
                 raise sub.error((key,), f"a name must be printable text, got {ascii(clipped(node))}")
     initial = _initials(sub, data, [n for n, _ in masses], torsional)
     if len(masses) == 1 and "damping" not in data:
-        (node, m), x = masses[0], initial[0][1:] if initial else None
+        (node, m), x = masses[0], (initial[0][1], initial[0][2]) if initial else None
         gravity = None if torsional else _gravity(sub, data, None)
-        force = _force(sub, data["force"], "torque" if torsional else "force") if "force" in data else 1.0
-        return System(
-            name=name,
-            mass=m,
-            springs=springs,
-            mass_node=node,
-            ground=ground,
-            force=force,
-            kind=kind,
-            dampers=dampers,
-            initial=x,
-            gravity=gravity,
-            excitation=_excitation(sub, data, [node], torsional) if "excitation" in data else None,
-            **where,
-        )
+        return _one_mass(sub, data, name, kind, where, m, node, ground, springs, dampers, x, gravity)
     if "force" in data or "gravity" in data:
         what = "force" if "force" in data else "gravity"
         why = (
