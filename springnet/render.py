@@ -538,15 +538,7 @@ def _draw_results(
     if terminal:
         _rich_tables(out, results, max_steps, units, sections)
         return
-    for i, (title, headers, rows) in enumerate(sections):
-        if not headers:  # a line of text: a note under the table before
-            out.write(f"{title}\n")
-            continue
-        if i:
-            out.write("\n")
-        if title:
-            out.write(f"{title}\n")
-        _plain(out, headers, rows)
+    _print_sections(out, sections, terminal=False)
     for r in results:
         rows, notes = _step_rows(r, max_steps, units)
         if not rows and not notes:
