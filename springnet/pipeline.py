@@ -502,6 +502,86 @@ def _several_motion(result: ModalResult, duration: float | None, points: int) ->
     return Trajectory(system.name, system.source, system.kind, t, x, v, a, f"linear, {how}", nodes=c.nodes)
 
 
+def _forced_motion(result: Result | ModalResult, excitation: Any, duration: float | None, points: int) -> Trajectory:
+    """The whole motion under a harmonic drive, from the initial conditions (at rest without
+    them): the steady state Re(X e^{iωt}) plus the free motion that starts from what the
+    steady state leaves of the initial conditions (each mode's closed form, or the state
+    space when the damping is not proportional)."""
+    import numpy as np
+
+    from . import forced
+    from .modes import FREE_RESPONSE_MAX, free_response
+
+    system = result.system
+    nodes, _ = _drive_nodes(result)
+    if len(nodes) > FREE_RESPONSE_MAX:
+        raise UnsolvableError(
+            f"the motion of {len(nodes)} masses is beyond what springnet samples ({FREE_RESPONSE_MAX} at most)",
+            file=system.file,
+            line=system.line,
+        )
+    if duration is not None and not (0.0 < duration < math.inf):
+        raise InputError(f"the duration must be a positive finite number of seconds, got {duration!r}")
+    omega = 2.0 * math.pi * excitation.frequency
+    net = forced_network(result)
+    try:
+        if excitation.kind == "force":
+            F = np.zeros(len(nodes), dtype=complex)
+            F[nodes.index(excitation.at or nodes[0])] = excitation.amplitude
+            X = forced.under_force(net, omega, F).displacement
+        else:  # the supports' displacement y = Re(Y e^{iωt}) from what is given
+            given = {"displacement": 1.0, "velocity": 1.0 / (1j * omega), "acceleration": -1.0 / omega / omega}
+            X = forced.under_base_motion(net, omega, excitation.amplitude * given[excitation.quantity]).displacement
+    except forced.Resonance:
+        raise UnsolvableError(
+            "undamped and driven at a natural frequency: the motion grows without bound (x ∝ t·sin ωt); "
+            "add damping, or drive it at another frequency",
+            file=system.file,
+            line=system.line,
+        ) from None
+    x0, v0 = np.zeros(len(nodes)), np.zeros(len(nodes))
+    if isinstance(result, ModalResult):
+        at = {n: i for i, n in enumerate(nodes)}
+        for node, start, rate in result.system.initial:
+            x0[at[node]], v0[at[node]] = start, rate
+        first = result.fundamental
+        natural = 2 * math.pi / first.omega if first is not None else 0.0
+        rigid, model = result.condensation.rigid, _damping_model(result.system)
+    else:
+        if system.initial is not None:
+            x0[0], v0[0] = system.initial
+        natural, rigid, model = result.oscillation.period, 0, {}
+    span = duration if duration is not None else DEFAULT_PERIODS * max(natural, 2 * math.pi / omega)
+    t = np.linspace(0.0, span, points)
+    # The free part: the dampers' C, with the damping model (if any) as free_response takes it.
+    C = result.condensation.damping if isinstance(result, ModalResult) else net.damping
+    K = net.stiffness
+    with np.errstate(all="ignore"):
+        xh, vh, ah = free_response(
+            K,
+            net.masses,
+            C,
+            x0 - X.real,
+            v0 - (1j * omega * X).real,
+            t,
+            rigid=rigid,
+            ground=net.ground_stiffness,
+            **model,
+        )
+        turn = np.exp(1j * omega * t)[:, None] * X[None, :]
+        x = xh + turn.real
+        v = vh + (1j * omega * turn).real
+        a = ah - omega * omega * turn.real
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(v)) and np.all(np.isfinite(a))):
+        raise UnsolvableError(
+            "the motion is beyond the range of floating-point numbers", file=system.file, line=system.line
+        )
+    how = f"linear, steady state at {excitation.frequency:.6g} Hz plus the free motion"
+    if isinstance(result, ModalResult):
+        return Trajectory(system.name, system.source, system.kind, t, x, v, a, how, nodes=nodes)
+    return Trajectory(system.name, system.source, system.kind, t, x[:, 0], v[:, 0], a[:, 0], how, nodes=nodes)
+
+
 def response(result: Result | ModalResult, duration: float | None = None, points: int = 500) -> Trajectory:
     """x(t), v(t), a(t) of a solved system from its initial conditions.
 
@@ -516,6 +596,9 @@ def response(result: Result | ModalResult, duration: float | None = None, points
 
     from . import dynamics
 
+    excitation = getattr(result.system, "excitation", None)
+    if excitation is not None and excitation.frequency is not None:
+        return _forced_motion(result, excitation, duration, points)
     if isinstance(result, ModalResult):
         return _several_motion(result, duration, points)
     system = result.system

@@ -218,3 +218,55 @@ def test_frf_draws_a_bode_plot(tmp_path: object) -> None:
     done = runner.invoke(app, ["frf", "examples/two-storey.yaml", "--from", "1", "--to", "30", "-o", str(path)])
     assert done.exit_code == 0, done.stderr
     assert done.stderr.startswith(f"wrote {path} (") and path.read_text().lstrip().startswith("<?xml")
+
+
+def integrated(M: np.ndarray, C: np.ndarray, K: np.ndarray, F: np.ndarray, w: float, x0: np.ndarray, t: np.ndarray):
+    """M ẍ + C ẋ + K x = F cos ωt, integrated here (an oracle of its own)."""
+    from scipy.integrate import solve_ivp
+
+    n = len(x0)
+    inverse = np.linalg.inv(M)
+
+    def rate(time: float, z: np.ndarray) -> np.ndarray:
+        x, v = z[:n], z[n:]
+        return np.concatenate([v, inverse @ (F * math.cos(w * time) - C @ v - K @ x)])
+
+    done = solve_ivp(rate, (t[0], t[-1]), np.concatenate([x0, np.zeros(n)]), t_eval=t, rtol=1e-11, atol=1e-14)
+    return done.y[:n].T
+
+
+def test_a_driven_mass_moves_as_an_integration_says_transient_and_all() -> None:
+    from springnet.pipeline import response
+
+    text = "mass: 2\nsprings: [[mass, ground, 800]]\ndampers: [[mass, ground, 4]]\n"
+    text += "initial: {x0: 0.01}\nexcitation: {force: {amplitude: 5}, frequency: 3 Hz}\n"
+    (result,) = solve_text(text, "d.yaml")
+    motion = response(result, duration=2.0, points=400)
+    assert motion.motion.startswith("linear, steady state at 3 Hz")
+    expected = integrated(
+        np.eye(1) * 2, np.eye(1) * 4, np.eye(1) * 800, np.array([5.0]), 6 * math.pi, np.array([0.01]), motion.t
+    )
+    assert np.allclose(motion.x, expected[:, 0], rtol=1e-7, atol=1e-9)
+    assert np.allclose(2 * motion.a + 4 * motion.v + 800 * motion.x, 5 * np.cos(6 * math.pi * motion.t), atol=1e-8)
+
+
+def test_two_driven_masses_move_as_an_integration_says() -> None:
+    from springnet.pipeline import response
+
+    text = textwrap.dedent(
+        """\
+        masses: {a: 1, b: 2}
+        springs: [[ground, a, 100], [a, b, 50]]
+        dampers: [[ground, a, 0.4], [a, b, 0.1]]
+        initial: {b: {x0: 0.02}}
+        excitation: {force: {amplitude: 3, at: b}, frequency: 1.1 Hz}
+        """
+    )
+    (result,) = solve_text(text, "d.yaml")
+    motion = response(result, duration=3.0, points=300)
+    K = np.array([[150.0, -50.0], [-50.0, 50.0]])
+    C = np.array([[0.5, -0.1], [-0.1, 0.1]])
+    expected = integrated(
+        np.diag([1.0, 2.0]), C, K, np.array([0.0, 3.0]), 2.2 * math.pi, np.array([0.0, 0.02]), motion.t
+    )
+    assert np.allclose(motion.x, expected, rtol=1e-7, atol=1e-9)
