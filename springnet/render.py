@@ -483,10 +483,45 @@ def _sensitivity_rows(r: Result, units: Any = None) -> list[list[str]]:
     ]
 
 
-def _extra_tables(r: Result, units: Any = None) -> list[tuple[str, tuple[str, ...], list[list[str]]]]:
-    """The loads and sensitivity tables a result carries: (title, headers, rows)."""
-    if r.loads is None:
+def _steady_table(
+    name: str, state: dict[str, Any] | None, kind: str, units: Any
+) -> list[tuple[str, tuple[str, ...], list[list[str]]]]:
+    """The steady state under the excitation, as a table: each node's amplitude and phase,
+    and in the title what the supports take (SI ``state``, shown in ``units``)."""
+    if not state:
         return []
+    f_unit, f_scale = _in("frequency", units)
+    at = f"{_num(state['frequency'] * f_scale)} {f_unit}"
+    if state.get("resonance"):
+        return [(f"{name}: driven at {at}, a natural frequency, undamped: no steady state", (), [])]
+    rotational = kind == "torsional"
+    x_unit, x_scale = _in("angle" if rotational else "length", units)
+    p_unit, p_scale = _in("angle", units)
+    F_unit, F_scale = _in("torque" if rotational else "force", units)
+    T = state["transmissibility"]
+    rows = []
+    for node, amplitude in state["amplitude"].items():
+        row = [node, _num(amplitude * x_scale), _num(state["phase"][node] * p_scale)]
+        if isinstance(T, dict):
+            row += [_num(T[node]), f"{100 * state['isolation'][node]:.2f}%"]
+        rows.append(row)
+    headers: tuple[str, ...] = ("node", f"amplitude ({x_unit})", f"phase lag ({p_unit})")
+    passed = f"the supports take {_num(state['transmitted_force'] * F_scale)} {F_unit}"
+    if isinstance(T, dict):
+        headers += ("transmissibility", "isolation")
+    else:
+        passed += f": T = {_num(T)}, isolation {100 * state['isolation']:.2f}%"
+        if "amplification" in state:
+            passed += f", amplification X·k/F = {_num(state['amplification'])}"
+    what = "a force" if state["excitation"] == "force" else "moving supports"
+    return [(f"{name}: steady state under {what} at {at} ({passed})", headers, rows)]
+
+
+def _extra_tables(r: Result, units: Any = None) -> list[tuple[str, tuple[str, ...], list[list[str]]]]:
+    """The loads, sensitivity and steady-state tables a result carries: (title, headers, rows)."""
+    steady = _steady_table(r.name, r.extra.get("steady_state"), r.kind, units)
+    if r.loads is None:
+        return steady
     tables: list[tuple[str, tuple[str, ...], list[list[str]]]] = []
     if not r.sensitivity_only:
         u = _load_units(r, units)
@@ -497,7 +532,7 @@ def _extra_tables(r: Result, units: Any = None) -> list[tuple[str, tuple[str, ..
         tables.append((f"{r.name}: static loads ({force})", _loads_headers(r, units), _load_rows(r, units)))
     title = f"{r.name}: springs by influence on f (stiffen the first to raise f most)"
     tables.append((title, _sensitivity_headers(r, units), _sensitivity_rows(r, units)))
-    return tables
+    return tables + steady
 
 
 def _plain(out: IO[str], headers: tuple[str, ...], rows: list[list[str]], left: set[str] | None = None) -> None:
@@ -550,7 +585,8 @@ def _draw_results(
             out.write(f"  {note}\n")
         for title, headers, extra in _extra_tables(r, units):
             out.write(f"\n{title}\n")
-            _plain(out, headers, extra)
+            if headers:
+                _plain(out, headers, extra)
 
 
 def _console(out: IO[str]) -> Any:
@@ -619,7 +655,10 @@ def _rich_tables(
         for note in notes:
             console.print(Text(f"  {note}", style="dim"))
         for title, headers, extra in _extra_tables(r, units):
-            _print_table(console, title, headers, extra)
+            if headers:
+                _print_table(console, title, headers, extra)
+            else:
+                console.print(Text(title, style="bold"))
         console.print()
     if len(results) > TERMINAL_STEP_TABLES:
         more = len(results) - TERMINAL_STEP_TABLES
@@ -798,6 +837,8 @@ def _modal_sections(outcomes: Sequence[Outcome], units: Any) -> list[Section]:
             sections.append((f"  note: {note}", (), []))
         if count > SHAPE_COLUMNS:
             sections.append((f"  the shapes of {count} masses: --format json, or plot --modes", (), []))
+        if isinstance(outcome, ModalResult):
+            sections += _steady_table(outcome.name, outcome.steady_state, outcome.kind, units)
     return sections
 
 

@@ -270,3 +270,11 @@ def test_two_driven_masses_move_as_an_integration_says() -> None:
         np.diag([1.0, 2.0]), C, K, np.array([0.0, 3.0]), 2.2 * math.pi, np.array([0.0, 0.02]), motion.t
     )
     assert np.allclose(motion.x, expected, rtol=1e-7, atol=1e-9)
+
+
+def test_the_table_shows_the_steady_state() -> None:
+    table = runner.invoke(app, ["solve", "examples/machine-on-mounts.yaml"]).stdout
+    assert "machine-on-mounts: steady state under a force at 25 Hz (the supports take 5.1543 N: T = 0.0206172" in table
+    assert "isolation 97.94%" in table
+    text = "mass: 1\nsprings: [[mass, ground, 400]]\nexcitation: {force: {amplitude: 1}, frequency: '20 rad/s'}\n"
+    assert "a natural frequency, undamped: no steady state" in runner.invoke(app, ["solve", "-"], input=text).stdout
