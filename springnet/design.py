@@ -400,7 +400,7 @@ def _sweep(variation: Variation, values: list[float]) -> Iterator[Point]:
         yield Point(value, result, undamped=result.damping is None and variation.parameter.edge == "dampers")
 
 
-QUANTITIES = ("frequency", "period", "damping_ratio")
+QUANTITIES = ("frequency", "period", "damping_ratio", "isolation")
 
 
 @dataclass(frozen=True)
@@ -412,7 +412,7 @@ class Design:
     value: float
     target: float
     achieved: float
-    quantity: str  # frequency (Hz), period (s) or damping_ratio
+    quantity: str  # frequency (Hz), period (s), damping_ratio, or isolation (1 − T, at a running frequency)
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -441,8 +441,10 @@ def design(
     quantity: str = "frequency",
     units: Any = None,
     variation: Variation | None = None,
+    running: float | None = None,
 ) -> list[Design]:
-    """Every value of ``parameter`` that gives ``target`` (Hz, s, or a damping ratio).
+    """Every value of ``parameter`` that gives ``target`` (Hz, s, a damping ratio, or an
+    isolation 1 − T of the force passed to the supports at the ``running`` frequency, Hz).
 
     A bracketing root-finder (SciPy's brentq, on the logarithm of the parameter) to full
     precision. Where the quantity moves one way with the parameter (a spring, a damper,
@@ -455,6 +457,8 @@ def design(
         raise ValueError(f"quantity must be one of {', '.join(QUANTITIES)}, not {quantity!r}")
     if not (math.isfinite(target) and target > 0):
         raise InputError(f"the target must be a positive finite number, got {target!r}")
+    if quantity == "isolation" and not (target < 1 and running is not None and 0 < running < math.inf):
+        raise InputError("an isolation target is below 100% and at a positive finite running frequency")
     from scipy.optimize import brentq
 
     variation = variation or Variation(system, parameter)
@@ -464,7 +468,9 @@ def design(
         raise _error(system, f"{parameter} is {start!r}; the search needs a positive value to start from")
     # A period is met as the frequency 1/T: the same roots, better conditioned.
     goal = 1.0 / target if quantity == "period" else target
-    measured = "damping_ratio" if quantity == "damping_ratio" else "frequency"
+    measured = "damping_ratio" if quantity in ("damping_ratio", "isolation") else "frequency"
+    if quantity == "isolation":
+        measured = "isolation"
 
     def measure(u: float) -> float | None:
         try:
@@ -473,6 +479,8 @@ def design(
             return None
         if measured == "frequency":
             return r.oscillation.frequency
+        if measured == "isolation":
+            return _isolation(r, running)
         if r.damping is None:
             raise _error(system, "it has no dampers: it has no damping ratio to design for")
         return r.damping.ratio
@@ -482,7 +490,7 @@ def design(
     if f0 is None:
         raise UnsolvableError("it cannot be solved as it is, so it cannot be designed from", file=system.file)
     seen = [(u0, f0)]
-    if p.monotonic:
+    if p.monotonic and quantity != "isolation":  # T rises and falls through a resonance
         if f0 != goal:
             _expand(measure, u0, f0, goal, seen)
     else:
@@ -502,6 +510,21 @@ def design(
         shown = 1.0 / achieved if quantity == "period" else achieved
         out.append(Design(system.name, parameter, math.exp(u), target, shown, quantity))
     return out
+
+
+def _isolation(r: Result, running: float | None) -> float | None:
+    """1 − T of the force a one-mass system passes to its supports at ``running`` Hz (the
+    closed form); ``None`` at an undamped resonance."""
+    from .forced import Resonance, one_mass
+
+    if r.reduction is None or running is None:
+        return None
+    c = r.damping.c if r.damping is not None else 0.0
+    try:
+        _, _, T = one_mass(r.reduction.keq, r.system.mass, c, 2.0 * math.pi * running)
+    except (Resonance, ZeroDivisionError, OverflowError, ValueError):
+        return None
+    return 1.0 - T if math.isfinite(T) else None
 
 
 def _expand(

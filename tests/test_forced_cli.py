@@ -278,3 +278,37 @@ def test_the_table_shows_the_steady_state() -> None:
     assert "isolation 97.94%" in table
     text = "mass: 1\nsprings: [[mass, ground, 400]]\nexcitation: {force: {amplitude: 1}, frequency: '20 rad/s'}\n"
     assert "a natural frequency, undamped: no steady state" in runner.invoke(app, ["solve", "-"], input=text).stdout
+
+
+def test_design_finds_the_mount_for_an_isolation_target() -> None:
+    """The stiffness that passes 10% of the force at 25 Hz: T(k) = 0.1 in the closed form."""
+    text = "name: m\nmass: 100\nsprings: [{name: mount, between: [mass, ground], k: 40000}]\ndampers: [[mass, ground, 200]]\n"
+    done = runner.invoke(
+        app, ["design", "-", "--vary", "mount", "--target", "90% isolation at 1500 rpm", "-f", "json"], input=text
+    )
+    assert done.exit_code == 0, done.stderr
+    rows = json.loads(done.stdout)
+    assert rows and all(row["quantity"] == "isolation" for row in rows)
+    for row in rows:
+        k, w = row["value"], 50 * math.pi
+        T = abs(k + 1j * w * 200) / abs(k - 100 * w * w + 1j * w * 200)
+        assert T == pytest.approx(0.1, rel=1e-9)
+        assert row["achieved"] == pytest.approx(0.9, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("target", "message"),
+    [
+        ("100% isolation at 25 Hz", "Invalid value for '--target': an isolation is above 0% and below 100%, got 100%"),
+        (
+            "90% isolation at 5 kg",
+            "Invalid value for '--target': expected a frequency (cycles/time), got mass ('5 kg')",
+        ),
+    ],
+)
+def test_bad_isolation_targets_are_usage_errors(target: str, message: str) -> None:
+    done = runner.invoke(
+        app, ["design", "-", "--vary", "k1", "--target", target], input=isolator(), env={"COLUMNS": "200"}
+    )
+    assert done.exit_code == 2
+    assert " ".join(line.strip("│ ") for line in done.stderr.splitlines()[3:-1]) == message

@@ -280,6 +280,34 @@ def _about(r: Result, exc: SpringnetError) -> str:
 _RATIO = re.compile(r"\s*(?:ζ|zeta|ratio|damping[_ ]ratio)\s*[=:]?\s*(.+?)\s*", re.IGNORECASE)
 
 
+#: "90% isolation at 1500 rpm": the share of the force the mounts keep from the supports.
+_ISOLATION = re.compile(r"\s*([-+0-9.eE]+)\s*%\s*isolation\s+at\s+(.+?)\s*", re.IGNORECASE)
+
+
+def _isolation_target(text: str) -> tuple[float, float] | None:
+    """(the isolation as a fraction, the running frequency in Hz) of an isolation target,
+    or ``None`` when ``text`` is not one."""
+    from ..units import UnitError, to_si
+
+    match = _ISOLATION.fullmatch(text)
+    if match is None:
+        return None
+    try:
+        share = float(match.group(1)) / 100.0
+    except ValueError:
+        bad_value("--target", f"cannot read {match.group(1)!r} as a percentage")
+    if not (0.0 < share < 1.0):
+        bad_value("--target", f"an isolation is above 0% and below 100%, got {match.group(1)}%")
+    speed = match.group(2)
+    try:
+        running = float(speed) if _is_number(speed) else to_si(speed, "frequency")
+    except UnitError as exc:
+        bad_value("--target", str(exc))
+    if not (0.0 < running < math.inf):
+        bad_value("--target", f"the running frequency must be positive and finite, got {speed!r}")
+    return share, running
+
+
 def _target(text: str) -> tuple[float, str]:
     """``--target`` as (value, quantity): a frequency in Hz (a plain number, '12 Hz',
     '720 rpm', '31.4 rad/s'), a period in s ('1.2 s', '800 ms'), or a damping ratio
@@ -321,7 +349,8 @@ def design(
         typer.Option(
             "--target",
             help="What to reach: a natural frequency ('12 Hz', '720 rpm', '31.4 rad/s'; a plain number is Hz), "
-            "a period ('1.2 s') or a damping ratio ('zeta=0.7').",
+            "a period ('1.2 s'), a damping ratio ('zeta=0.7'), or an isolation of the force the mounts pass "
+            "on ('90% isolation at 1500 rpm').",
         ),
     ] = None,
     target_ratio: Annotated[float | None, typer.Option("--target-ratio", help="The damping ratio ζ to reach.")] = None,
@@ -347,7 +376,11 @@ def design(
         usage("--vary PARAMETER is required: the spring, damper or quantity to find")
     if (target is None) == (target_ratio is None):
         usage("give --target (a frequency, a period or 'zeta=…') or --target-ratio (a damping ratio)")
-    if target is not None:
+    running = None
+    isolation = _isolation_target(target) if target is not None else None
+    if isolation is not None:
+        (goal, running), quantity = isolation, "isolation"
+    elif target is not None:
         goal, quantity = _target(target)
     else:
         goal, quantity = float(target_ratio), "damping_ratio"  # type: ignore[arg-type]
@@ -360,7 +393,7 @@ def design(
         try:
             variation = Variation(r.system, vary_name)
             dimension = variation.parameter.dimension
-            found = find(r.system, vary_name, goal, quantity, units, variation)
+            found = find(r.system, vary_name, goal, quantity, units, variation, running)
         except SpringnetError as exc:
             typer.echo(_about(r, exc), err=True)
             code = EXIT_FAILED
