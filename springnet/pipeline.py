@@ -525,13 +525,7 @@ def _forced_motion(result: Result | ModalResult, excitation: Any, duration: floa
     omega = 2.0 * math.pi * excitation.frequency
     net = forced_network(result)
     try:
-        if excitation.kind == "force":
-            F = np.zeros(len(nodes), dtype=complex)
-            F[nodes.index(excitation.at or nodes[0])] = excitation.amplitude
-            X = forced.under_force(net, omega, F).displacement
-        else:  # the supports' displacement y = Re(Y e^{iωt}) from what is given
-            given = {"displacement": 1.0, "velocity": 1.0 / (1j * omega), "acceleration": -1.0 / omega / omega}
-            X = forced.under_base_motion(net, omega, excitation.amplitude * given[excitation.quantity]).displacement
+        X = _driven(net, nodes, excitation, excitation.frequency)[0].displacement
     except forced.Resonance:
         raise UnsolvableError(
             "undamped and driven at a natural frequency: the motion grows without bound (x ∝ t·sin ωt); "
@@ -716,29 +710,42 @@ def _drive_nodes(result: Result | ModalResult) -> tuple[tuple[str, ...], Any]:
     return (system.mass_node,), system.excitation
 
 
-def response_at(result: Result | ModalResult, omega: float, quantity: str = "receptance") -> tuple[Any, str]:
-    """Each mass node's complex response per unit of the drive at ``omega`` (rad/s), and
-    what is driven ("force" at a node, or "base" motion; a unit force at the first mass
-    without an excitation). Transmissibility under a force is the supports' force per unit
-    force (one value, for the node "supports")."""
+def _support_displacement(excitation: Any, frequency: float) -> complex:
+    """Y of the supports' motion y = Re(Y e^{iωt}) from what the file gives: the displacement,
+    a velocity V (Y = V/iω) or an acceleration A (Y = −A/ω²); computed only as asked."""
+    omega = 2.0 * math.pi * frequency
+    if excitation.quantity == "velocity":
+        Y = excitation.amplitude / (1j * omega)
+    elif excitation.quantity == "acceleration":
+        Y = complex(-excitation.amplitude / omega / omega)
+    else:
+        Y = complex(excitation.amplitude)
+    if not (0.0 < abs(Y) < math.inf):
+        over = "ω²" if excitation.quantity == "acceleration" else "ω"
+        raise UnsolvableError(
+            f"the supports' displacement, {excitation.quantity} / {over} at {frequency!r} Hz, "
+            "is beyond the range of floating-point numbers"
+        )
+    return Y
+
+
+def _driven(net: Any, nodes: tuple[str, ...], excitation: Any, frequency: float, *, unit: bool = False) -> Any:
+    """(the steady state at ``frequency`` Hz under the system's drive, the supports' complex
+    displacement Y, or ``None`` under a force). ``unit``: per unit of the drive (1 N at its
+    node, 1 m of support motion), as a frequency response is; without an excitation, a unit
+    force at the first mass. Raises :class:`springnet.forced.Resonance` at an undamped one."""
     import numpy as np
 
     from . import forced
 
-    net = forced_network(result)
-    nodes, excitation = _drive_nodes(result)
+    omega = 2.0 * math.pi * frequency
     if excitation is not None and excitation.kind == "base":
-        steady = forced.under_base_motion(net, omega, 1.0)
-        X = steady.displacement  # per unit support displacement
-        if quantity == "transmissibility":
-            return X, "base"
-        return _derived(X, omega, quantity), "base"
+        Y = 1.0 + 0j if unit else _support_displacement(excitation, frequency)
+        return forced.under_base_motion(net, omega, Y), Y
     F = np.zeros(len(nodes), dtype=complex)
-    F[nodes.index(excitation.at) if excitation is not None and excitation.at in nodes else 0] = 1.0
-    steady = forced.under_force(net, omega, F)
-    if quantity == "transmissibility":
-        return np.array([steady.transmitted]), "force"
-    return _derived(steady.displacement, omega, quantity), "force"
+    at = nodes.index(excitation.at) if excitation is not None and excitation.at in nodes else 0
+    F[at] = 1.0 if unit or excitation is None else excitation.amplitude
+    return forced.under_force(net, omega, F), None
 
 
 def _derived(X: Any, omega: float, quantity: str) -> Any:
@@ -760,36 +767,17 @@ def steady_state(result: Result | ModalResult, frequency: float) -> dict[str, An
 
     nodes, excitation = _drive_nodes(result)
     assert excitation is not None
-    omega = 2.0 * math.pi * frequency
     net = forced_network(result)
     out: dict[str, Any] = {"frequency": frequency, "excitation": excitation.kind}
     try:
-        if excitation.kind == "force":
-            F = np.zeros(len(nodes), dtype=complex)
-            F[nodes.index(excitation.at or nodes[0])] = excitation.amplitude
-            steady = forced.under_force(net, omega, F)
-            T = abs(steady.transmitted) / excitation.amplitude
-        else:
-            # The supports' displacement from what is given: V/ω or A/ω² (computed only as asked).
-            if excitation.quantity == "velocity":
-                Y = excitation.amplitude / omega
-            elif excitation.quantity == "acceleration":
-                Y = excitation.amplitude / omega / omega
-            else:
-                Y = excitation.amplitude
-            if not (0.0 < Y < math.inf):
-                over = "ω²" if excitation.quantity == "acceleration" else "ω"
-                raise UnsolvableError(
-                    f"the supports' displacement, {excitation.quantity} / {over} at {frequency!r} Hz, "
-                    "is beyond the range of floating-point numbers"
-                )
-            steady = forced.under_base_motion(net, omega, Y)
-            T = None
+        steady, Y = _driven(net, nodes, excitation, frequency)
     except forced.Resonance:
         return {**out, "resonance": True}
+    T = abs(steady.transmitted) / excitation.amplitude if Y is None else None
     X = steady.displacement
     out["amplitude"] = {n: float(abs(x)) for n, x in zip(nodes, X, strict=True)}
-    out["phase"] = {n: float(-np.angle(x)) + 0.0 for n, x in zip(nodes, X, strict=True)}  # the lag behind the drive
+    drive = X if Y is None else X / Y  # the lag behind the force, or behind the supports' displacement
+    out["phase"] = {n: float(-np.angle(x)) + 0.0 for n, x in zip(nodes, drive, strict=True)}
     out["transmitted_force"] = abs(steady.transmitted)
     if T is not None:
         at = nodes.index(excitation.at or nodes[0])
@@ -799,15 +787,16 @@ def steady_state(result: Result | ModalResult, frequency: float) -> dict[str, An
         out["transmissibility"] = T
         out["isolation"] = 1.0 - T
     else:
-        out["transmissibility"] = {n: float(abs(x)) / Y for n, x in zip(nodes, X, strict=True)}
-        out["isolation"] = {n: 1.0 - float(abs(x)) / Y for n, x in zip(nodes, X, strict=True)}
+        assert Y is not None
+        out["transmissibility"] = {n: float(abs(x)) / abs(Y) for n, x in zip(nodes, X, strict=True)}
+        out["isolation"] = {n: 1.0 - float(abs(x)) / abs(Y) for n, x in zip(nodes, X, strict=True)}
     return out
 
 
 @dataclass(frozen=True)
 class FrequencyResponse:
     """A system's complex response over a band: ``values[i, j]`` at ``frequency[i]`` (Hz)
-    for ``nodes[j]``, per unit of the drive (see :func:`response_at`); each node's
+    for ``nodes[j]``, per unit of the drive (see :func:`_driven`); each node's
     resonance peaks; and the frequencies left out as resonances of an undamped system."""
 
     name: str
@@ -903,16 +892,11 @@ def frequency_response(
     else:
         skipped_at = []
     base = excitation is not None and excitation.kind == "base"
-    F = np.zeros(len(nodes), dtype=complex)
-    F[nodes.index(excitation.at) if excitation is not None and excitation.at in nodes else 0] = 1.0
 
     def at_omega(w: float) -> Any:
-        if base:
-            X = forced.under_base_motion(net, w, 1.0).displacement
-            return X if quantity == "transmissibility" else _derived(X, w, quantity)
-        steady = forced.under_force(net, w, F)
+        steady, _ = _driven(net, nodes, excitation, w / (2.0 * math.pi), unit=True)
         if quantity == "transmissibility":
-            return np.array([steady.transmitted])
+            return steady.displacement if base else np.array([steady.transmitted])
         return _derived(steady.displacement, w, quantity)
 
     shown = ("supports",) if quantity == "transmissibility" and not base else nodes
