@@ -42,6 +42,18 @@ Files = Annotated[
 ]
 
 
+class Spacing(str, Enum):
+    log = "log"
+    linear = "linear"
+
+
+class Quantity(str, Enum):
+    receptance = "receptance"
+    mobility = "mobility"
+    accelerance = "accelerance"
+    transmissibility = "transmissibility"
+
+
 class Normalize(str, Enum):
     max = "max"
     mass = "mass"

@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 import sys
 from collections.abc import Iterable, Iterator
-from enum import Enum
 from typing import Annotated, Any
 
 import typer
@@ -32,6 +31,8 @@ from .options import (
     NormalizeOption,
     Output,
     Points,
+    Quantity,
+    Spacing,
     Strict,
     with_units,
 )
@@ -316,18 +317,6 @@ def check(files: Files = None, strict: Strict = False) -> None:
             yield outcome
 
     raise typer.Exit(report_quietly(checked()))
-
-
-class Spacing(str, Enum):
-    log = "log"
-    linear = "linear"
-
-
-class Quantity(str, Enum):
-    receptance = "receptance"
-    mobility = "mobility"
-    accelerance = "accelerance"
-    transmissibility = "transmissibility"
 
 
 def _hz(value: str, option: str) -> float:
