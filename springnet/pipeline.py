@@ -643,7 +643,7 @@ def _with_steady_state(result: Result | ModalResult, frequency: float) -> Result
                 ((frequency, "frequency"),),
             ),
         )
-    for key in ("transmitted_force", "amplification"):
+    for key in ("transmitted_force", "transmitted_torque", "amplification"):
         if key in state and not math.isfinite(state[key]):
             raise UnsolvableError(f"the steady state's {key.replace('_', ' ')} is beyond the floats")
     if isinstance(result, ModalResult):
@@ -758,7 +758,8 @@ def _derived(X: Any, omega: float, quantity: str) -> Any:
 
 def steady_state(result: Result | ModalResult, frequency: float) -> dict[str, Any]:
     """The steady state at ``frequency`` (Hz) under the system's excitation: each mass
-    node's amplitude and phase lag, the force passed to the supports, the transmissibility
+    node's amplitude and phase lag, the force passed to the supports (``transmitted_force``;
+    a rotor's ``transmitted_torque``), the transmissibility
     and the isolation (1 − T); ``{"frequency", "resonance": true}`` for an undamped system
     driven at a natural frequency."""
     import numpy as np
@@ -778,7 +779,7 @@ def steady_state(result: Result | ModalResult, frequency: float) -> dict[str, An
     out["amplitude"] = {n: float(abs(x)) for n, x in zip(nodes, X, strict=True)}
     drive = X if Y is None else X / Y  # the lag behind the force, or behind the supports' displacement
     out["phase"] = {n: float(-np.angle(x)) + 0.0 for n, x in zip(nodes, drive, strict=True)}
-    out["transmitted_force"] = abs(steady.transmitted)
+    out["transmitted_torque" if result.system.kind == "torsional" else "transmitted_force"] = abs(steady.transmitted)
     if T is not None:
         at = nodes.index(excitation.at or nodes[0])
         static = excitation.amplitude / net.ground_stiffness.sum() if len(nodes) == 1 else None

@@ -506,7 +506,8 @@ def _steady_table(
             row += [_num(T[node]), f"{100 * state['isolation'][node]:.2f}%"]
         rows.append(row)
     headers: tuple[str, ...] = ("node", f"amplitude ({x_unit})", f"phase lag ({p_unit})")
-    passed = f"the supports take {_num(state['transmitted_force'] * F_scale)} {F_unit}"
+    passed = state["transmitted_torque" if rotational else "transmitted_force"]
+    passed = f"the supports take {_num(passed * F_scale)} {F_unit}"
     if isinstance(T, dict):
         headers += ("transmissibility", "isolation")
     else:

@@ -486,6 +486,8 @@ class OutputUnits:
                         units[f"{key}.{field}"] = self.unit(dimension)
                 rows.append(row)
             out[key] = rows
+        if isinstance(out.get("steady_state"), dict):
+            out["steady_state"] = self._steady(out["steady_state"], rotational, units)
         if isinstance(out.get("sensitivity"), dict):
             unit, factor = self.sensitivity(kind)
             out["sensitivity"] = {name: value * factor for name, value in out["sensitivity"].items()}
@@ -500,6 +502,28 @@ class OutputUnits:
         if "matrices" in out:
             units["matrices"] = "SI"
         out["units"] = units
+        return out
+
+    def _steady(self, state: dict[str, Any], rotational: bool, units: dict[str, str]) -> dict[str, Any]:
+        """A steady state (``steady_state``) in the chosen units: its running frequency, each
+        node's amplitude and phase, what the supports take; ratios stay plain numbers."""
+        fields = {
+            "frequency": "frequency",
+            "amplitude": "angle" if rotational else "length",
+            "phase": "angle",
+            "transmitted_force": "force",
+            "transmitted_torque": "torque",
+        }
+        out = dict(state)
+        for field, dimension in fields.items():
+            value, factor = out.get(field), self.factor(dimension)
+            if isinstance(value, float) and math.isfinite(value):
+                out[field] = value * factor
+            elif isinstance(value, dict):
+                out[field] = {n: v * factor if isinstance(v, float) else v for n, v in value.items()}
+            else:
+                continue
+            units[f"steady_state.{field}"] = self.unit(dimension)
         return out
 
     def unrepresentable(self, obj: dict[str, Any], kind: str) -> str | None:

@@ -312,3 +312,46 @@ def test_bad_isolation_targets_are_usage_errors(target: str, message: str) -> No
     )
     assert done.exit_code == 2
     assert " ".join(line.strip("│ ") for line in done.stderr.splitlines()[3:-1]) == message
+
+
+def test_the_steady_state_in_json_takes_the_output_units() -> None:
+    """Every dimensioned figure of the steady state follows --units (mm, rpm, lbf…), the
+    ratios stay plain, and the `units` map names each converted field."""
+    si = json.loads(runner.invoke(app, ["solve", "-", "-f", "json"], input=isolator()).stdout)[0]["steady_state"]
+    args = ["solve", "-", "-f", "json", "--length-unit", "mm", "--frequency-unit", "rpm", "--angle-unit", "deg"]
+    done = runner.invoke(app, [*args, "--force-unit", "lbf"], input=isolator())
+    assert done.exit_code == 0, done.stderr
+    (obj,) = json.loads(done.stdout)
+    state = obj["steady_state"]
+    assert state["frequency"] == pytest.approx(1500, rel=1e-12)
+    assert state["amplitude"]["mass"] == pytest.approx(si["amplitude"]["mass"] * 1000, rel=1e-12)
+    assert state["phase"]["mass"] == pytest.approx(math.degrees(si["phase"]["mass"]), rel=1e-12)
+    assert state["transmitted_force"] == pytest.approx(si["transmitted_force"] / 4.4482216152605, rel=1e-12)
+    assert state["transmissibility"] == si["transmissibility"] and state["isolation"] == si["isolation"]
+    units = obj["units"]
+    assert (units["steady_state.amplitude"], units["steady_state.frequency"]) == ("mm", "rpm")
+    assert (units["steady_state.phase"], units["steady_state.transmitted_force"]) == ("deg", "lbf")
+
+
+def test_a_rotor_passes_a_torque_to_its_supports() -> None:
+    """A torsional system's supports take a torque: the key says so, and its unit is a torque's."""
+    text = textwrap.dedent(
+        """\
+        kind: torsional
+        inertia: 0.5
+        springs: [[mass, ground, 2000]]
+        dampers: [[mass, ground, 1.0]]
+        excitation: {force: {amplitude: "10 N*m"}, frequency: 5}
+        """
+    )
+    done = runner.invoke(app, ["solve", "-", "-f", "json", "--torque-unit", "N*mm"], input=text)
+    assert done.exit_code == 0, done.stderr
+    (obj,) = json.loads(done.stdout)
+    state = obj["steady_state"]
+    assert "transmitted_force" not in state
+    w = 2 * math.pi * 5
+    X = 10 / complex(2000 - 0.5 * w * w, w * 1.0)
+    assert state["transmitted_torque"] == pytest.approx(abs(complex(2000, w) * X) * 1000, rel=1e-9)
+    assert obj["units"]["steady_state.transmitted_torque"] == "N*mm"
+    table = runner.invoke(app, ["solve", "-"], input=text, env={"COLUMNS": "200"})
+    assert "the supports take" in table.stdout and "N·m" in table.stdout
