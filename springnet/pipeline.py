@@ -527,12 +527,7 @@ def _forced_motion(result: Result | ModalResult, excitation: Any, duration: floa
     try:
         X = _driven(net, nodes, excitation, excitation.frequency)[0].displacement
     except forced.Resonance:
-        raise UnsolvableError(
-            "undamped and driven at a natural frequency: the motion grows without bound (x ∝ t·sin ωt); "
-            "add damping, or drive it at another frequency",
-            file=system.file,
-            line=system.line,
-        ) from None
+        X = None
     x0, v0 = np.zeros(len(nodes)), np.zeros(len(nodes))
     if isinstance(result, ModalResult):
         at = {n: i for i, n in enumerate(nodes)}
@@ -549,6 +544,42 @@ def _forced_motion(result: Result | ModalResult, excitation: Any, duration: floa
     t = np.linspace(0.0, span, points)
     # The free part: the dampers' C, with the damping model (if any) as free_response takes it.
     C = result.condensation.damping if isinstance(result, ModalResult) else net.damping
+    if X is None:  # undamped, at a natural frequency: the resonant mode's amplitude grows as t
+        if model or (C is not None and np.any(C.toarray() if hasattr(C, "toarray") else C)):
+            raise UnsolvableError(
+                "driven at the frequency of a mode that its dampers do not reach: the motion grows "
+                "without bound; add damping to that mode, or drive it at another frequency",
+                file=system.file,
+                line=system.line,
+            )
+        if excitation.kind == "base":
+            f = net.ground_stiffness * _support_displacement(excitation, excitation.frequency)
+        else:
+            f = np.zeros(len(nodes), dtype=complex)
+            f[nodes.index(excitation.at) if excitation.at in nodes else 0] = excitation.amplitude
+        x, v, a = _resonant_motion(net, nodes, rigid, f, omega, x0, v0, t)
+        how = f"linear, undamped and driven at a natural frequency ({excitation.frequency:.6g} Hz): grows as t"
+    else:
+        x, v, a = _steady_plus_free(net, C, model, rigid, X, omega, x0, v0, t)
+        how = f"linear, steady state at {excitation.frequency:.6g} Hz plus the free motion"
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(v)) and np.all(np.isfinite(a))):
+        raise UnsolvableError(
+            "the motion is beyond the range of floating-point numbers", file=system.file, line=system.line
+        )
+    if isinstance(result, ModalResult):
+        return Trajectory(system.name, system.source, system.kind, t, x, v, a, how, nodes=nodes)
+    return Trajectory(system.name, system.source, system.kind, t, x[:, 0], v[:, 0], a[:, 0], how, nodes=nodes)
+
+
+def _steady_plus_free(
+    net: Any, C: Any, model: dict[str, Any], rigid: int, X: Any, omega: float, x0: Any, v0: Any, t: Any
+) -> tuple[Any, Any, Any]:
+    """x, v, a (each (len(t), n)): the steady state Re(X e^{iωt}) plus the free motion from
+    what it leaves of x0, v0."""
+    import numpy as np
+
+    from .modes import free_response
+
     K = net.stiffness
     with np.errstate(all="ignore"):
         xh, vh, ah = free_response(
@@ -563,17 +594,43 @@ def _forced_motion(result: Result | ModalResult, excitation: Any, duration: floa
             **model,
         )
         turn = np.exp(1j * omega * t)[:, None] * X[None, :]
-        x = xh + turn.real
-        v = vh + (1j * omega * turn).real
-        a = ah - omega * omega * turn.real
-    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(v)) and np.all(np.isfinite(a))):
-        raise UnsolvableError(
-            "the motion is beyond the range of floating-point numbers", file=system.file, line=system.line
-        )
-    how = f"linear, steady state at {excitation.frequency:.6g} Hz plus the free motion"
-    if isinstance(result, ModalResult):
-        return Trajectory(system.name, system.source, system.kind, t, x, v, a, how, nodes=nodes)
-    return Trajectory(system.name, system.source, system.kind, t, x[:, 0], v[:, 0], a[:, 0], how, nodes=nodes)
+        return xh + turn.real, vh + (1j * omega * turn).real, ah - omega * omega * turn.real
+
+
+def _resonant_motion(
+    net: Any, nodes: tuple[str, ...], rigid: int, f: Any, omega: float, x0: Any, v0: Any, t: Any
+) -> tuple[Any, Any, Any]:
+    """x, v, a of the undamped M ẍ + K x = Re(f e^{iωt}) with ω at a natural frequency, mode by
+    mode (φᵀMφ = 1): q̈ + ωⱼ² q = Re(pⱼ e^{iωt}), pⱼ = φⱼᵀf. A mode at ω (to 1e-8) takes the
+    secular particular solution Re(pⱼ t e^{iωt} / 2iω); the others Re(pⱼ e^{iωt} / (ωⱼ² − ω²));
+    each then starts from what its particular solution leaves of x0, v0."""
+    import numpy as np
+
+    from .modes import natural_modes
+
+    M = np.asarray(net.masses, dtype=float)
+    every = natural_modes(net.stiffness, M, nodes=nodes, normalize="mass", rigid=rigid, ground=net.ground_stiffness)
+    Phi = np.array([mode.shape for mode in every.modes]).T  # n × n, φᵀMφ = 1
+    w = np.array([mode.omega for mode in every.modes])
+    p = Phi.T @ f
+    q0, dq0 = Phi.T @ (M * x0), Phi.T @ (M * v0)
+    e = np.exp(1j * omega * t)[:, None]
+    T = np.asarray(t, dtype=float)[:, None]
+    at = np.abs(w * w - omega * omega) <= 1e-8 * omega * omega
+    P = np.where(at, 0.0, p / np.where(at, 1.0, w * w - omega * omega))
+    R = np.where(at, p / (2j * omega), 0.0)
+    qp = (P * e + R * T * e).real
+    dqp = (1j * omega * P * e + R * (1 + 1j * omega * T) * e).real
+    ddqp = (-omega * omega * P * e + R * (2j * omega - omega * omega * T) * e).real
+    A = q0 - P.real  # what the particular solutions leave at t = 0
+    B = dq0 - (1j * omega * P + R).real
+    still = w == 0.0
+    safe = np.where(still, 1.0, w)
+    cos, sin = np.cos(T * w), np.sin(T * w)
+    qh = A * cos + np.where(still, B * T, B * sin / safe)
+    dqh = -A * w * sin + B * cos
+    ddqh = -w * w * (A * cos + np.where(still, 0.0, B * sin / safe))
+    return (qp + qh) @ Phi.T, (dqp + dqh) @ Phi.T, (ddqp + ddqh) @ Phi.T
 
 
 def response(result: Result | ModalResult, duration: float | None = None, points: int = 500) -> Trajectory:

@@ -355,3 +355,61 @@ def test_a_rotor_passes_a_torque_to_its_supports() -> None:
     assert obj["units"]["steady_state.transmitted_torque"] == "N*mm"
     table = runner.invoke(app, ["solve", "-"], input=text, env={"COLUMNS": "200"})
     assert "the supports take" in table.stdout and "N·m" in table.stdout
+
+
+def test_an_undamped_mass_driven_at_resonance_grows_as_t_sin_wt() -> None:
+    """x = x0·cos ωt + v0/ω·sin ωt + F·t·sin ωt / (2mω): the closed form, never a refusal or NaN."""
+    from springnet.pipeline import response
+
+    m, k, F, x0, v0 = 4.0, 400.0, 2.0, 0.01, -0.3
+    text = f"mass: {m}\nsprings: [[mass, ground, {k}]]\ninitial: {{x0: {x0}, v0: {v0}}}\n"
+    text += "excitation: {force: {amplitude: 2}, frequency: '10 rad/s'}\n"
+    (result,) = solve_text(text, "r.yaml")
+    motion = response(result, duration=5.0, points=301)
+    assert "grows as t" in motion.motion
+    w, t = 10.0, motion.t
+    x = x0 * np.cos(w * t) + v0 / w * np.sin(w * t) + F * t * np.sin(w * t) / (2 * m * w)
+    assert np.allclose(motion.x, x, rtol=1e-9, atol=1e-12)
+    assert np.allclose(m * motion.a + k * motion.x, F * np.cos(w * t), atol=1e-9)
+    v = -x0 * w * np.sin(w * t) + v0 * np.cos(w * t) + F * (np.sin(w * t) + w * t * np.cos(w * t)) / (2 * m * w)
+    assert np.allclose(motion.v, v, rtol=1e-9, atol=1e-12)
+
+
+def test_two_undamped_masses_driven_at_a_mode_grow_as_an_integration_says() -> None:
+    """Two equal masses on mounts k, coupled by kc: the in-phase mode is at √(k/m) = 10 rad/s;
+    driven there, under a force and under base motion, against a direct integration."""
+    from springnet.pipeline import response
+
+    for drive, F in (("force: {amplitude: 3, at: b}", np.array([0.0, 3.0])), ("base: {displacement: 1 mm}", None)):
+        text = textwrap.dedent(
+            f"""\
+            masses: {{a: 10, b: 10}}
+            springs: [[ground, a, 1000], [ground, b, 1000], [a, b, 250]]
+            initial: {{a: {{x0: 0.002}}}}
+            excitation: {{{drive}, frequency: '10 rad/s'}}
+            """
+        )
+        (result,) = solve_text(text, "r.yaml")
+        motion = response(result, duration=4.0, points=200)
+        assert "grows as t" in motion.motion
+        K = np.array([[1250.0, -250.0], [-250.0, 1250.0]])
+        force = F if F is not None else np.array([1000.0, 1000.0]) * 1e-3  # K_g·y
+        expected = integrated(np.eye(2) * 10, np.zeros((2, 2)), K, force, 10.0, np.array([0.002, 0.0]), motion.t)
+        assert np.allclose(motion.x, expected, rtol=1e-7, atol=1e-9)
+        assert np.abs(motion.x[-1]).max() > 5 * np.abs(motion.x[:20]).max()  # it grows
+
+
+def test_a_dampers_blind_spot_at_resonance_is_refused_clearly() -> None:
+    """A damper between two equal masses cannot touch their in-phase mode: driven there, the
+    motion grows, and springnet says why rather than sampling a wrong steady state."""
+    text = textwrap.dedent(
+        """\
+        masses: {a: 10, b: 10}
+        springs: [[ground, a, 1000], [ground, b, 1000], [a, b, 250]]
+        dampers: [[a, b, 5]]
+        excitation: {base: {displacement: 1 mm}, frequency: '10 rad/s'}
+        """
+    )
+    done = runner.invoke(app, ["response", "-", "--duration", "1"], input=text)
+    assert done.exit_code != 0
+    assert "<stdin>:1: driven at the frequency of a mode that its dampers do not reach" in done.stderr
