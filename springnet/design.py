@@ -8,6 +8,9 @@ A parameter is a value in the input as the user wrote it: a spring's or damper's
 building the system again from its input with that one value changed, so every derived
 quantity (the parallel-axis inertia, a shaft's stiffness, a shape's inertia, a mass from
 a weight) follows, with every check the loader makes.
+
+A system of several masses is varied the same way (a mass by its path, ``masses.m2``); its
+fundamental (the first mode that is not rigid-body) stands for its frequency and damping.
 """
 
 from __future__ import annotations
@@ -22,8 +25,8 @@ from typing import Any
 
 from .errors import InputError, SpringnetError, UnsolvableError
 from .loader import FIELD_DIMENSIONS, INERTIA_KEYS, TOP_LEVEL, edges_of
-from .model import Pendulum, Result, System
-from .pipeline import solve_system
+from .model import ModalResult, MultiMass, Pendulum, Result, System
+from .pipeline import solve_several, solve_system
 
 Path = tuple[str | int, ...]
 
@@ -49,10 +52,14 @@ def _edge_names(items: list[Any], prefix: str) -> list[str | None]:
     return names
 
 
-def parameters(system: System | Pendulum) -> list[str]:
+def parameters(system: System | Pendulum | MultiMass) -> list[str]:
     """What ``--vary`` can name in ``system`` (paths to any number besides)."""
     names = list(TOP_LEVEL[system.kind])
-    if isinstance(system, System):
+    if isinstance(system, MultiMass):
+        key = "inertias" if system.kind == "torsional" else "masses"
+        names = [f"{key}.{node}" for node, _ in system.masses]
+        names += [s.name for s in system.springs if math.isfinite(s.k)] + [d.name for d in system.dampers]
+    elif isinstance(system, System):
         names += [s.name for s in system.springs if math.isfinite(s.k)] + [d.name for d in system.dampers]
         if system.kind == "translational":
             names.remove("weight" if "weight" not in _given(system) else "mass")
@@ -62,20 +69,20 @@ def parameters(system: System | Pendulum) -> list[str]:
     return names
 
 
-def _given(system: System | Pendulum) -> set[str]:
+def _given(system: System | Pendulum | MultiMass) -> set[str]:
     if system.origin is None:
         return set()
     data = system.origin.data()
     return set(data) if isinstance(data, dict) else set()
 
 
-def _error(system: System | Pendulum, message: str) -> InputError:
+def _error(system: System | Pendulum | MultiMass, message: str) -> InputError:
     """An error about varying ``system``, at the system's line."""
     line = system.line if system.line is not None else system.locate() if system.locate is not None else None
     return InputError(message, file=system.file, line=line)
 
 
-def _unknown(system: System | Pendulum, name: str) -> InputError:
+def _unknown(system: System | Pendulum | MultiMass, name: str) -> InputError:
     import difflib
 
     names = parameters(system)
@@ -104,7 +111,7 @@ def _split(name: str) -> list[str | int] | None:
     return parts
 
 
-def resolve(system: System | Pendulum, data: Any, name: str) -> Parameter:
+def resolve(system: System | Pendulum | MultiMass, data: Any, name: str) -> Parameter:
     """Where ``name`` is in the system's input ``data``; an :class:`InputError` otherwise."""
     kind = system.kind
     if not isinstance(data, dict):
@@ -128,6 +135,8 @@ def resolve(system: System | Pendulum, data: Any, name: str) -> Parameter:
         elif _value_at(item, value_key) == "rigid":
             raise _error(system, f"{name} is a rigid link: it has no stiffness to vary")
         return Parameter(name, (key, i, value_key), edges_of(key, kind).dimension, edge=key)
+    if name in TOP_LEVEL[kind] and isinstance(system, MultiMass):
+        raise _unknown(system, name)  # a system of several masses has no one mass, weight or inertia
     if name in TOP_LEVEL[kind]:
         dimension = FIELD_DIMENSIONS[name]
         top = data.get(name)
@@ -149,7 +158,9 @@ def resolve(system: System | Pendulum, data: Any, name: str) -> Parameter:
         and not isinstance(_value_at(data, tuple(parts)), bool)
     ):
         last = parts[-1]
-        if last == "value":
+        if parts[0] in ("masses", "inertias") and len(parts) in (2, 3) and parts[2:] in ([], ["value"]):
+            dimension = FIELD_DIMENSIONS["inertia" if parts[0] == "inertias" else "mass"]
+        elif last == "value":
             parent = parts[-2] if len(parts) > 1 else ""
             dimension = FIELD_DIMENSIONS.get(str(parent), "") if parent in ("mass", "weight", "inertia") else ""
         elif parts[0] in ("springs", "dampers") and last in (edges_of(str(parts[0]), kind).value, 2):
@@ -181,7 +192,7 @@ class Variation:
     the system with the value changed (0 removes a spring or damper: an absent edge).
     """
 
-    def __init__(self, system: System | Pendulum, name: str) -> None:
+    def __init__(self, system: System | Pendulum | MultiMass, name: str) -> None:
         if system.origin is None:
             raise _error(system, f"{system.name} was not read from an input, so it cannot be varied")
         self.system = system
@@ -203,12 +214,13 @@ class Variation:
         value = _value_at(self._data, p.path)
         if p.name == "mass" and value is None:  # given as a weight
             return float(system.mass)  # type: ignore[arg-type]
-        if p.name == "gravity" and value is None and system.gravity is not None:  # a pendulum's default g
-            return float(system.gravity)
+        gravity = getattr(system, "gravity", None)
+        if p.name == "gravity" and value is None and gravity is not None:  # a pendulum's default g
+            return float(gravity)
         if p.name == "weight" and value is None:  # given as a mass: W = m·g
             from .loader import STANDARD_GRAVITY
 
-            g = system.gravity if system.gravity is not None else STANDARD_GRAVITY
+            g = gravity if gravity is not None else STANDARD_GRAVITY
             return float(system.mass) * g  # type: ignore[arg-type]
         if isinstance(value, str):
             from .units import UnitError, to_si
@@ -238,7 +250,7 @@ class Variation:
             prefix = "k" if p.edge == "springs" else "c"
             self.parameter = Parameter(p.name, (p.edge, p.path[1], prefix), p.dimension, p.edge, p.monotonic)
 
-    def at(self, value: float) -> System | Pendulum:
+    def at(self, value: float) -> System | Pendulum | MultiMass:
         """The system with the parameter at ``value`` (SI), checked as the loader checks it."""
         p = self.parameter
         data = self._copy()
@@ -273,7 +285,7 @@ class Variation:
         return copy.deepcopy(self._data)
 
 
-def vary(system: System | Pendulum, parameter: str, value: float) -> System | Pendulum:
+def vary(system: System | Pendulum | MultiMass, parameter: str, value: float) -> System | Pendulum | MultiMass:
     """``system`` built again from its input with ``parameter`` at ``value`` (SI)."""
     return Variation(system, parameter).at(value)
 
@@ -348,39 +360,58 @@ class Point:
     """One system solved at one value of the parameter (``error`` when it could not be)."""
 
     value: float
-    result: Result | None
+    result: Result | ModalResult | None
     error: str | None = None
     undamped: bool = False  # a damper swept to 0 left no damping: ζ = 0
 
     def row(self, parameter: str) -> dict[str, Any]:
         out: dict[str, Any] = {parameter: self.value}
         r = self.result
-        out["keq"] = r.reduction.keq if r is not None and r.reduction is not None else None
-        out["frequency"] = r.oscillation.frequency if r is not None else None
-        if r is not None and r.damping is not None:
-            out["damping_ratio"] = r.damping.ratio
-        else:
-            out["damping_ratio"] = 0.0 if self.undamped else None
+        out["keq"] = r.reduction.keq if isinstance(r, Result) and r.reduction is not None else None
+        out["frequency"] = frequency_of(r) if r is not None else None
+        ratio = ratio_of(r) if r is not None else None
+        out["damping_ratio"] = ratio if ratio is not None else 0.0 if self.undamped else None
         out["error"] = self.error
         return out
 
 
-def _solve(variation: Variation, value: float) -> Result:
+def solve_any(system: System | Pendulum | MultiMass) -> Result | ModalResult:
+    """One system solved, of one mass or several."""
+    return solve_several(system) if isinstance(system, MultiMass) else solve_system(system)
+
+
+def frequency_of(r: Result | ModalResult) -> float | None:
+    """f (Hz): of the one mass, or of the fundamental (``None`` when every mode is rigid)."""
+    if isinstance(r, ModalResult):
+        first = r.fundamental
+        return first.frequency if first is not None else None
+    return r.oscillation.frequency
+
+
+def ratio_of(r: Result | ModalResult) -> float | None:
+    """ζ: of the one mass, or of the fundamental; ``None`` without damping."""
+    if isinstance(r, ModalResult):
+        first = r.fundamental
+        return first.damping_ratio if first is not None else None
+    return r.damping.ratio if r.damping is not None else None
+
+
+def _solve(variation: Variation, value: float) -> Result | ModalResult:
     """The system solved at ``value``; a damper removed (at 0) that left the others
     unable to join the mass to a support leaves no damping at all."""
     try:
-        return solve_system(variation.at(value))
+        return solve_any(variation.at(value))
     except UnsolvableError as exc:
         p = variation.parameter
         if p.edge != "dampers" or value != 0.0 or exc.field != "dampers":
             raise
         data = variation._copy()
         del data["dampers"]
-        return solve_system(variation._origin.build(data))
+        return solve_any(variation._origin.build(data))
 
 
 def sweep(
-    system: System | Pendulum, parameter: str, values: list[float], variation: Variation | None = None
+    system: System | Pendulum | MultiMass, parameter: str, values: list[float], variation: Variation | None = None
 ) -> Iterator[Point]:
     """The system solved at each value; a value it cannot be solved at is a point with an error.
 
@@ -397,7 +428,7 @@ def _sweep(variation: Variation, values: list[float]) -> Iterator[Point]:
         except SpringnetError as exc:
             yield Point(value, None, exc.message)
             continue
-        yield Point(value, result, undamped=result.damping is None and variation.parameter.edge == "dampers")
+        yield Point(value, result, undamped=ratio_of(result) is None and variation.parameter.edge == "dampers")
 
 
 QUANTITIES = ("frequency", "period", "damping_ratio", "isolation")
@@ -435,7 +466,7 @@ SCAN_PER_OCTAVE = 4
 
 
 def design(
-    system: System | Pendulum,
+    system: System | Pendulum | MultiMass,
     parameter: str,
     target: float,
     quantity: str = "frequency",
@@ -474,16 +505,17 @@ def design(
 
     def measure(u: float) -> float | None:
         try:
-            r = solve_system(variation.at(math.exp(u)))
+            r = solve_any(variation.at(math.exp(u)))
         except (SpringnetError, OverflowError):
             return None
         if measured == "frequency":
-            return r.oscillation.frequency
+            return frequency_of(r)
         if measured == "isolation":
             return _isolation(r, running)
-        if r.damping is None:
+        ratio = ratio_of(r)
+        if ratio is None:
             raise _error(system, "it has no dampers: it has no damping ratio to design for")
-        return r.damping.ratio
+        return ratio
 
     u0 = math.log(start)
     f0 = measure(u0)
@@ -512,11 +544,15 @@ def design(
     return out
 
 
-def _isolation(r: Result, running: float | None) -> float | None:
-    """1 − T of the force a one-mass system passes to its supports at ``running`` Hz (the
-    closed form); ``None`` at an undamped resonance."""
+def _isolation(r: Result | ModalResult, running: float | None) -> float | None:
+    """1 − T at ``running`` Hz; ``None`` at an undamped resonance. One mass: of the force it
+    passes to its supports (the closed form). Several: of the force under a force (the
+    excitation's, else at the first mass); under motion of the supports, the least
+    isolated mass's (the largest |X|/|Y|)."""
     from .forced import Resonance, one_mass
 
+    if isinstance(r, ModalResult):
+        return _isolation_of_several(r, running)
     if r.reduction is None or running is None:
         return None
     c = r.damping.c if r.damping is not None else 0.0
@@ -524,6 +560,21 @@ def _isolation(r: Result, running: float | None) -> float | None:
         _, _, T = one_mass(r.reduction.keq, r.system.mass, c, 2.0 * math.pi * running)
     except (Resonance, ZeroDivisionError, OverflowError, ValueError):
         return None
+    return 1.0 - T if math.isfinite(T) else None
+
+
+def _isolation_of_several(r: ModalResult, running: float | None) -> float | None:
+    from .forced import Resonance
+    from .pipeline import _drive_nodes, _driven, forced_network
+
+    if running is None:
+        return None
+    nodes, excitation = _drive_nodes(r)
+    try:
+        steady, Y = _driven(forced_network(r), nodes, excitation, running, unit=True)
+    except (Resonance, UnsolvableError, ZeroDivisionError, OverflowError, ValueError):
+        return None
+    T = abs(steady.transmitted) if Y is None else max(abs(x) for x in steady.displacement)
     return 1.0 - T if math.isfinite(T) else None
 
 

@@ -510,7 +510,7 @@ def _forced_motion(result: Result | ModalResult, excitation: Any, duration: floa
     import numpy as np
 
     from . import forced
-    from .modes import FREE_RESPONSE_MAX, free_response
+    from .modes import FREE_RESPONSE_MAX
 
     system = result.system
     nodes, _ = _drive_nodes(result)

@@ -215,8 +215,9 @@ def sweep(
     if chart is not None:
         picture_path(chart, files)
         names = PerSystem(chart)
-    results, code = _solved(files, only, strict, done="swept")
-    plans: list[tuple[Result, Variation, str, list[float]]] = []  # each system, varied, its dimension, its values
+    results, code = _solved_all(files, only, strict)
+    # each system, varied, its dimension, its values
+    plans: list[tuple[Result | ModalResult, Variation, str, list[float]]] = []
     for r in results:
         try:
             variation = Variation(r.system, parameter)
@@ -266,7 +267,7 @@ def sweep(
     raise typer.Exit(code)
 
 
-def _about(r: Result, exc: SpringnetError) -> str:
+def _about(r: Result | ModalResult, exc: SpringnetError) -> str:
     """A sweep's or design's failure for one system: ``file:line: name: message``."""
     system = r.system
     line = exc.line if exc.line is not None else system.line
@@ -386,7 +387,7 @@ def design(
         goal, quantity = float(target_ratio), "damping_ratio"  # type: ignore[arg-type]
         if not (math.isfinite(goal) and goal > 0):
             bad_value("--target-ratio", f"must be a positive finite number, got {target_ratio}")
-    results, code = _solved(files, only, strict, done="designed")
+    results, code = _solved_all(files, only, strict)
     rows: list[dict[str, Any]] = []
     dimensions: dict[str, str] = {}
     for r in progress_of(results, len(results), "design"):
