@@ -53,7 +53,11 @@ def parameters(system: System | Pendulum) -> list[str]:
     """What ``--vary`` can name in ``system`` (paths to any number besides)."""
     names = list(TOP_LEVEL[system.kind])
     if isinstance(system, System):
-        names += [s.name for s in system.springs if math.isfinite(s.k)] + [d.name for d in system.dampers]
+        if system.static_deflection is not None:  # its one spring is k = m·g/δ: δ is what the input gives
+            names.append("static_deflection")
+        else:
+            names += [s.name for s in system.springs if math.isfinite(s.k)]
+        names += [d.name for d in system.dampers]
         if system.kind == "translational":
             names.remove("weight" if "weight" not in _given(system) else "mass")
     else:

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from fractions import Fraction
 from functools import lru_cache
 from typing import Any, NamedTuple
@@ -218,6 +218,85 @@ def damping(restoring: float, inertia: float, c: float) -> Damping:
         log_decrement=2.0 * math.pi * ratio / root,
         root=root,
     )
+
+
+def damping_from_ratio(restoring: float, inertia: float, ratio: float) -> Damping:
+    """The damping of a given ratio ζ: c = 2ζ√(k·m) = ζ·c_c, then :func:`damping` of it.
+
+    Raises :class:`UnsolvableError` when c is beyond the range of floats, or below the
+    normal floats (ζ and √(k·m) some 300 orders of magnitude from 1).
+    """
+    k, m = restoring, inertia
+    if _MODERATE[0] <= min(k, m, ratio) and max(k, m, ratio) <= _MODERATE[1]:
+        c = 2.0 * ratio * math.sqrt(k * m)  # as damping() forms √(k·m): ζ comes back to the last place
+    else:
+        c = _figure(_monomial(2.0, (ratio, 1), (k, 0.5), (m, 0.5)), "the damping coefficient c = 2ζ√(k·m)")
+    return replace(damping(k, m, c), ratio=ratio)  # ζ as given, not c/c_c rounded twice
+
+
+def _held(part: _Part, what: str, beyond: list[str]) -> float | None:
+    """``part`` as a float, or ``None`` (``what`` added to ``beyond``) past the floats."""
+    try:
+        return _finite(part, what)
+    except UnsolvableError:
+        beyond.append(what)
+        return None
+
+
+def kinematics(motion: Motion, restoring: float) -> tuple[Motion, tuple[str, ...]]:
+    """``motion`` with the course's kinematics (§2.3) of x = A cos(ω₀t − φ): the velocity
+    amplitude ω₀A, the acceleration amplitude ω₀²A and the total energy ½·k·A²; and what
+    of them is beyond the range of floats, left out (a secondary figure is no reason to
+    fail a system that has every other).
+
+    Underdamped, x = A e^(−βt) cos(ω_d t − φ): its velocity and acceleration are
+    ω₀A e^(−βt) and ω₀²A e^(−βt) times a cosine (√(β² + ω_d²) = ω₀), so the same three are
+    the envelopes' values at t = 0; the energy ½kx² + ½mx'² of the damped motion swings
+    between (1 − ζ) and (1 + ζ) times ½kA²e^(−2βt). Critically and overdamped motions have
+    no amplitude: ``motion`` as it is.
+    """
+    if motion.amplitude is None:
+        return motion, ()
+    w, a = _part(motion.omega), _part(motion.amplitude)
+    beyond: list[str] = []
+    energy = _monomial(0.5, (restoring, 1), (motion.amplitude, 1), (motion.amplitude, 1))
+    found = replace(
+        motion,
+        velocity_amplitude=_held(_mul(w, a), "the velocity amplitude ω·A", beyond),
+        acceleration_amplitude=_held(_mul(_mul(w, w), a), "the acceleration amplitude ω²·A", beyond),
+        total_energy=_held(energy, "the total energy ½·k·A²", beyond),
+    )
+    return found, tuple(beyond)
+
+
+def pendulum_kinematics(
+    motion: Motion, omega0: float, theta0: float, rate0: float, restoring: float | None = None
+) -> tuple[Motion, tuple[str, ...]]:
+    """``motion`` (the small-angle one) with the kinematics of the pendulum's true swing to
+    ±θ₀, by its energy: the largest angular speed, 2ω₀·sin(θ₀/2) (at the bottom), the
+    largest angular acceleration, ω₀²·sin θ₀ (at the turning points; ω₀² at θ = ±90° for a
+    swing past them), and, given the restoring coefficient m·g·r of a compound pendulum,
+    its energy m·g·r·(1 − cos θ₀) = 2·m·g·r·sin²(θ₀/2); and what of them is beyond the
+    floats, left out. A simple pendulum's energy needs its mass, which its input does not
+    give: none. At small θ₀ these are ω₀θ₀, ω₀²θ₀ and ½·m·g·r·θ₀², the linear system's.
+    """
+    swing = pendulum_swing(omega0, theta0, rate0)
+    k, kc = swing.modulus, swing.complement
+    w = _part(omega0)
+    sine = 2.0 * k * kc if k < math.sqrt(0.5) else 1.0  # sin θ₀ = 2 sin(θ₀/2) cos(θ₀/2)
+    beyond: list[str] = []
+    energy = None
+    if restoring is not None:
+        energy = _held(_monomial(2.0, (restoring, 1), (k, 1), (k, 1)), "the energy m·g·r·(1 − cos θ₀)", beyond)
+    found = replace(
+        motion,
+        velocity_amplitude=_held(_mul(w, _part(2.0 * k)), "the largest angular speed 2ω₀·sin(θ₀/2)", beyond),
+        acceleration_amplitude=_held(
+            _mul(_mul(w, w), _part(sine)), "the largest angular acceleration ω₀²·sin θ₀", beyond
+        ),
+        total_energy=energy,
+    )
+    return found, tuple(beyond)
 
 
 def free_motion(omega0: float, x0: float, v0: float, damped: Damping | None = None) -> Motion:

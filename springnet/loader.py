@@ -16,7 +16,7 @@ from typing import Any
 
 from . import yamlio
 from .errors import FieldError, InputError, SpringnetError, clipped
-from .model import Excitation, Failure, MultiMass, Pendulum, Spring, System
+from .model import DampingGiven, Excitation, Failure, MultiMass, Pendulum, Spring, System
 from .perf import no_gc
 from .yamlio import field_name
 
@@ -35,6 +35,7 @@ KINDS: dict[str, tuple[str, ...]] = {
         "masses",
         "ground",
         "springs",
+        "static_deflection",
         "dampers",
         "damping",
         "force",
@@ -91,6 +92,7 @@ FIELD_DIMENSIONS: dict[str, str] = {
     "inertia_cm": "moment of inertia",
     "radius_of_gyration_pivot": "length",
     "radius_of_gyration_cm": "length",
+    "static_deflection": "length",
 }
 
 #: The top-level quantities of each kind (their dimensions in :data:`FIELD_DIMENSIONS`).
@@ -611,6 +613,12 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
             raise sub.error(
                 (wrong,), f"a {kind} system has {right!r}; {wrong!r} is for a {other} one ('kind: {other}')", key=True
             )
+    if "static_deflection" in data and kind != "translational":
+        raise sub.error(
+            ("static_deflection",),
+            f"static_deflection (k = m·g/δ) is for a mass on springs under gravity, not a {kind} system",
+            key=True,
+        )
     _check_keys(sub, (), data, KINDS[kind])
     given = data.get("name")
     name = _node(sub, ("name",), given, "a system's name") if given is not None else f"{_stem(sub.file)}#{number}"
@@ -626,10 +634,11 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
         return _pendulum(sub, data, name, kind, where)
     if ("inertias" if kind == "torsional" else "masses") in data:
         return _several(sub, data, name, kind, where)
-    if "damping" in data:
+    if "damping" in data and "dampers" in data:
         raise sub.error(
             ("damping",),
-            "a damping model is for several masses ('masses:'); one mass takes its damping from 'dampers'",
+            "give 'dampers' or 'damping', not both: 'damping' gives the whole "
+            f"c = 2ζ√(keq·{'J' if kind == 'torsional' else 'm'})",
             key=True,
         )
     gravity: float | None = None  # a rotor's torque from gravity is not modelled
@@ -648,13 +657,18 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
         raise sub.error(
             place, f"node {at!r} holds the mass and is also a support: a mass fixed to the ground cannot move"
         )
-    springs = _springs(sub, data, spring_kind)
+    deflection = None
+    if "static_deflection" in data:
+        gravity = gravity if gravity is not None else STANDARD_GRAVITY
+        springs, deflection = _static_deflection(sub, data, mass, at, ground, gravity)
+    else:
+        springs = _springs(sub, data, spring_kind)
     torsional = kind == "torsional"
     dampers = _springs(sub, data, TORSION_DAMPERS if torsional else DAMPERS) if "dampers" in data else ()
     if _may_hide_controls(sub):
         _printable(sub, name, at, ground, springs, dampers)
     one = (mass, at, ground, springs, dampers, _initial(sub, data, rotational=torsional), gravity)
-    return _one_mass(sub, data, name, kind, where, *one)
+    return _one_mass(sub, data, name, kind, where, *one, static_deflection=deflection)
 
 
 def _one_mass(
@@ -670,9 +684,10 @@ def _one_mass(
     dampers: tuple[Spring, ...],
     initial: tuple[float, float] | None,
     gravity: float | None,
+    static_deflection: float | None = None,
 ) -> System:
-    """A one-mass system, its static force and excitation read here (from ``mass:`` or a
-    ``masses:`` of one entry alike)."""
+    """A one-mass system, its static force, excitation and ``damping:`` read here (from
+    ``mass:`` or a ``masses:`` of one entry alike)."""
     torsional = kind == "torsional"
     force = _force(sub, data["force"], "torque" if torsional else "force") if "force" in data else 1.0
     return System(
@@ -687,8 +702,25 @@ def _one_mass(
         initial=initial,
         gravity=gravity,
         excitation=_excitation(sub, data, [at], torsional) if "excitation" in data else None,
+        static_deflection=static_deflection,
+        damping=_damping_given(sub, data["damping"], one=True) if "damping" in data else None,
         **where,
     )
+
+
+def _static_deflection(
+    sub: _Document, data: dict[str, Any], mass: float, at: str, ground: tuple[str, ...], gravity: float
+) -> tuple[tuple[Spring, ...], float]:
+    """``static_deflection: δ`` in place of the springs: the one spring k = m·g/δ (named
+    k1) that sags by δ under the mass's weight, from the mass to the supports; and δ."""
+    path: Path = ("static_deflection",)
+    if "springs" in data:
+        raise sub.error(
+            path, "give 'springs' or 'static_deflection', not both: k = m·g/δ stands for the springs", key=True
+        )
+    delta = _positive(sub, path, data["static_deflection"], "the static deflection", dimension="length")
+    k = _in_range(sub, path, mass * gravity / delta, "the stiffness m·g/δ")
+    return (Spring("k1", at, ground[0], k),), delta
 
 
 def _several(sub: _Document, data: dict[str, Any], name: str, kind: str, where: dict[str, Any]) -> System | MultiMass:
@@ -700,6 +732,13 @@ def _several(sub: _Document, data: dict[str, Any], name: str, kind: str, where: 
     for single in ("inertia",) if torsional else ("mass", "weight"):
         if single in data:
             raise sub.error((single,), f"give {single!r} or {key!r}, not both", key=True)
+    if "static_deflection" in data:
+        raise sub.error(
+            ("static_deflection",),
+            "static_deflection (k = m·g/δ) stands for the springs of one mass ('mass:'): "
+            "several masses need their springs",
+            key=True,
+        )
     value = data[key]
     example = "{rotor1: 0.02, rotor2: {disc: {mass: 2, radius: 0.1}}}" if torsional else "{floor1: 2000, floor2: 1.5 t}"
     if not isinstance(value, dict) or not value:
@@ -867,12 +906,87 @@ def _ratio(sub: _Document, path: Path, value: Any) -> float:
     return z
 
 
+#: The forms of ``damping:`` that give a damping ratio ζ (one mass: c = 2ζ√(keq·m);
+#: several masses: ζ of every mode, as ``{modal: ζ}``).
+_RATIO_KEYS = ("ratio", "log_decrement", "amplitude_ratio", "cycles")
+_RATIO_FORMS = "{ratio: 0.05}, {log_decrement: 0.3} or {amplitude_ratio: 0.5, cycles: 3}"
+
+
+def _damping_given(sub: _Document, value: Any, *, one: bool) -> DampingGiven:
+    """ζ from ``damping:`` given as a ratio, a logarithmic decrement δ = ln(x_n/x_{n+1})
+    (ζ = δ/√(4π² + δ²)) or the ratio x_{n+N}/x_n of two amplitudes N cycles apart
+    (δ = ln(1/ratio)/N). ``one``: of one mass, which also takes ``{modal: ζ}`` as its ratio
+    and needs ζ > 0 (c > 0, as a damper's); several masses take ζ = 0 as ``modal`` does."""
+    path: Path = ("damping",)
+    if not isinstance(value, dict) or not value:
+        extra = ", or 'dampers'" if one else f", or a model: {_DAMPING_FORMS}"
+        raise sub.error(path, f"give the damping as {_RATIO_FORMS}{extra}; got {_shown(value)}")
+    forms = [k for k in ("ratio", "modal", "log_decrement", "amplitude_ratio", "rayleigh") if k in value]
+    if len(forms) > 1:
+        raise sub.error(
+            (*path, forms[1]), f"give one form of damping, not both {forms[0]!r} and {forms[1]!r}", key=True
+        )
+    if one and forms == ["rayleigh"]:
+        raise sub.error(
+            (*path, "rayleigh"),
+            f"Rayleigh damping (C = αM + βK) is for several masses ('masses:'); one mass takes {_RATIO_FORMS}, "
+            "or 'dampers'",
+            key=True,
+        )
+    _check_keys(sub, path, value, ("ratio", "modal", "log_decrement", "amplitude_ratio", "cycles"))
+    if not forms:
+        raise sub.error((*path, "cycles"), f"cycles goes with amplitude_ratio: {_RATIO_FORMS}", key=True)
+    (form,) = forms
+    where: Path = (*path, form)
+    if "cycles" in value and form != "amplitude_ratio":
+        raise sub.error((*path, "cycles"), f"cycles goes with amplitude_ratio, not {form}", key=True)
+    if form in ("ratio", "modal"):
+        z = _ratio(sub, where, value[form])
+        if one and z == 0.0:
+            raise sub.error(where, "a damping ratio of 0 is no damping: leave 'damping' out, or give ζ > 0")
+        return DampingGiven(z, (("ratio", z),))
+    if form == "log_decrement":
+        delta = _finite(sub, where, value[form], "a logarithmic decrement")
+        if delta <= 0.0:
+            raise sub.error(
+                where, f"a logarithmic decrement δ = ln(x_n/x_(n+1)) of a decaying motion is positive, got {delta!r}"
+            )
+        return DampingGiven(_decrement_ratio(sub, where, delta, one), (("log_decrement", delta),))
+    ratio = _finite(sub, where, value[form], "an amplitude ratio")
+    if not 0.0 < ratio < 1.0:
+        hint = f" (did you mean {1.0 / ratio:.6g}, the later over the earlier?)" if ratio > 1.0 else ""
+        raise sub.error(
+            where,
+            f"amplitude_ratio is x_(n+N)/x_n, the later amplitude over the earlier: a decay is between 0 and 1, "
+            f"got {ratio!r}{hint}",
+        )
+    if "cycles" not in value:
+        raise sub.error(path, "give the cycles the amplitude falls over, e.g. {amplitude_ratio: 0.5, cycles: 3}")
+    cycles = _positive(sub, (*path, "cycles"), value["cycles"], "cycles")
+    delta = -math.log(ratio) / cycles  # ln(x_n/x_(n+N)) = N·δ
+    if not math.isfinite(delta):
+        raise sub.error(
+            (*path, "cycles"), "the logarithmic decrement ln(1/amplitude_ratio)/cycles is beyond the floats"
+        )
+    return DampingGiven(_decrement_ratio(sub, where, delta, one), (("amplitude_ratio", ratio), ("cycles", cycles)))
+
+
+def _decrement_ratio(sub: _Document, path: Path, delta: float, one: bool) -> float:
+    """ζ = δ/√(4π² + δ²), the inverse of δ = 2πζ/√(1 − ζ²): below 1 for every δ."""
+    z = delta / math.hypot(2.0 * math.pi, delta)
+    if one and z == 0.0:
+        raise sub.error(path, f"a logarithmic decrement of {delta!r} is a damping ratio below the floats: no damping")
+    return z
+
+
 def _damping_model(sub: _Document, data: dict[str, Any]) -> tuple[Any, ...] | None:
     """``("modal", ζ)``, ``("rayleigh", α, β)`` or ``("rayleigh-band", ζ, ω1, ω2)`` (ζ at
     both ω) from ``damping:``, or ``None``."""
     if "damping" not in data:
         return None
     value = data["damping"]
+    if isinstance(value, dict) and any(k in value for k in _RATIO_KEYS):
+        return ("modal", _damping_given(sub, value, one=False).ratio)  # one damping key, one design
     if not isinstance(value, dict) or len(value) != 1:
         raise sub.error(("damping",), f"give one damping model: {_DAMPING_FORMS}; got {_shown(value)}")
     _check_keys(sub, ("damping",), value, ("modal", "rayleigh"))

@@ -37,6 +37,15 @@ class Excitation:
     frequency: float | None = None
 
 
+class DampingGiven(NamedTuple):
+    """A one-mass system's ``damping:``: the damping ratio ζ it comes to, and the input's
+    form with its numbers, e.g. ``(("log_decrement", 0.3),)`` or
+    ``(("amplitude_ratio", 0.5), ("cycles", 3.0))``. c = 2ζ√(keq·m) is found once keq is."""
+
+    ratio: float
+    given: tuple[tuple[str, float], ...]
+
+
 @dataclass(frozen=True, slots=True)
 class System:
     """One inertia on a network of springs, as the input describes it.
@@ -45,7 +54,9 @@ class System:
     rotor's moment of inertia in kg·m² on torsional springs in N·m/rad): ``mass`` holds the
     inertia either way, at node ``mass_node``. ``ground`` lists the fixed supports; all of
     them are one fixed node. ``dampers`` (N·s/m, or N·m·s/rad) are edges like the springs.
-    ``initial`` is (x0, v0), ``gravity`` (m/s²) gives the static deflection. ``source`` is
+    ``initial`` is (x0, v0), ``gravity`` (m/s²) gives the static deflection.
+    ``static_deflection`` (m) is set when the input gave it in place of the springs (the one
+    spring k = m·g/δ); ``damping`` when it gave ``damping:`` in place of dampers. ``source`` is
     ``file#n`` (the n-th system in the file), ``line`` the line where the system starts;
     where finding that line costs a second parse, ``locate(path)`` finds it on demand
     instead, for the system (``path=()``) or any part of it (``("dampers", 2)``).
@@ -67,6 +78,8 @@ class System:
     locate: Callable[..., int | None] | None = field(default=None, compare=False, repr=False)
     origin: Any = field(default=None, compare=False, repr=False)  # loader.Origin: to build it anew
     excitation: Excitation | None = None
+    static_deflection: float | None = None
+    damping: DampingGiven | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -229,6 +242,7 @@ class Damping:
     log_decrement: float | None = None
     steps: tuple[Step, ...] = ()
     unused: tuple[str, ...] = ()
+    given: tuple[tuple[str, float], ...] = ()  # from ``damping:`` (see DampingGiven), not dampers
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {
@@ -244,6 +258,8 @@ class Damping:
             out["damped_period"] = self.damped_period
             out["log_decrement"] = self.log_decrement
         out["quality_factor"] = self.quality_factor
+        if self.given:
+            out["damping_from"] = dict(self.given)
         return out
 
 
@@ -264,11 +280,21 @@ class Motion:
     amplitude: float | None = None
     phase: float | None = None
     constants: dict[str, float] | None = None
+    # The course's kinematics (§2.3), where there is an amplitude A: ω₀A, ω₀²A and ½·k·A²
+    # (see springnet.dynamics.kinematics); a pendulum's are those of its true swing.
+    velocity_amplitude: float | None = None
+    acceleration_amplitude: float | None = None
+    total_energy: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         if self.constants is not None:
             return {"constants": dict(self.constants)}
-        return {"amplitude": self.amplitude, "phase": self.phase}
+        out: dict[str, Any] = {"amplitude": self.amplitude, "phase": self.phase}
+        for key in ("velocity_amplitude", "acceleration_amplitude", "total_energy"):
+            value = getattr(self, key)
+            if value is not None:
+                out[key] = value
+        return out
 
 
 @dataclass(frozen=True, slots=True)

@@ -7,7 +7,17 @@ from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, replace
 from typing import Any
 
-from .dynamics import damping, free_motion, natural, pendulum_amplitude, period_at_amplitude, sample
+from .dynamics import (
+    damping,
+    damping_from_ratio,
+    free_motion,
+    kinematics,
+    natural,
+    pendulum_amplitude,
+    pendulum_kinematics,
+    period_at_amplitude,
+    sample,
+)
 from .errors import FreeBodyError, InputError, SpringnetError, StrictError, UnsolvableError, clipped
 from .loader import iter_systems
 from .model import (
@@ -159,17 +169,28 @@ def solve_system(system: System | Pendulum, options: Options | None = None) -> R
     oscillation = _natural(system, reduction.keq, system.mass, "mass" if system.kind == "translational" else "inertia")
     extra: dict[str, float] = {}
     notes: list[Note | str] = []
+    if system.static_deflection is not None and system.gravity is not None:
+        notes.append(
+            Note(
+                "k = m·g/δ = {0} from the static deflection δ = {1} (g = {2})",
+                ((reduction.keq, "stiffness"), (system.static_deflection, "length"), (system.gravity, "acceleration")),
+            )
+        )
     if system.gravity is not None:
         delta = system.mass * system.gravity / reduction.keq
         extra["static_deflection"] = delta
         notes.append(Note("under gravity the mass settles {0} lower; ω = √(g/δ)", ((delta, "length"),)))
         _representable(system, extra)
     damped = _damping(system, reduction) if system.dampers else None
+    if system.damping is not None:
+        damped = _given_damping(system, reduction)
+        notes.append(_given_damping_note(system, damped))
     idle_dampers = damped.unused if damped is not None else ()
     warnings = _warnings(system, reduction.unused, idle_dampers) if reduction.unused or idle_dampers else ()
     motion = None
     if system.initial is not None:
-        motion = free_motion(oscillation.omega, *system.initial, damped)
+        motion, beyond = kinematics(free_motion(oscillation.omega, *system.initial, damped), reduction.keq)
+        notes += [f"{what} is beyond the range of floating-point numbers: left out" for what in beyond]
     loads = formula = None
     if options.loads or options.sensitivity:
         from .loads import static_loads
@@ -312,6 +333,40 @@ def _damping(system: System, reduction: Reduction) -> Damping:
     return replace(found, steps=reduced.steps, unused=reduced.unused)
 
 
+def _given_damping(system: System, reduction: Reduction) -> Damping:
+    """The damping that ``damping:`` gives: c = 2ζ√(keq·m), and what it does."""
+    assert system.damping is not None
+    try:
+        found = damping_from_ratio(reduction.keq, system.mass, system.damping.ratio)
+    except UnsolvableError as exc:
+        raise UnsolvableError(
+            exc.message, file=system.file, line=_line_of(system, ("damping",)), field="damping"
+        ) from None
+    given = dict(system.damping.given)
+    if "log_decrement" in given and found.log_decrement is not None:
+        found = replace(found, log_decrement=given["log_decrement"])  # δ as given, not 2πζ/√(1 − ζ²) rounded
+    return replace(found, given=system.damping.given)
+
+
+def _given_damping_note(system: System, found: Damping) -> Note:
+    """How c came from ``damping:``: ζ (from δ, from the amplitude ratio), then c = 2ζ√(keq·m)."""
+    assert system.damping is not None
+    given, zeta = dict(system.damping.given), system.damping.ratio
+    torsional = system.kind == "torsional"
+    if "log_decrement" in given:
+        head = f"ζ = δ/√(4π² + δ²) = {zeta:.6g} from the logarithmic decrement δ = {given['log_decrement']:.6g}; "
+    elif "amplitude_ratio" in given:
+        ratio, cycles = given["amplitude_ratio"], given["cycles"]
+        head = (
+            f"the amplitude falls to {ratio:.6g} of itself in {cycles:.6g} cycles: δ = ln(1/{ratio:.6g})/{cycles:.6g} "
+            f"= {-math.log(ratio) / cycles:.6g}, ζ = δ/√(4π² + δ²) = {zeta:.6g}; "
+        )
+    else:
+        head = f"ζ = {zeta:.6g}: "
+    c = "torsional damping coefficient" if torsional else "damping coefficient"
+    return Note(head + f"c = 2ζ√(keq·{'J' if torsional else 'm'}) = {{0}}, {found.regime}", ((found.c, c),))
+
+
 def _node_name(node: Any) -> str:
     return "ground" if node is GROUND else str(node)
 
@@ -341,7 +396,11 @@ def _pendulum(p: Pendulum) -> Result:
                 ((theta, "angle"), (extra["period_at_amplitude"], "time")),
             )
         )
-        motion = free_motion(oscillation.omega, *p.initial)
+        restoring = p.restoring if p.kind == "compound" else None  # a simple pendulum's mass is not given
+        motion, beyond = pendulum_kinematics(
+            free_motion(oscillation.omega, *p.initial), oscillation.omega, *p.initial, restoring
+        )
+        notes += [f"{what} is beyond the range of floating-point numbers: left out" for what in beyond]
     _representable(p, extra)
     return Result(system=p, reduction=None, oscillation=oscillation, motion=motion, extra=extra, notes=tuple(notes))
 

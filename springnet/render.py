@@ -328,12 +328,29 @@ def _motion_text(units: Any) -> Callable[[Result], str]:
 def _motion_columns(rotational: bool, units: Any) -> list[Column]:
     x0, v0 = ("θ0", "θ'0") if rotational else ("x0", "v0")
     dims = ("angle", "angular velocity") if rotational else ("length", "velocity")
+    # The kinematics (ωA, ω²A) in the coordinate's unit over the time's, as JSON and response have them.
+    time, ft = _in("time", units)
+    coordinate, fx = _in(dims[0], units)
+    v, a = ("θ' amp", "θ'' amp") if rotational else ("v amp", "a amp")
     return [
         _NAME,
         (x0, dims[0], lambda r: r.motion.x0),
         (v0, dims[1], lambda r: r.motion.v0),
+        (f"{v} ({coordinate}/{time})", None, _scaled("velocity_amplitude", fx / ft)),
+        (f"{a} ({coordinate}/{time}²)", None, _scaled("acceleration_amplitude", fx / ft / ft)),
+        ("E", "energy", lambda r: r.motion.total_energy),
         ("motion (t in s)", None, _motion_text(units)),
     ]
+
+
+def _scaled(attr: str, factor: float) -> Callable[[Result], float | None]:
+    """A figure of the free motion, times ``factor`` (None where the motion has none)."""
+
+    def cell(r: Result) -> float | None:
+        value = getattr(r.motion, attr)
+        return None if value is None else value * factor
+
+    return cell
 
 
 Section = tuple[str | None, tuple[str, ...], list[list[str]]]

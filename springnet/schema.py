@@ -173,6 +173,39 @@ def _masses(what: str, value: dict[str, Any]) -> dict[str, Any]:
 
 
 RATIO = {"description": "a damping ratio ζ (0.02 is 2%)", "type": "number", "minimum": 0}
+
+
+def _form(key: str, value: dict[str, Any], **more: dict[str, Any]) -> dict[str, Any]:
+    """One form of ``damping:``: ``{key: value}`` (and the ``more`` keys it needs)."""
+    return {
+        "type": "object",
+        "properties": {key: value, **more},
+        "required": [key, *more],
+        "additionalProperties": False,
+    }
+
+
+RATIO_FORMS = [
+    _form("ratio", {**RATIO, "description": "a damping ratio ζ; 1 or more is critically or overdamped"}),
+    _form(
+        "log_decrement",
+        {
+            "description": "the logarithmic decrement δ = ln(x_n/x_(n+1)) = 2πζ/√(1 − ζ²)",
+            "type": "number",
+            "exclusiveMinimum": 0,
+        },
+    ),
+    _form(
+        "amplitude_ratio",
+        {
+            "description": "x_(n+N)/x_n, the later amplitude over the earlier: δ = ln(1/ratio)/N",
+            "type": "number",
+            "exclusiveMinimum": 0,
+            "exclusiveMaximum": 1,
+        },
+        cycles={"description": "N, the cycles between the two amplitudes", "type": "number", "exclusiveMinimum": 0},
+    ),
+]
 DAMPING_MODEL = {
     "description": "several masses: damping besides the dampers, of every mode ({modal: ζ}) or C = αM + βK "
     "({rayleigh: {alpha, beta}}, or {rayleigh: {ratio, between: [f1, f2]}}: ζ at both frequencies)",
@@ -198,6 +231,12 @@ DAMPING_MODEL = {
     "minProperties": 1,
     "maxProperties": 1,
     "additionalProperties": False,
+}
+DAMPING = {
+    "description": "damping by its ratio: {ratio: ζ}, {log_decrement: δ} or {amplitude_ratio, cycles} (one mass: "
+    "c = 2ζ√(keq·m), in place of dampers; several masses: ζ of every mode, as {modal: ζ}), or a model of "
+    "several masses' damping",
+    "oneOf": [*RATIO_FORMS, DAMPING_MODEL],
 }
 
 
@@ -269,8 +308,11 @@ def build() -> dict[str, Any]:
             "masses": _masses("masses", MASS),
             "ground": GROUND,
             "springs": _edges("k", "stiffness", "2 kN/m", rigid=True),
+            "static_deflection": _quantity(
+                "in place of springs: how far the mass sags under gravity, k = m·g/δ", "25 mm"
+            ),
             "dampers": _edges("c", "damping coefficient", "12 N*s/m"),
-            "damping": DAMPING_MODEL,
+            "damping": DAMPING,
             "force": _signed("the static force at the mass for --loads", "10 N"),
             "gravity": GRAVITY,
             "initial": _initials(False),
@@ -288,7 +330,7 @@ def build() -> dict[str, Any]:
             "ground": GROUND,
             "springs": _edges("k", "torsional stiffness", "50 N*m/rad", rigid=True, shaft=True),
             "dampers": _edges("c", "torsional damping coefficient", "0.5 N*m*s/rad"),
-            "damping": DAMPING_MODEL,
+            "damping": DAMPING,
             "force": _signed("the static torque at the rotor for --loads", "2 N*m"),
             "initial": _initials(True),
             "excitation": _excitation(True),
@@ -296,6 +338,7 @@ def build() -> dict[str, Any]:
         ["springs"],
     )
     torsional["oneOf"] = [{"required": ["inertia"]}, {"required": ["inertias"]}]
+    torsional["not"] = {"required": ["inertia", "damping", "dampers"]}
     pendulum = _system(
         "pendulum",
         {"length": _quantity("length", "1 m"), "gravity": GRAVITY, "initial": _initial(True)},
@@ -324,7 +367,13 @@ def build() -> dict[str, Any]:
     ]
     compound["required"] = [k for k in compound["required"] if k != "mass"]
     translational["oneOf"] = [{"required": ["mass"]}, {"required": ["weight"]}, {"required": ["masses"]}]
-    translational["required"] = [k for k in translational["required"] if k != "mass"]
+    translational["required"] = [k for k in translational["required"] if k not in ("mass", "springs")]
+    translational["allOf"] = [
+        {"oneOf": [{"required": ["springs"]}, {"required": ["static_deflection"]}]},
+        {"not": {"required": ["masses", "static_deflection"]}},
+        {"not": {"required": ["mass", "damping", "dampers"]}},
+        {"not": {"required": ["weight", "damping", "dampers"]}},
+    ]
     systems = [translational, torsional, pendulum, compound]
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",

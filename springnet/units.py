@@ -338,7 +338,12 @@ OUTPUT_KEYS = {
     "amplitude": ("length", "angle"),
     "phase": ("angle", "angle"),
     "amplitude_angle": ("angle", "angle"),
+    "total_energy": ("energy", "energy"),
 }
+
+#: The free motion's velocity and acceleration amplitudes, by their power of time: in the
+#: unit of the coordinate (length or angle) over the time unit, as ``response`` writes v and a.
+MOTION_RATES = {"velocity_amplitude": 1, "acceleration_amplitude": 2}
 
 #: The option that sets each dimension's output unit.
 OPTIONS = {
@@ -490,6 +495,11 @@ class OutputUnits:
             unit, factor = self.sensitivity(kind)
             out["sensitivity"] = {name: value * factor for name, value in out["sensitivity"].items()}
             units["sensitivity"] = unit
+        coordinate = "angle" if rotational else "length"
+        for key, power in MOTION_RATES.items():
+            if key in out and isinstance(out[key], float) and math.isfinite(out[key]):
+                out[key] = out[key] * self.factor(coordinate) / self.factor("time") ** power
+                units[key] = f"{self.unit(coordinate)}/{self.unit('time')}" + ("**2" if power == 2 else "")
         constants = out.get("constants")
         if isinstance(constants, dict):
             coordinate = "angle" if rotational else "length"

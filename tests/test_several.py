@@ -98,9 +98,9 @@ def test_one_entry_of_masses_is_the_one_mass_system() -> None:
             "mass nodes or a support",
         ),
         (
-            "mass: 1\nsprings: [[mass, ground, 1]]\ndamping: {modal: 0.1}\n",
-            "m.yaml:3: damping: a damping model is for several masses ('masses:'); "
-            "one mass takes its damping from 'dampers'",
+            "mass: 1\nsprings: [[mass, ground, 1]]\ndamping: {rayleigh: {alpha: 0.1}}\n",
+            "m.yaml:3: damping.rayleigh: Rayleigh damping (C = αM + βK) is for several masses ('masses:'); "
+            "one mass takes {ratio: 0.05}, {log_decrement: 0.3} or {amplitude_ratio: 0.5, cycles: 3}, or 'dampers'",
         ),
     ],
 )
