@@ -4,10 +4,12 @@ that parameter that give a target frequency, period or damping ratio.
 A parameter is a value in the input as the user wrote it: a spring's or damper's name
 (its k or c), a top-level quantity (``mass``, ``weight``, ``length``, ``gravity``,
 ``pivot_to_cm``, ``inertia_cm``, …) or the path of any number in the system
-(``inertia.disc.radius``, ``k1.shaft.d``, ``springs[2].k``). Each value is tried by
-building the system again from its input with that one value changed, so every derived
-quantity (the parallel-axis inertia, a shaft's stiffness, a shape's inertia, a mass from
-a weight) follows, with every check the loader makes.
+(``inertia.disc.radius``, ``k1.shaft.d``, ``k1.coil.n``, ``k2.beam.section.rectangle.h``,
+``k3.angle``, ``springs[2].k``). Each value is tried by building the system again from its
+input with that one value changed, so every derived quantity (the parallel-axis inertia,
+a shaft's or a coil's stiffness, a shape's inertia, a mass from a weight) follows, with
+every check the loader makes. Varying the k of a spring given as a part replaces the part
+by that k (its angle, if any, stays).
 """
 
 from __future__ import annotations
@@ -23,9 +25,14 @@ from typing import Any
 from .errors import InputError, SpringnetError, UnsolvableError
 from .loader import FIELD_DIMENSIONS, INERTIA_KEYS, TOP_LEVEL, edges_of
 from .model import Pendulum, Result, System
+from .parts import DIMENSIONS as PART_DIMENSIONS
+from .parts import PARTS, TORSION_PARTS
 from .pipeline import solve_system
 
 Path = tuple[str | int, ...]
+
+#: The keys of a spring that give its k as a part.
+_PART_KEYS = (*TORSION_PARTS, *PARTS)
 
 
 @dataclass(frozen=True)
@@ -123,8 +130,8 @@ def resolve(system: System | Pendulum, data: Any, name: str) -> Parameter:
         item = data[key][i]
         prefix = "k" if key == "springs" else "c"
         value_key: str | int = 2 if isinstance(item, list) else prefix
-        if isinstance(item, dict) and "shaft" in item:
-            value_key = "k"  # the shaft's κ itself: the shaft is replaced by it
+        if isinstance(item, dict) and any(part in item for part in _PART_KEYS):
+            value_key = "k"  # the part's k itself: the part is replaced by it
         elif _value_at(item, value_key) == "rigid":
             raise _error(system, f"{name} is a rigid link: it has no stiffness to vary")
         return Parameter(name, (key, i, value_key), edges_of(key, kind).dimension, edge=key)
@@ -154,11 +161,20 @@ def resolve(system: System | Pendulum, data: Any, name: str) -> Parameter:
             dimension = FIELD_DIMENSIONS.get(str(parent), "") if parent in ("mass", "weight", "inertia") else ""
         elif parts[0] in ("springs", "dampers") and last in (edges_of(str(parts[0]), kind).value, 2):
             dimension = edges_of(str(parts[0]), kind).dimension
+        elif parts[0] == "springs" and len(parts) == 3 and last == "angle":
+            dimension = "angle"
+        elif parts[0] == "springs" and len(parts) > 3 and parts[2] in _PART_KEYS:
+            dimension = PART_DIMENSIONS.get(str(last), "")
         else:
             dimension = FIELD_DIMENSIONS.get(str(last), "")
         if dimension:
-            on = str(parts[0]) if parts[0] in ("springs", "dampers") and len(parts) == 3 else None
-            return Parameter(name, tuple(parts), dimension, edge=on, monotonic=kind != "compound")
+            value_key = parts[0] in ("springs", "dampers") and len(parts) == 3 and last != "angle"
+            on = str(parts[0]) if value_key else None
+            # A beam's k falls and rises again as its load moves across its span.
+            across = (
+                parts[2:3] == ["beam"] and last == "at" and _value_at(data, (*parts[:3], "support")) != "cantilever"
+            )
+            return Parameter(name, tuple(parts), dimension, edge=on, monotonic=kind != "compound" and not across)
     raise _unknown(system, name)
 
 
@@ -195,8 +211,12 @@ class Variation:
         p, system = self.parameter, self.system
         if p.edge is not None:
             edges = system.springs if p.edge == "springs" else system.dampers  # type: ignore[union-attr]
+            name = _edge_names(self._data[p.edge], "k" if p.edge == "springs" else "c")[int(p.path[1])]
+            for part in system.parts if p.edge == "springs" else ():  # type: ignore[union-attr]
+                if part.spring == name:
+                    return float(part.k)  # along its axis: an angle stays
             for e in edges:
-                if e.name == _edge_names(self._data[p.edge], "k" if p.edge == "springs" else "c")[int(p.path[1])]:
+                if e.name == name:
                     return float(e.k)
         if p.name in ("mass", "inertia") and len(p.path) <= 2 and p.path[0] in ("mass", "inertia", "weight"):
             return float(system.mass)  # type: ignore[arg-type]
@@ -248,7 +268,8 @@ class Variation:
                 del data["dampers"]
             return self._origin.build(data)
         if p.edge is not None and isinstance(data[p.edge][int(p.path[1])], dict):
-            data[p.edge][int(p.path[1])].pop("shaft", None)
+            for part in _PART_KEYS:
+                data[p.edge][int(p.path[1])].pop(part, None)
         if p.name == "mass" and "weight" in data:
             weight = data.pop("weight")
             data["mass"] = {**weight, "value": value} if isinstance(weight, dict) else value

@@ -1,5 +1,8 @@
 """keq as a formula in the springs' names, the way a textbook solution writes it.
 
+A spring given as a part (:mod:`springnet.parts`) gets a formula of its own, in the part's
+symbols with the spring's name below them: ``k1 = G_k1*d_k1**4/(8*D_k1**3*n_k1)``.
+
 Built with SymPy (imported only here) from the reduction's steps: a parallel step is a
 sum, a series step k1·k2/(k1 + k2). A core the rules could not reduce is solved
 symbolically when it is small: by Cramer's rule on the grounded stiffness matrix K,
@@ -22,11 +25,14 @@ MAX_SPRINGS = 300
 
 @dataclass(frozen=True)
 class Formula:
-    """``text`` is the formula (``None`` with a ``note`` saying why there is none)."""
+    """``text`` is the formula (``None`` with a ``note`` saying why there is none);
+    ``parts``, the formula of each spring given as a part (or at an angle), as (its name
+    as the formula writes it, the formula), and of a beam's I from its section (``I_k2``)."""
 
     text: str | None
     expression: Any = None  # the SymPy expression
     note: str | None = None
+    parts: tuple[tuple[str, str], ...] = ()
 
 
 def keq_formula(system: System, reduction: Reduction) -> Formula:
@@ -65,7 +71,66 @@ def keq_formula(system: System, reduction: Reduction) -> Formula:
                 )
             exprs[step.result] = _core(reduction.core, system.mass_node, exprs)
     final = exprs[reduction.spring]
-    return Formula(text=to_text(final), expression=final)
+    return Formula(text=to_text(final), expression=final, parts=part_formulas(system.parts))
+
+
+def part_formulas(parts: Any) -> tuple[tuple[str, str], ...]:
+    """Each part's k as a formula in its own symbols, subscripted by its spring's name:
+    (name, formula), and (``I_name``, the formula of I) for a beam given a section."""
+    import sympy
+
+    from .parts import SYMBOLS
+
+    out = []
+    for p in parts:
+        fields = dict(p.fields)
+
+        def sym(key: str, name: str = p.spring) -> Any:
+            return sympy.Symbol(f"{SYMBOLS.get(key, key)}_{name}", positive=True)
+
+        extra = None
+        if p.part is None:
+            k = sym("k")
+        elif p.part == "coil":
+            k = sym("G") * sym("d") ** 4 / (8 * sym("D") ** 3 * sym("n"))
+        elif p.part == "bar":
+            k = sym("E") * sym("A") / sym("length")
+        elif p.part == "shaft":
+            inner = sym("d_inner") ** 4 if "d_inner" in fields else 0
+            k = sympy.pi * sym("G") * (sym("d") ** 4 - inner) / (32 * sym("length"))
+        else:
+            k = _beam(sym("E") * sym("I"), sym("length"), sym("at"), str(fields["support"]), fields)
+            section = fields.get("section")
+            if section == "rectangle":
+                extra = sym("b") * sym("h") ** 3 / 12
+            elif section is not None:
+                inner = sym("d_inner") ** 4 if section == "tube" else 0
+                extra = sympy.pi * (sym("d") ** 4 - inner) / 64
+        if p.angle is not None:
+            k = k * sympy.cos(sym("theta")) ** 2
+        out.append((to_text(sympy.Symbol(p.spring)), to_text(k)))
+        if extra is not None:
+            out.append((to_text(sympy.Symbol(f"I_{p.spring}")), to_text(extra)))
+    return tuple(out)
+
+
+def _beam(EI: Any, L: Any, a: Any, support: str, fields: dict[str, Any]) -> Any:
+    """A beam's P/δ in a and L; its closed form in L where the mass is where it is unless
+    told (a cantilever's tip, else mid-span)."""
+    import sympy
+
+    from .parts import default_at
+
+    if fields["at"] == default_at(support, fields["length"]):
+        factor = {"cantilever": 3, "simply-supported": 48, "fixed-fixed": 192, "fixed-pinned": sympy.Rational(768, 7)}
+        return factor[support] * EI / L**3
+    if support == "cantilever":
+        return 3 * EI / a**3
+    if support == "simply-supported":
+        return 3 * EI * L / (a**2 * (L - a) ** 2)
+    if support == "fixed-fixed":
+        return 3 * EI * L**3 / (a**3 * (L - a) ** 3)
+    return 12 * EI * L**3 / (a**3 * (L - a) ** 2 * (4 * L - a))
 
 
 def _series(members: list[Any]) -> Any:

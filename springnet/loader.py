@@ -14,9 +14,12 @@ from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
+from . import parts as formulas
 from . import yamlio
 from .errors import FieldError, InputError, SpringnetError, clipped
 from .model import Excitation, Failure, MultiMass, Pendulum, Spring, System
+from .parts import DIMENSIONS as PART_DIMENSIONS
+from .parts import PARTS, SECTIONS, SUPPORTS, Part
 from .perf import no_gc
 from .yamlio import field_name
 
@@ -324,13 +327,20 @@ class _Edges:
     dimension: str  # of the number, for a value with a unit
     rigid: bool = False
     shaft: bool = False
+    parts: bool = False  # coil, bar and beam, and an angle to the motion: translational springs
 
     @property
     def keys(self) -> tuple[str, ...]:
-        return ("name", "between", self.value, *(("shaft",) if self.shaft else ()))
+        return (
+            "name",
+            "between",
+            self.value,
+            *(("shaft",) if self.shaft else ()),
+            *((*PARTS, "angle") if self.parts else ()),
+        )
 
 
-SPRINGS = _Edges("springs", "k", "stiffness", "[[mass, ground, 1000]]", "stiffness", rigid=True)
+SPRINGS = _Edges("springs", "k", "stiffness", "[[mass, ground, 1000]]", "stiffness", rigid=True, parts=True)
 TORSION_SPRINGS = _Edges(
     "springs", "k", "stiffness", "[[mass, ground, 50]]", "torsional stiffness", rigid=True, shaft=True
 )
@@ -356,7 +366,11 @@ _QUICK_KEYS = {"k": frozenset(("name", "between", "k")), "c": frozenset(("name",
 _DEFAULT_NAMES = {prefix: [f"{prefix}{i}" for i in range(1, 257)] for prefix in ("k", "c")}
 
 
-def _springs(doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS) -> tuple[Spring, ...]:
+def _springs(
+    doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS, parts: list[Part] | None = None
+) -> tuple[Spring, ...]:
+    """The edges under ``edges.key``; the springs given as parts (or at an angle) are
+    added to ``parts``, where given."""
     key, value_key, prefix = edges.key, edges.value, edges.value
     if key not in data:
         raise doc.error((), f"{key}: missing: list the {key}, e.g. '{key}: {edges.example}'")
@@ -373,6 +387,7 @@ def _springs(doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS) -> t
     springs: list[Spring] = []
     explicit: dict[str, int] = {}  # names given in the file, and where
     defaulted: list[int] = []  # edges named k1, k2, … (c1, c2, …) by position
+    pending: list[tuple[int, Part]] = []  # the parts, named once their springs are
     for i, item in enumerate(items):
         # The common, valid forms are taken in a few checks; anything else goes through
         # _spring, which names exactly what is wrong.
@@ -401,7 +416,7 @@ def _springs(doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS) -> t
             default = defaults[i] if i < len(defaults) else f"{prefix}{i + 1}"
             spring = new(Spring, (name or default, a, b, k if type(k) is float else float(k)))
         else:
-            spring = _spring(doc, i, item, explicit, edges)
+            spring = _spring(doc, i, item, explicit, edges, pending)
             name = spring.name if spring.name else None
             if name is None:
                 spring = Spring(f"{prefix}{i + 1}", spring.a, spring.b, spring.k)
@@ -417,14 +432,27 @@ def _springs(doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS) -> t
                 (key, i),
                 f"its default name {default!r} is taken by {key}[{explicit[default]}]; give this {key[:-1]} a name",
             )
+    if parts is not None:
+        from dataclasses import replace
+
+        parts += [replace(part, spring=springs[i].name) for i, part in pending]
     return tuple(springs)
 
 
-def _spring(doc: _Document, i: int, item: Any, explicit: dict[str, int], edges: _Edges = SPRINGS) -> Spring:
-    """One edge, checked field by field; its name is empty when the file gives none."""
+def _spring(
+    doc: _Document,
+    i: int,
+    item: Any,
+    explicit: dict[str, int],
+    edges: _Edges = SPRINGS,
+    pending: list[tuple[int, Part]] | None = None,
+) -> Spring:
+    """One edge, checked field by field; its name is empty when the file gives none. A
+    spring given as a part (or at an angle) adds (i, its :class:`Part`) to ``pending``."""
     key, value_key = edges.key, edges.value
     path: Path = (key, i)
-    shaft = None
+    made = None  # the k of a part
+    part: tuple[str, tuple[tuple[str, float | str], ...]] | None = None  # (coil, its fields)
     if isinstance(item, list):
         if len(item) != 3:
             raise doc.error(path, f"a {key[:-1]} in short form is [end, end, {value_key}], got {len(item)} items")
@@ -434,15 +462,24 @@ def _spring(doc: _Document, i: int, item: Any, explicit: dict[str, int], edges: 
     elif isinstance(item, dict):
         if "shaft" in item and not edges.shaft:
             raise doc.error((*path, "shaft"), "a shaft is a torsional spring: it needs 'kind: torsional'", key=True)
+        if key == "springs" and not edges.parts:
+            _not_in_torsion(doc, path, item)
         _check_keys(doc, path, item, edges.keys)
         if "between" not in item:
             raise doc.error(path, "missing 'between'")
-        if edges.shaft and "shaft" in item:
-            if value_key in item:
-                raise doc.error((*path, "shaft"), f"give '{value_key}' or 'shaft', not both")
-            shaft = _shaft(doc, (*path, "shaft"), item["shaft"])
+        given = [p for p in ("shaft", *PARTS) if p in item] if key == "springs" else []
+        if len(given) > 1:
+            raise doc.error((*path, given[1]), f"give one part, not {given[0]} and {given[1]}", key=True)
+        if given and value_key in item:
+            raise doc.error((*path, given[0]), f"give '{value_key}' or '{given[0]}', not both")
+        if given:
+            fields: list[tuple[str, float | str]] = []
+            read = _shaft if given == ["shaft"] else _PART_READERS[given[0]]
+            made = read(doc, (*path, given[0]), item[given[0]], fields)
+            part = (given[0], tuple(fields))
         elif value_key not in item:
-            raise doc.error(path, f"missing {value_key!r}" + (" (or 'shaft')" if edges.shaft else ""))
+            hint = " (or 'shaft')" if edges.shaft else " (or a part: 'coil', 'bar' or 'beam')" if edges.parts else ""
+            raise doc.error(path, f"missing {value_key!r}{hint}")
         between = item["between"]
         if not isinstance(between, list):
             raise doc.error(
@@ -460,17 +497,27 @@ def _spring(doc: _Document, i: int, item: Any, explicit: dict[str, int], edges: 
     else:
         form = f"{{between: [a, b], {value_key}: ...}} or [a, b, {value_key}]"
         raise doc.error(path, f"a {key[:-1]} is {form}, got {_shown(item)}")
-    if shaft is not None:
-        value = shaft
+    if made is not None:
+        value = made
     elif edges.rigid and k == RIGID:
         value = math.inf
     else:
         value = _positive(doc, k_path, k, edges.what, shown=(*path, value_key), dimension=edges.dimension)
-    return Spring(name=name or "", a=_node(doc, ends_path[0], a), b=_node(doc, ends_path[1], b), k=value)
+    along, angle = value, None
+    if isinstance(item, dict) and "angle" in item:
+        angle = _angle(doc, (*path, "angle"), item["angle"], value)
+        along = _in_range(
+            doc, (*path, "angle"), formulas.along(value, angle), "the stiffness along the motion, k·cos²θ"
+        )
+    if pending is not None and (part is not None or angle is not None):
+        which, given_fields = part if part is not None else (None, ())
+        pending.append((i, Part("", which, given_fields, value, angle, along)))
+    return Spring(name=name or "", a=_node(doc, ends_path[0], a), b=_node(doc, ends_path[1], b), k=along)
 
 
-def _shaft(doc: _Document, path: Path, value: Any) -> float:
-    """κ = G·Jp / l of a round shaft, Jp = π(d⁴ − d_inner⁴)/32 (N·m/rad)."""
+def _shaft(doc: _Document, path: Path, value: Any, fields: list[tuple[str, float | str]] | None = None) -> float:
+    """κ = G·Jp / l of a round shaft, Jp = π(d⁴ − d_inner⁴)/32 (N·m/rad); its fields (SI)
+    are added to ``fields``, where given."""
     if not isinstance(value, dict):
         raise doc.error(path, f"a shaft is {{G: ..., d: ..., length: ...}}, got {_shown(value)}")
     _check_keys(doc, path, value, ("G", "d", "length", "d_inner"))
@@ -487,8 +534,172 @@ def _shaft(doc: _Document, path: Path, value: Any) -> float:
         )
         if inner >= d:
             raise doc.error((*path, "d_inner"), f"the inner diameter must be less than d = {d!r}")
-    polar = math.pi * (d * d * d * d - inner * inner * inner * inner) / 32.0  # ** would raise on overflow
-    return _in_range(doc, path, g * polar / length, "the shaft's stiffness")
+    if fields is not None:
+        fields += [("G", g), ("d", d), *((("d_inner", inner),) if "d_inner" in value else ()), ("length", length)]
+    return _in_range(doc, path, formulas.shaft(g, d, length, inner), "the shaft's stiffness")
+
+
+Fields = list[tuple[str, float | str]]
+
+#: Why each translational part is refused on a rotor.
+_NOT_TORSIONAL = {
+    "coil": "a coil is a translational spring (k = G·d⁴/(8·D³·n), along its axis); wound up about its "
+    "axis, a coil spring has another stiffness (E·d⁴/(64·D·n)): give that as its 'k' (N·m/rad)",
+    "bar": "a bar is a translational spring (k = E·A/L, along its axis): a torsional spring is 'k' (N·m/rad) "
+    "or a round 'shaft'",
+    "beam": "a beam is a translational spring (a point load across it): a torsional spring is 'k' (N·m/rad) "
+    "or a round 'shaft'",
+    "angle": "an angle to the motion is for a translational spring (k·cos²θ): a torsional spring turns with the rotor",
+}
+
+
+def _not_in_torsion(doc: _Document, path: Path, item: dict[str, Any]) -> None:
+    for key, why in _NOT_TORSIONAL.items():
+        if key in item:
+            raise doc.error((*path, key), why, key=True)
+
+
+def _fields(
+    doc: _Document, path: Path, value: Any, what: str, keys: tuple[str, ...], required: tuple[str, ...] | None = None
+) -> None:
+    """``value`` a mapping of ``keys``, with every one of ``required`` (all of them by default)."""
+    required = keys if required is None else required
+    if not isinstance(value, dict):
+        form = ", ".join(f"{k}: ..." for k in required)
+        raise doc.error(path, f"{what} is {{{form}}}, got {_shown(value)}")
+    _check_keys(doc, path, value, keys)
+    for key in required:
+        if key not in value:
+            raise doc.error(path, f"missing {key!r} ({_MEANING[key]})")
+
+
+#: What each field of a part is, for a message saying it is missing.
+_MEANING = {
+    "G": "the shear modulus, in Pa or e.g. '79.3 GPa'",
+    "E": "Young's modulus, in Pa or e.g. '200 GPa'",
+    "d": "the diameter, in m or e.g. '2 mm'",
+    "D": "the mean coil diameter, in m or e.g. '16 mm'",
+    "n": "the number of active coils",
+    "A": "the cross-section's area, in m² or e.g. '50 mm^2'",
+    "length": "the length, in m or e.g. '200 mm'",
+    "support": f"how it is held: {', '.join(SUPPORTS)}",
+    "b": "the width, in m or e.g. '20 mm'",
+    "h": "the depth along the motion, in m or e.g. '3 mm'",
+    "d_inner": "the inner diameter, in m or e.g. '8 mm'",
+}
+
+
+def _field(doc: _Document, path: Path, value: dict[str, Any], key: str, what: str) -> float:
+    return _positive(doc, (*path, key), value[key], what, dimension=PART_DIMENSIONS[key])
+
+
+def _coil(doc: _Document, path: Path, value: Any, fields: Fields) -> float:
+    """k = G·d⁴ / (8·D³·n) of a helical spring (N/m)."""
+    _fields(doc, path, value, "a coil", ("G", "d", "D", "n"))
+    g = _field(doc, path, value, "G", "the shear modulus")
+    d = _field(doc, path, value, "d", "the wire diameter")
+    coil = _field(doc, path, value, "D", "the mean coil diameter")
+    n = _field(doc, path, value, "n", "the number of active coils")
+    if d >= coil:
+        raise doc.error((*path, "d"), f"the wire diameter must be less than the mean coil diameter D = {coil!r}")
+    fields += [("G", g), ("d", d), ("D", coil), ("n", n)]
+    return _in_range(doc, path, formulas.coil(g, d, coil, n), "the coil's stiffness")
+
+
+def _bar(doc: _Document, path: Path, value: Any, fields: Fields) -> float:
+    """k = E·A / L of a bar in tension and compression (N/m)."""
+    _fields(doc, path, value, "a bar", ("E", "A", "length"))
+    e = _field(doc, path, value, "E", "Young's modulus")
+    area = _field(doc, path, value, "A", "the cross-section's area")
+    length = _field(doc, path, value, "length", "the length")
+    fields += [("E", e), ("A", area), ("length", length)]
+    return _in_range(doc, path, formulas.bar(e, area, length), "the bar's stiffness")
+
+
+def _beam(doc: _Document, path: Path, value: Any, fields: Fields) -> float:
+    """P/δ of a beam under a point load at ``at``, where the mass is (N/m)."""
+    _fields(doc, path, value, "a beam", ("E", "I", "section", "length", "support", "at"), ("E", "length", "support"))
+    if "I" in value and "section" in value:
+        raise doc.error((*path, "section"), "give 'I' or 'section', not both", key=True)
+    if "I" not in value and "section" not in value:
+        raise doc.error(path, "missing 'I' (the second moment of area, in m⁴ or e.g. '500 mm^4') or 'section'")
+    e = _field(doc, path, value, "E", "Young's modulus")
+    section: Fields = []
+    if "I" in value:
+        inertia = _field(doc, path, value, "I", "the second moment of area")
+    else:
+        inertia = _section(doc, (*path, "section"), value["section"], section)
+    length = _field(doc, path, value, "length", "the length")
+    support = value["support"]
+    if support not in SUPPORTS:
+        hint = difflib.get_close_matches(support, SUPPORTS, n=1) if isinstance(support, str) else []
+        suggestion = f"; did you mean {hint[0]!r}?" if hint else f"; expected one of {', '.join(SUPPORTS)}"
+        raise doc.error((*path, "support"), f"unknown support {_shown(support)}{suggestion}")
+    at = formulas.default_at(support, length)
+    if "at" in value:
+        at = _field(doc, path, value, "at", "at (the load's distance from the left support)")
+        if support == "cantilever" and at > length:
+            raise doc.error((*path, "at"), f"at must be on the beam: 0 < at ≤ length = {length!r}")
+        if support != "cantilever" and at >= length:
+            raise doc.error((*path, "at"), f"at must be between the supports: 0 < at < length = {length!r}")
+    fields += [("support", support), ("E", e), ("I", inertia), *section, ("length", length), ("at", at)]
+    return _in_range(doc, path, formulas.beam(e, inertia, length, support, at), "the beam's stiffness")
+
+
+def _section(doc: _Document, path: Path, value: Any, fields: Fields) -> float:
+    """The second moment of area of a rectangle, a circle or a tube (m⁴)."""
+    forms = "{rectangle: {b, h}}, {circle: {d}} or {tube: {d, d_inner}}"
+    if not isinstance(value, dict):
+        raise doc.error(path, f"a section is {forms}, got {_shown(value)}")
+    _check_keys(doc, path, value, SECTIONS)
+    if len(value) != 1:
+        raise doc.error(path, f"give one section: {forms}")
+    ((shape, given),) = value.items()
+    where: Path = (*path, shape)
+    if shape == "rectangle":
+        _fields(doc, where, given, "a rectangle", ("b", "h"))
+        b = _field(doc, where, given, "b", "the width")
+        h = _field(doc, where, given, "h", "the depth")
+        fields += [("section", shape), ("b", b), ("h", h)]
+        inertia = formulas.rectangle(b, h)
+    elif shape == "circle":
+        _fields(doc, where, given, "a circle", ("d",))
+        d = _field(doc, where, given, "d", "the diameter")
+        fields += [("section", shape), ("d", d)]
+        inertia = formulas.circle(d)
+    else:
+        _fields(doc, where, given, "a tube", ("d", "d_inner"))
+        d = _field(doc, where, given, "d", "the diameter")
+        inner = _field(doc, where, given, "d_inner", "the inner diameter")
+        if inner >= d:
+            raise doc.error((*where, "d_inner"), f"the inner diameter must be less than d = {d!r}")
+        fields += [("section", shape), ("d", d), ("d_inner", inner)]
+        inertia = formulas.tube(d, inner)
+    return _in_range(doc, where, inertia, f"the {shape}'s second moment of area")
+
+
+_PART_READERS = {"coil": _coil, "bar": _bar, "beam": _beam}
+
+
+def _angle(doc: _Document, path: Path, value: Any, k: float) -> float:
+    """θ between a spring's axis and the motion (rad), |θ| < π/2."""
+    theta = _finite(doc, path, value, "the angle", "angle")
+    if math.isinf(k):
+        raise doc.error(path, "a rigid link stays rigid at any angle: leave out 'angle'")
+    if abs(theta) < math.pi / 2:
+        return theta
+    if isinstance(value, str):
+        got = repr(clipped(value))
+    elif doc.rebuilt:  # a value a sweep tried, in rad
+        got = f"{value!r} rad"
+    else:
+        written = clipped(doc.text(path, value))
+        got = f"{written} rad; a plain number is in radians: for degrees write '{written} deg'"
+    raise doc.error(
+        path,
+        f"the angle to the motion must be less than 90° (π/2 rad) either way, got {got}"
+        " (at 90° the spring does not resist the motion)",
+    )
 
 
 def _in_range(doc: _Document, path: Path, value: float, what: str) -> float:
@@ -648,7 +859,10 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
         raise sub.error(
             place, f"node {at!r} holds the mass and is also a support: a mass fixed to the ground cannot move"
         )
-    springs = _springs(sub, data, spring_kind)
+    parts: list[Part] = []
+    springs = _springs(sub, data, spring_kind, parts)
+    if parts:
+        where["parts"] = tuple(parts)
     torsional = kind == "torsional"
     dampers = _springs(sub, data, TORSION_DAMPERS if torsional else DAMPERS) if "dampers" in data else ()
     if _may_hide_controls(sub):
@@ -732,7 +946,10 @@ def _several(sub: _Document, data: dict[str, Any], name: str, kind: str, where: 
                 path, f"node {node!r} holds a {what} and is also a support: a mass fixed to the ground cannot move"
             )
         masses.append((node, m))
-    springs = _springs(sub, data, TORSION_SPRINGS if torsional else SPRINGS)
+    parts: list[Part] = []
+    springs = _springs(sub, data, TORSION_SPRINGS if torsional else SPRINGS, parts)
+    if parts:
+        where = {**where, "parts": tuple(parts)}
     touched = {n for s in springs for n in (s.a, s.b)}
     for (node, _), node_key in zip(masses, value, strict=True):
         if node not in touched:

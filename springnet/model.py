@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
 from .errors import SpringnetError, bare
+from .parts import Part
 
 
 class Spring(NamedTuple):
@@ -67,6 +68,7 @@ class System:
     locate: Callable[..., int | None] | None = field(default=None, compare=False, repr=False)
     origin: Any = field(default=None, compare=False, repr=False)  # loader.Origin: to build it anew
     excitation: Excitation | None = None
+    parts: tuple[Part, ...] = ()  # where the springs given as parts (or at an angle) got their k
 
 
 @dataclass(frozen=True, slots=True)
@@ -94,6 +96,7 @@ class MultiMass:
     locate: Callable[..., int | None] | None = field(default=None, compare=False, repr=False)
     origin: Any = field(default=None, compare=False, repr=False)
     excitation: Excitation | None = None
+    parts: tuple[Part, ...] = ()  # as in System
 
     @property
     def mass(self) -> float:
@@ -339,6 +342,8 @@ class Result:
         if steps:
             out["steps"] = step_dicts(self.reduction.steps)
         out["unused"] = list(self.reduction.unused)
+        if system.parts:
+            out["parts"] = [p.to_dict() for p in system.parts]
         if self.loads is not None:
             if not self.sensitivity_only:
                 out["force"] = self.loads.force
@@ -349,6 +354,8 @@ class Result:
             out["formula"] = self.formula.text
             if self.formula.note:
                 out["formula_note"] = self.formula.note
+            if self.formula.parts:
+                out["formula_parts"] = dict(self.formula.parts)
         return out
 
 
@@ -414,6 +421,8 @@ class ModalResult:
         if steps:
             out["steps"] = step_dicts(condensation.steps)
         out["unused"] = list(condensation.unused)
+        if system.parts:
+            out["parts"] = [p.to_dict() for p in system.parts]
         if matrices:
             out["matrices"] = {
                 "nodes": list(condensation.nodes),

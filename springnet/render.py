@@ -412,13 +412,47 @@ def _step_rows(r: Result, max_steps: int | None, units: Any = None) -> tuple[lis
         notes.append(f"one spring joins the mass to the ground: keq = {_num(r.reduction.keq * factor)} {unit}")
     if r.reduction.unused:
         notes.append(f"unused (carry no load): {', '.join(r.reduction.unused)}")
+    notes += part_lines(r.system, r.kind, units)
     if r.formula is not None:
         notes.append(f"keq = {r.formula.text}" if r.formula.text else str(r.formula.note))
+        notes += [f"{name} = {text}" for name, text in r.formula.parts]
     if r.damping is not None and r.damping.steps:
         rules = "; ".join(f"{s.rule} {', '.join(s.springs)} → {s.result or '(dropped)'}" for s in r.damping.steps)
         damping = "torsional damping coefficient" if r.kind == "torsional" else "damping coefficient"
         notes.append(f"dampers: {rules}; c = {quantity_text(r.damping.c, damping, units)}")
     return rows, [*notes, *(note_text(n, units) for n in r.notes)]
+
+
+def part_lines(system: Any, kind: str, units: Any = None) -> list[str]:
+    """Where each spring given as a part (or at an angle) got its k, in ``units``:
+    ``k1 = 6453.45 N/m: a coil, G·d⁴/(8·D³·n) with G = 7.93e+10 Pa, …``."""
+    from .parts import DIMENSIONS, SYMBOLS, TEXT
+
+    stiffness = stiffness_of(kind)
+    lines = []
+    for p in getattr(system, "parts", ()):
+        line = f"{p.spring} = {quantity_text(p.k, stiffness, units)}"
+        if p.part is not None:
+            fields = dict(p.fields)
+            support = str(fields.get("support", ""))
+            what = f"a {support} beam" if p.part == "beam" else f"a {p.part}"
+            shown: list[str] = []
+            section: list[str] = []  # a beam's section and its fields, shown beside its I
+            for key, value in p.fields:
+                if key == "section":
+                    section.append(f"a {value}")
+                elif key != "support":
+                    text = f"{SYMBOLS.get(key, key)} = {quantity_text(float(value), DIMENSIONS[key], units)}"
+                    (section if section and key not in ("length", "at") else shown).append(text)
+            if section:  # (I comes just before its section)
+                i = [t.startswith("I = ") for t in shown].index(True)
+                shown[i] += f" ({', '.join(section)})"
+            line += f": {what}, {TEXT[support or p.part]} with {', '.join(shown)}"
+        if p.angle is not None:
+            along = quantity_text(p.k_along_motion, stiffness, units)
+            line += f"; at {quantity_text(p.angle, 'angle', units)} to the motion, {along} along it"
+        lines.append(line)
+    return lines
 
 
 def _load_units(r: Result, units: Any) -> dict[str, tuple[str, float]]:
@@ -460,9 +494,10 @@ _LEFT.update({"spring", "between"})
 
 def _load_rows(r: Result, units: Any = None) -> list[list[str]]:
     f = {key: factor for key, (_, factor) in _load_units(r, units).items()}
+    made = {p.spring: p.part for p in getattr(r.system, "parts", ()) if p.part is not None}
     return [
         [
-            s.name,
+            f"{s.name} ({made[s.name]})" if s.name in made else s.name,
             " → ".join(s.between),
             "rigid" if s.force is None else _num(s.k * f["k"]),
             _num(s.deflection * f["x"]),
@@ -835,6 +870,8 @@ def _modal_sections(outcomes: Sequence[Outcome], units: Any) -> list[Section]:
         sections.append((title, headers, rows))
         for note in obj.get("notes", ()):
             sections.append((f"  note: {note}", (), []))
+        if isinstance(outcome, ModalResult):
+            sections += [(f"  {line}", (), []) for line in part_lines(outcome.system, outcome.kind, units)]
         if count > SHAPE_COLUMNS:
             sections.append((f"  the shapes of {count} masses: --format json, or plot --modes", (), []))
         if isinstance(outcome, ModalResult):
@@ -1120,7 +1157,8 @@ def write_rows(
     of a column without a unit.
     """
     headers = dict(names or {})
-    for column, dims in (dimensions or {}).items():
+    dimensions = {c: [d for d in dims if d != "number"] for c, dims in (dimensions or {}).items()}  # (no unit)
+    for column, dims in dimensions.items():
         if dims:
             headers[column] = f"{column} ({' or '.join(_in(d, units)[0] for d in dims)})"
     tags = None

@@ -13,6 +13,7 @@ import json
 from typing import Any
 
 from .loader import INERTIA_KEYS
+from .parts import PARTS, SUPPORTS
 
 # A number and a unit, as pint reads it: "2 kN/m", "500 g", "3000 rpm", "0.01 kg·m²".
 QUANTITY_PATTERN = r"^\s*[-+]?(\d[\d_]*(\.\d*)?|\.\d+)([eE][-+]?\d+)?\s*[^\s\d].*$"
@@ -38,7 +39,93 @@ def _signed(description: str, example: str) -> dict[str, Any]:
 NODE = {"description": "a node's name (a number is taken as its text)", "type": ["string", "number"]}
 
 
-def _edges(value: str, what: str, example: str, *, rigid: bool = False, shaft: bool = False) -> dict[str, Any]:
+def _part(description: str, fields: dict[str, Any], required: list[str]) -> dict[str, Any]:
+    return {
+        "description": description,
+        "type": "object",
+        "properties": fields,
+        "required": required,
+        "additionalProperties": False,
+    }
+
+
+def _parts() -> dict[str, Any]:
+    """A translational spring's parts (coil, bar, beam) and its angle to the motion."""
+    modulus = _quantity("Young's modulus E", "200 GPa")
+    length = _quantity("length L", "150 mm")
+    section = {
+        "description": "the beam's cross-section, for I: one of rectangle, circle, tube",
+        "type": "object",
+        "properties": {
+            "rectangle": _part(
+                "I = b·h³/12, h along the motion",
+                {"b": _quantity("width", "20 mm"), "h": _quantity("depth, along the motion", "3 mm")},
+                ["b", "h"],
+            ),
+            "circle": _part("I = π·d⁴/64", {"d": _quantity("diameter", "10 mm")}, ["d"]),
+            "tube": _part(
+                "I = π(d⁴ − d_inner⁴)/64",
+                {"d": _quantity("outer diameter", "10 mm"), "d_inner": _quantity("inner diameter", "8 mm")},
+                ["d", "d_inner"],
+            ),
+        },
+        "minProperties": 1,
+        "maxProperties": 1,
+        "additionalProperties": False,
+    }
+    beam = _part(
+        "a beam under a point load at 'at' (the mass's place): cantilever 3EI/a³, simply supported "
+        "3EIL/(a²b²), fixed-fixed 3EIL³/(a³b³), fixed-pinned 12EIL³/(a³b²(3L + b)), b = L − a",
+        {
+            "E": modulus,
+            "I": _quantity("second moment of area (or 'section')", "500 mm^4"),
+            "section": section,
+            "length": length,
+            "support": {
+                "description": "how the beam is held (fixed-pinned: fixed at the left, pinned at the right)",
+                "enum": list(SUPPORTS),
+            },
+            "at": _quantity(
+                "the load's (and the mass's) distance from the left support: default the tip of a cantilever, "
+                "else mid-span",
+                "50 mm",
+            ),
+        },
+        ["E", "length", "support"],
+    )
+    beam["oneOf"] = [{"required": ["I"]}, {"required": ["section"]}]
+    return {
+        "coil": _part(
+            "a helical coil spring: k = G·d⁴/(8·D³·n)",
+            {
+                "G": _quantity("shear modulus", "79.3 GPa"),
+                "d": _quantity("wire diameter", "2 mm"),
+                "D": _quantity("mean coil diameter", "16 mm"),
+                "n": {
+                    "description": "the number of active coils (need not be whole)",
+                    "type": "number",
+                    "exclusiveMinimum": 0,
+                },
+            },
+            ["G", "d", "D", "n"],
+        ),
+        "bar": _part(
+            "a bar in tension and compression: k = E·A/L",
+            {"E": modulus, "A": _quantity("cross-section's area", "50 mm^2"), "length": length},
+            ["E", "A", "length"],
+        ),
+        "beam": beam,
+        "angle": _signed(
+            "the angle between the spring's axis and the motion, less than 90° either way: it acts as k·cos²θ "
+            "(a plain number is in rad)",
+            "30 deg",
+        ),
+    }
+
+
+def _edges(
+    value: str, what: str, example: str, *, rigid: bool = False, shaft: bool = False, parts: bool = False
+) -> dict[str, Any]:
     number = _quantity(what, example)
     if rigid:
         number = {
@@ -78,6 +165,9 @@ def _edges(value: str, what: str, example: str, *, rigid: bool = False, shaft: b
             "additionalProperties": False,
         }
         long_form["oneOf"] = [{"required": [value]}, {"required": ["shaft"]}]
+    elif parts:
+        long_form["properties"].update(_parts())
+        long_form["oneOf"] = [{"required": [key]} for key in (value, *PARTS)]
     else:
         long_form["required"] = ["between", value]
     return {
@@ -268,7 +358,7 @@ def build() -> dict[str, Any]:
             },
             "masses": _masses("masses", MASS),
             "ground": GROUND,
-            "springs": _edges("k", "stiffness", "2 kN/m", rigid=True),
+            "springs": _edges("k", "stiffness", "2 kN/m", rigid=True, parts=True),
             "dampers": _edges("c", "damping coefficient", "12 N*s/m"),
             "damping": DAMPING_MODEL,
             "force": _signed("the static force at the mass for --loads", "10 N"),

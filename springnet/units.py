@@ -58,6 +58,9 @@ DIMENSIONS: dict[str, Dimension] = {
         _dim("frequency", "cycles/time", "Hz", 1, time=-1),
         _dim("time", "time", "s", time=1),
         _dim("energy", "energy", "J", mass=1, length=2, time=-2),
+        _dim("area", "length²", "m**2", length=2),
+        _dim("second moment of area", "length⁴", "m**4", length=4),
+        _dim("number", "a plain number", ""),
     )
 }
 
@@ -100,7 +103,8 @@ def registry() -> Any:
 
 def _clean(text: str) -> str:
     # Typographic forms engineers write, in pint's spelling.
-    return text.replace("·", "*").replace("×", "*").replace("²", "**2").replace("³", "**3").replace("µ", "u")
+    text = text.replace("·", "*").replace("×", "*").replace("²", "**2").replace("³", "**3").replace("⁴", "**4")
+    return text.replace("µ", "u")
 
 
 #: A quantity as springnet reads it: one number (a point for decimals), then a unit.
@@ -376,7 +380,13 @@ US = {
 
 def unit_label(unit: str) -> str:
     """A unit as a header writes it: ``N*m/rad`` → ``N·m/rad``, ``kg*m**2`` → ``kg·m²``."""
-    return re.sub(r"\*\*1(?![0-9.])", "", unit).replace("**2", "²").replace("**3", "³").replace("*", "·")
+    return (
+        re.sub(r"\*\*1(?![0-9.])", "", unit)
+        .replace("**2", "²")
+        .replace("**3", "³")
+        .replace("**4", "⁴")
+        .replace("*", "·")
+    )
 
 
 def stiffness_of(kind: str) -> str:
@@ -395,8 +405,8 @@ def quantity_text(value: float, dimension: str, units: OutputUnits | None = None
     if dimension == "angle" and (units is None or "angle" not in units.chosen):
         return f"{math.degrees(value) + 0.0:.4g}°"
     if units is None:
-        return f"{value + 0.0:.6g} {unit_label(DIMENSIONS[dimension].si)}"
-    return f"{value * units.factor(dimension) + 0.0:.6g} {unit_label(units.unit(dimension))}"
+        return f"{value + 0.0:.6g} {unit_label(DIMENSIONS[dimension].si)}".rstrip()
+    return f"{value * units.factor(dimension) + 0.0:.6g} {unit_label(units.unit(dimension))}".rstrip()
 
 
 def _rotational(kind: str) -> bool:
@@ -465,6 +475,14 @@ class OutputUnits:
                 "force": "torque" if rotational else "force",
                 "energy": "energy",
             },
+        }
+        from .parts import DIMENSIONS as PART_DIMENSIONS
+
+        nested["parts"] = {
+            "k": stiffness,
+            "k_along_motion": stiffness,
+            "angle": "angle",
+            **{key: d for key, d in PART_DIMENSIONS.items() if d != "number"},
         }
         nested["modes"] = {
             "omega": "angular velocity",

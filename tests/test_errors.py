@@ -95,11 +95,14 @@ def messages(text: str, file: str = "fig.yaml") -> list[str]:
             "mass: 1\nsprings:\n  - {betwen: [mass, ground], k: 1}\n",
             "fig.yaml:3: springs[0].betwen: unknown key; did you mean 'between'?",
         ),
-        ("mass: 1\nsprings:\n  - {between: [mass, ground]}\n", "fig.yaml:3: springs[0]: missing 'k'"),
+        (
+            "mass: 1\nsprings:\n  - {between: [mass, ground]}\n",
+            "fig.yaml:3: springs[0]: missing 'k' (or a part: 'coil', 'bar' or 'beam')",
+        ),
         ("mass: 1\nsprings:\n  - {k: 3}\n", "fig.yaml:3: springs[0]: missing 'between'"),
         (
             "mass: 1\nsprings:\n  - {between: [mass, ground], k: 1, colour: red}\n",
-            "fig.yaml:3: springs[0].colour: unknown key; expected one of name, between, k",
+            "fig.yaml:3: springs[0].colour: unknown key; did you mean 'coil'?",
         ),
         (
             "mass: 1\nsprings:\n  - [mass, ~, 1]\n",
