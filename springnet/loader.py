@@ -695,11 +695,8 @@ def _angle(doc: _Document, path: Path, value: Any, k: float) -> float:
     else:
         written = clipped(doc.text(path, value))
         got = f"{written} rad; a plain number is in radians: for degrees write '{written} deg'"
-    raise doc.error(
-        path,
-        f"the angle to the motion must be less than 90° (π/2 rad) either way, got {got}"
-        " (at 90° the spring does not resist the motion)",
-    )
+    why = "at 90° the spring does not resist the motion"
+    raise doc.error(path, f"the angle to the motion must be less than 90° (π/2 rad) either way ({why}), got {got}")
 
 
 def _in_range(doc: _Document, path: Path, value: float, what: str) -> float:
