@@ -2,8 +2,9 @@
 
 Pure functions of floats (SI), free of input and messages; the loader checks the fields
 and says what is wrong. A result beyond the floats is ``inf`` (or ``0.0`` below them),
-never an exception, and only when the result itself is out of range: the factors are
-multiplied as mantissas and exponents, so d⁴ overflowing on the way does not matter.
+never an exception. For coils, bars, beams and sections that happens only when the result
+itself is out of range: their factors are multiplied as mantissas and exponents, so d⁴
+overflowing on the way does not matter. (The shaft keeps the loader's formula as it was.)
 
 - coil (helical, axial load): k = G·d⁴ / (8·D³·n), d the wire, D the mean coil diameter,
   n the active coils.
