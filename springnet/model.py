@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
 from .errors import SpringnetError, bare
+from .parts import Part
 
 
 class Spring(NamedTuple):
@@ -80,6 +81,7 @@ class System:
     excitation: Excitation | None = None
     static_deflection: float | None = None
     damping: DampingGiven | None = None
+    parts: tuple[Part, ...] = ()  # where the springs given as parts (or at an angle) got their k
 
 
 @dataclass(frozen=True, slots=True)
@@ -107,6 +109,7 @@ class MultiMass:
     locate: Callable[..., int | None] | None = field(default=None, compare=False, repr=False)
     origin: Any = field(default=None, compare=False, repr=False)
     excitation: Excitation | None = None
+    parts: tuple[Part, ...] = ()  # as in System
 
     @property
     def mass(self) -> float:
@@ -365,6 +368,8 @@ class Result:
         if steps:
             out["steps"] = step_dicts(self.reduction.steps)
         out["unused"] = list(self.reduction.unused)
+        if system.parts:
+            out["parts"] = [p.to_dict() for p in system.parts]
         if self.loads is not None:
             if not self.sensitivity_only:
                 out["force"] = self.loads.force
@@ -375,6 +380,8 @@ class Result:
             out["formula"] = self.formula.text
             if self.formula.note:
                 out["formula_note"] = self.formula.note
+            if self.formula.parts:
+                out["formula_parts"] = dict(self.formula.parts)
         return out
 
 
@@ -440,6 +447,8 @@ class ModalResult:
         if steps:
             out["steps"] = step_dicts(condensation.steps)
         out["unused"] = list(condensation.unused)
+        if system.parts:
+            out["parts"] = [p.to_dict() for p in system.parts]
         if matrices:
             out["matrices"] = {
                 "nodes": list(condensation.nodes),
