@@ -22,7 +22,20 @@ from .errors import (
     YAMLSyntaxError,
 )
 from .loader import iter_systems, load
-from .model import Damping, Failure, Motion, Oscillation, Outcome, Pendulum, Reduction, Result, Spring, Step, System
+from .model import (
+    Damping,
+    EnergySystem,
+    Failure,
+    Motion,
+    Oscillation,
+    Outcome,
+    Pendulum,
+    Reduction,
+    Result,
+    Spring,
+    Step,
+    System,
+)
 from .pipeline import solve_system, solve_text
 from .reduce import parallel, reduce_system, series
 
@@ -30,6 +43,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "Damping",
+    "EnergySystem",
     "FieldError",
     "Failure",
     "FreeBodyError",

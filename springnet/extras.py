@@ -15,10 +15,11 @@ from .errors import MissingExtraError
 EXTRAS = {"plot": ("matplotlib", "pictures need"), "formula": ("sympy", "--formula needs")}
 
 
-def need(extra: str) -> ModuleType:
+def need(extra: str, purpose: str | None = None) -> ModuleType:
     """The module of ``extra``, imported; a :class:`MissingExtraError` saying how to
-    install it when it is not there."""
-    module, purpose = EXTRAS[extra]
+    install it when it is not there (and what needs it: ``purpose``, else the extra's own)."""
+    module, default = EXTRAS[extra]
+    purpose = purpose or default
     try:
         return importlib.import_module(module)
     except ImportError:

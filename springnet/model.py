@@ -138,6 +138,44 @@ class Pendulum:
         return self.length if self.kind == "pendulum" else self.inertia_pivot  # type: ignore[return-value]
 
 
+@dataclass(frozen=True, slots=True)
+class EnergySystem:
+    """A system given by its energies (``kind: energy``; the course's section 2.6).
+
+    ``coordinate`` is the generalised coordinate's name (its rate is that name + ``dot``),
+    an angle in rad when ``angular``, else a length in m. ``kinetic``, ``potential`` and
+    ``dissipation`` (Rayleigh's function, or ``None``) are expressions as
+    :func:`springnet.energy.parse` reads them (trees of tuples; ``texts`` holds what the file
+    wrote). ``parameters`` are (name, value in SI), ``g`` among them when the expressions
+    name it and the file does not (``standard_gravity``). ``equilibrium`` is where the search
+    for q₀ starts; ``initial`` is (q(0), q̇(0)), q(0) ``None`` for the equilibrium itself.
+    """
+
+    name: str
+    coordinate: str
+    angular: bool
+    parameters: tuple[tuple[str, float], ...]
+    kinetic: tuple[Any, ...]
+    potential: tuple[Any, ...]
+    dissipation: tuple[Any, ...] | None = None
+    texts: tuple[tuple[str, str], ...] = ()
+    equilibrium: float = 0.0
+    initial: tuple[float | None, float] | None = None
+    standard_gravity: bool = False
+    kind: str = "energy"
+    source: str = "<input>#1"
+    file: str | None = None
+    line: int | None = None
+    locate: Callable[..., int | None] | None = field(default=None, compare=False, repr=False)
+    origin: Any = field(default=None, compare=False, repr=False)  # loader.Origin: to build it anew
+
+    @property
+    def family(self) -> str:
+        """The kind whose units its figures are in: a mass on springs' (a length
+        coordinate: N/m, kg) or a rotor's (an angle: N·m/rad, kg·m²)."""
+        return "torsional" if self.angular else "translational"
+
+
 class Note(NamedTuple):
     """A note on a result whose quantities are written in the output's units.
 
@@ -309,6 +347,8 @@ class Result:
         """The result object of the JSON formats (SI units, plain numbers)."""
         system = self.system
         out: dict[str, Any] = {"name": system.name, "source": system.source}
+        if self.kind == "energy":
+            return self._energy_dict(out)
         if self.kind != "translational":
             out["kind"] = self.kind
         if self.reduction is not None:
@@ -349,6 +389,38 @@ class Result:
             out["formula"] = self.formula.text
             if self.formula.note:
                 out["formula_note"] = self.formula.note
+        return out
+
+    def _energy_dict(self, out: dict[str, Any]) -> dict[str, Any]:
+        """The object of an energy system: its equilibrium and whether it is stable, K and M
+        there (``keq`` and ``mass``, or ``inertia`` when the coordinate is an angle), ω, f and
+        T (``null`` when unstable, with the ``growth_rate`` of a disturbance instead), the
+        linearised and the nonlinear equations, then damping and motion as for one mass."""
+        system, extra = self.system, self.extra
+        stable = extra["stable"]
+        out["kind"] = "energy"
+        out["coordinate"] = system.coordinate
+        out["equilibrium"] = extra["equilibrium"]
+        out["stable"] = stable
+        out["keq"] = extra["keq"]
+        out["inertia" if system.angular else "mass"] = extra["inertia"]
+        out["omega"] = self.oscillation.omega if stable else None
+        out["frequency"] = self.oscillation.frequency if stable else None
+        out["period"] = self.oscillation.period if stable else None
+        if not stable:
+            out["growth_rate"] = extra["growth_rate"]
+        out["equation"] = extra["equation"]
+        out["nonlinear_equation"] = extra["nonlinear_equation"]
+        if self.damping is not None:
+            out.update(self.damping.to_dict())
+        elif "damping" in extra:  # no ζ about an unstable equilibrium, or with c = 0
+            out["damping"] = extra["damping"]
+        if self.motion is not None:
+            out.update(self.motion.to_dict())
+        if self.notes:
+            out["notes"] = [note_text(n) for n in self.notes]
+        if self.warnings:
+            out["warnings"] = list(self.warnings)
         return out
 
 

@@ -227,6 +227,23 @@ def to_si(text: str, dimension: str) -> float:
     return _magnitude(_parse(text, _article(dimension)), dimension, text)
 
 
+def quantity_in_si(text: str) -> tuple[float, dict[str, float]]:
+    """A quantity of any dimension (a parameter of the energy method): its magnitude in SI,
+    angles in rad, and its dimensionality as pint gives it (``{'[mass]': 1, '[time]': -2}``).
+
+    A unit of Hz is refused: it counts cycles, and an expression could take 1 Hz as 1/s or
+    as 2π rad/s; rpm and rad/s are angular speeds, 1/s a rate.
+    """
+    quantity = _parse(text, "a quantity")
+    if _cycles(quantity):
+        raise UnitError(
+            f"cannot read {text!r} as a parameter: Hz counts cycles, which an expression could take as 1/s "
+            "or as 2π rad/s; write an angular speed in rad/s or rpm, or a rate in 1/s"
+        )
+    magnitude = float(quantity.to_base_units().magnitude)
+    return magnitude, {k: float(v) for k, v in quantity.dimensionality.items()}
+
+
 # An acceleration in g: a number, then g alone.
 _IN_G = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*g\s*\Z")
 STANDARD_GRAVITY = 9.80665
@@ -338,6 +355,7 @@ OUTPUT_KEYS = {
     "amplitude": ("length", "angle"),
     "phase": ("angle", "angle"),
     "amplitude_angle": ("angle", "angle"),
+    "equilibrium": ("length", "angle"),  # an energy system's q₀ (its coordinate a length or an angle)
 }
 
 #: The option that sets each dimension's output unit.
