@@ -16,7 +16,7 @@ from typing import Any
 
 from . import yamlio
 from .errors import FieldError, InputError, SpringnetError, clipped
-from .model import Excitation, Failure, MultiMass, Pendulum, Spring, System
+from .model import EnergySystem, Excitation, Failure, MultiMass, Pendulum, Spring, System
 from .perf import no_gc
 from .yamlio import field_name
 
@@ -67,6 +67,17 @@ KINDS: dict[str, tuple[str, ...]] = {
         "gravity",
         "initial",
     ),
+    "energy": (
+        "name",
+        "kind",
+        "coordinate",
+        "parameters",
+        "kinetic",
+        "potential",
+        "dissipation",
+        "equilibrium",
+        "initial",
+    ),
 }
 STANDARD_GRAVITY = 9.80665  # m/s²
 #: ``k: rigid`` joins a spring's two nodes into one; it is kept as an infinite stiffness.
@@ -108,6 +119,7 @@ TOP_LEVEL: dict[str, tuple[str, ...]] = {
         "radius_of_gyration_pivot",
         "radius_of_gyration_cm",
     ),
+    "energy": (),  # its parameters are its own: a sweep names them by path (parameters.k)
 }
 
 
@@ -196,7 +208,7 @@ class Origin:
             data = data[part]
         return data
 
-    def build(self, data: Any) -> System | Pendulum | MultiMass:
+    def build(self, data: Any) -> System | Pendulum | MultiMass | EnergySystem:
         from dataclasses import replace
 
         return _system(replace(self.doc, rebuilt=True), data, self.number)
@@ -598,7 +610,7 @@ def _shape(doc: _Document, path: Path, shape: str, value: Any) -> float:
     return _in_range(doc, path, j, f"the {shape}'s moment of inertia")
 
 
-def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | MultiMass:
+def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | MultiMass | EnergySystem:
     if not isinstance(data, dict):
         raise sub.error((), f"a system is a mapping with mass and springs, got {_shown(data)}")
     kind = data.get("kind", "translational")
@@ -624,6 +636,8 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
     }
     if kind in ("pendulum", "compound"):
         return _pendulum(sub, data, name, kind, where)
+    if kind == "energy":
+        return _energy(sub, data, name, where)
     if ("inertias" if kind == "torsional" else "masses") in data:
         return _several(sub, data, name, kind, where)
     if "damping" in data:
@@ -973,6 +987,183 @@ def _pendulum(sub: _Document, data: dict[str, Any], name: str, kind: str, where:
     )
 
 
+# The energy method: T, V and D as expressions in one coordinate (springnet.energy reads them).
+
+_EXPRESSIONS = (
+    ("kinetic", "the kinetic energy", "1/2*m*{rate}**2"),
+    ("potential", "the potential energy", "1/2*k*{q}**2"),
+    ("dissipation", "Rayleigh's dissipation function", "1/2*c*{rate}**2"),
+)
+
+
+def _energy(sub: _Document, data: dict[str, Any], name: str, where: dict[str, Any]) -> EnergySystem:
+    """``kind: energy``: the coordinate, the parameters (SI, or with units), T, V and D read
+    on springnet.energy's grammar, each checked to be an energy (a power for D) where every
+    name in it has a unit."""
+    from . import energy
+
+    if _may_hide_controls(sub) and not name.isprintable():
+        raise sub.error(("name",), f"a name must be printable text, got {ascii(clipped(name))}")
+    q, angular = _coordinate(sub, data)
+    rate = q + "dot"
+    values, dimensions = _energy_parameters(sub, data, q)
+    dimensions[q] = energy.PLAIN if angular else energy.LENGTH
+    dimensions[rate] = energy.dims_product(dimensions[q], energy.dims(time=-1))
+    gravity = "g" not in dimensions
+    if gravity:  # g, unless the file gives it: standard gravity, and a note says so
+        dimensions["g"] = energy.ACCELERATION
+    read: dict[str, energy.Expression] = {}
+    for key, what, example in _EXPRESSIONS:
+        if key not in data:
+            if key == "dissipation":
+                continue
+            raise sub.error(
+                (), f"{key}: missing: {what} in {q} and {rate}, e.g. '{key}: {example.format(q=q, rate=rate)}'"
+            )
+        unitless = frozenset((q, rate, *(("g",) if gravity else ())))  # no unit the file gave
+        read[key] = _expression(sub, key, data[key], dimensions, unitless, what, example.format(q=q, rate=rate))
+    wanted = {"kinetic": energy.ENERGY, "potential": energy.ENERGY, "dissipation": energy.POWER}
+    for key, what, example in _EXPRESSIONS:
+        if key not in read:
+            continue
+        found = read[key]
+        if key == "potential" and rate in found.names:
+            raise sub.error((key,), f"{what} depends on the position alone: it has the rate {rate}")
+        if key != "potential" and rate not in found.names:
+            raise sub.error((key,), f"{what} must depend on the rate {rate} (e.g. {example.format(q=q, rate=rate)})")
+        if found.dimension is not None and found.dimension != wanted[key]:
+            want = "an energy (J = kg·m²/s²)" if key != "dissipation" else "a power (W = kg·m²/s³: ½·c·q̇²)"
+            raise sub.error((key,), f"{what} must be {want}; it comes out as {energy.described(found.dimension)}")
+    parameters = tuple(values.items())
+    standard = gravity and any("g" in e.names for e in read.values())
+    if standard:
+        parameters += (("g", STANDARD_GRAVITY),)
+    coordinate = "angle" if angular else "length"
+    equilibrium = _finite(sub, ("equilibrium",), data.get("equilibrium", 0), "equilibrium", coordinate)
+    initial = None
+    if "initial" in data:
+        given = data["initial"]
+        if not isinstance(given, dict) or not given:
+            raise sub.error(("initial",), f"give the initial conditions as {{x0: ..., v0: ...}}, got {_shown(given)}")
+        _check_keys(sub, ("initial",), given, ("x0", "v0"))
+        x0 = _finite(sub, ("initial", "x0"), given["x0"], "x0", coordinate) if "x0" in given else None
+        speed = "angular velocity" if angular else "velocity"
+        initial = (x0, _finite(sub, ("initial", "v0"), given.get("v0", 0), "v0", speed))
+    return EnergySystem(
+        name=name,
+        coordinate=q,
+        angular=angular,
+        parameters=parameters,
+        kinetic=read["kinetic"].tree,
+        potential=read["potential"].tree,
+        dissipation=read["dissipation"].tree if "dissipation" in read else None,
+        texts=tuple((key, e.text) for key, e in read.items()),
+        equilibrium=equilibrium,
+        initial=initial,
+        standard_gravity=standard,
+        **where,
+    )
+
+
+def _coordinate(sub: _Document, data: dict[str, Any]) -> tuple[str, bool]:
+    """The coordinate's name, and whether it is an angle: by ``unit:`` (m or rad), else by
+    its name (theta, phi, psi, alpha, … are angles; anything else is a length)."""
+    from . import energy
+
+    if "coordinate" not in data:
+        raise sub.error(
+            (),
+            "coordinate: missing: name the generalised coordinate, e.g. 'coordinate: x' (its rate is then xdot) "
+            "or 'coordinate: {name: theta, unit: rad}'",
+        )
+    value = data["coordinate"]
+    path: Path = ("coordinate",)
+    unit = None
+    if isinstance(value, dict):
+        _check_keys(sub, path, value, ("name", "unit"))
+        if "name" not in value:
+            raise sub.error(path, "missing 'name': e.g. {name: theta, unit: rad}")
+        unit, value, path = value.get("unit"), value["name"], ("coordinate", "name")
+    if not isinstance(value, str) or not value:
+        raise sub.error(path, f"the coordinate's name is text, e.g. x or theta, got {_shown(value)}")
+    q = energy.normal_name(value)
+    problem = energy.name_problem(q)
+    if problem is not None:
+        raise sub.error(path, f"{clipped(value)!r} cannot be the coordinate's name: {problem}")
+    if unit is None:
+        angular = re.fullmatch(rf"(?:{'|'.join(energy.ANGLE_NAMES)})(?:\d+|_\w*)?", q) is not None
+        return q, angular
+    if not isinstance(unit, str) or unit not in energy.COORDINATE_UNITS:
+        raise sub.error(
+            ("coordinate", "unit"),
+            f"the coordinate is in m (a length) or rad (an angle), got {_shown(unit)}: "
+            "its expressions are evaluated in SI",
+        )
+    return q, energy.COORDINATE_UNITS[unit]
+
+
+def _energy_parameters(sub: _Document, data: dict[str, Any], q: str) -> tuple[dict[str, float], dict[str, Any]]:
+    """Each parameter's value in SI, and its dimension (``None`` for a plain number, whose
+    dimension is not known: an expression with one is not checked for units)."""
+    from . import energy
+
+    given = data.get("parameters", {})
+    if not isinstance(given, dict):
+        raise sub.error(
+            ("parameters",), f"parameters map each name to its value, e.g. {{m: 2, k: 1 kN/m}}, got {_shown(given)}"
+        )
+    values: dict[str, float] = {}
+    dimensions: dict[str, Any] = {}
+    for key, value in given.items():
+        if not isinstance(key, str):
+            raise sub.error(("parameters",), f"a parameter's name must be text, got {_shown(key)}")
+        path: Path = ("parameters", key)
+        name = energy.normal_name(key)
+        problem = energy.name_problem(name)
+        if problem is None and name == q:
+            problem = "it is the coordinate"
+        if problem is None and name == q + "dot":
+            problem = "it is the coordinate's rate"
+        if problem is None and name in values:
+            problem = "it is another parameter's name, written otherwise"
+        if problem is not None:
+            raise sub.error(path, f"{clipped(key)!r} cannot be a parameter's name: {problem}", key=True)
+        if isinstance(value, str):
+            from .units import UnitError, quantity_in_si
+
+            try:
+                number, powers = quantity_in_si(value)
+            except UnitError as exc:
+                raise sub.error(path, str(exc)) from None
+            if not math.isfinite(number):
+                raise sub.error(path, f"{clipped(value)!r} is beyond the range of floating-point numbers in SI")
+            values[name], dimensions[name] = number, energy.dims_of(powers)
+            continue
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            values[name], dimensions[name] = _finite(sub, path, value, f"parameter {clipped(key)}"), None
+            continue
+        raise sub.error(
+            path, f"a parameter is a number (SI) or a number and a unit, e.g. '2 kN/m', got {_shown(value)}"
+        )
+    return values, dimensions
+
+
+def _expression(
+    sub: _Document, key: str, value: Any, dimensions: dict[str, Any], unitless: frozenset[str], what: str, example: str
+) -> Any:
+    """One of T, V and D read on the grammar; an error in it names the field and where in it."""
+    from . import energy
+
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        value = sub.text((key,), value)
+    if not isinstance(value, str):
+        raise sub.error((key,), f"{what} is an expression as text, e.g. '{example}', got {_shown(value)}")
+    try:
+        return energy.parse(value, dimensions, unitless)
+    except energy.ExpressionError as exc:
+        raise sub.error((key,), str(exc)) from None
+
+
 def _short(x: float, other: float) -> str:
     """``x`` in six figures, or in full where six would not tell it from ``other``."""
     return f"{x:.6g}" if f"{x:.6g}" != f"{other:.6g}" else repr(x)
@@ -1019,7 +1210,9 @@ def _stem(file: str) -> str:
     return base.rsplit(".", 1)[0] if "." in base.lstrip(".") else base
 
 
-def iter_systems(text: str | Iterable[str], file: str = "<input>") -> Iterator[System | Pendulum | MultiMass | Failure]:
+def iter_systems(
+    text: str | Iterable[str], file: str = "<input>"
+) -> Iterator[System | Pendulum | MultiMass | EnergySystem | Failure]:
     """Each system in ``text``, or a :class:`Failure` for each one that cannot be read.
 
     A file holds one system per YAML document (documents separated by ``---``), or a
@@ -1046,7 +1239,9 @@ def iter_systems(text: str | Iterable[str], file: str = "<input>") -> Iterator[S
         yield Failure(None, file, InputError(f"no system found: the file holds {what}", file=file))
 
 
-def document_systems(document: yamlio.Document, number: int = 0) -> list[System | Pendulum | MultiMass | Failure]:
+def document_systems(
+    document: yamlio.Document, number: int = 0
+) -> list[System | Pendulum | MultiMass | EnergySystem | Failure]:
     """The systems of one read document, numbered on from ``number`` (``file#number+1``, …).
 
     Takes the document's data: the systems hold all they need of it, and the parsed tree of
@@ -1071,7 +1266,7 @@ def document_systems(document: yamlio.Document, number: int = 0) -> list[System 
     return [_one(doc, data, number + 1)]
 
 
-def _one(doc: _Document, data: Any, number: int) -> System | Pendulum | MultiMass | Failure:
+def _one(doc: _Document, data: Any, number: int) -> System | Pendulum | MultiMass | EnergySystem | Failure:
     try:
         with no_gc():
             return _system(doc, data, number)
@@ -1082,7 +1277,7 @@ def _one(doc: _Document, data: Any, number: int) -> System | Pendulum | MultiMas
         return Failure(name=name, source=f"{doc.file}#{number}", error=exc)
 
 
-def load(text: str, file: str = "<input>") -> list[System | Pendulum | MultiMass]:
+def load(text: str, file: str = "<input>") -> list[System | Pendulum | MultiMass | EnergySystem]:
     """Every system in ``text``; raises the first input error instead of reporting it."""
     systems = []
     for item in iter_systems(text, file):

@@ -243,7 +243,7 @@ GRAVITY = _quantity("gravity", "32.174 ft/s^2")
 def _system(kind: str, properties: dict[str, Any], required: list[str]) -> dict[str, Any]:
     kind_schema: dict[str, Any] = {"const": kind}
     if kind == "translational":
-        kind_schema["description"] = "translational (the default), torsional, pendulum or compound"
+        kind_schema["description"] = "translational (the default), torsional, pendulum, compound or energy"
     else:
         required = ["kind", *required]
     return {
@@ -253,6 +253,63 @@ def _system(kind: str, properties: dict[str, Any], required: list[str]) -> dict[
         "required": required,
         "additionalProperties": False,
     }
+
+
+def _expression(what: str, example: str) -> dict[str, Any]:
+    return {
+        "description": f"{what}: an expression in the coordinate, its rate (the name + dot) and the parameters, "
+        f"with + - * / ** and sin, cos, tan, asin, acos, atan, sinh, cosh, tanh, exp, log, sqrt, e.g. {example!r}",
+        "type": ["string", "number"],
+        "maxLength": 10_000,
+    }
+
+
+def _energy() -> dict[str, Any]:
+    """``kind: energy``: T, V (and D) as expressions in one coordinate."""
+    return _system(
+        "energy",
+        {
+            "coordinate": {
+                "description": "the generalised coordinate's name (its rate is the name + dot: xdot); a length in m, "
+                "or an angle in rad if it is named theta, phi, psi, alpha, … or given {name, unit: rad}",
+                "oneOf": [
+                    {"type": "string", "minLength": 1},
+                    {
+                        "type": "object",
+                        "properties": {
+                            "name": {"type": "string", "minLength": 1},
+                            "unit": {"enum": ["m", "metre", "meter", "rad", "radian"]},
+                        },
+                        "required": ["name"],
+                        "additionalProperties": False,
+                    },
+                ],
+            },
+            "parameters": {
+                "description": "the names the expressions use and their values: a number in SI, or a number and a "
+                "unit such as '1 kN/m' (only then are the energies checked to be energies)",
+                "type": "object",
+                "additionalProperties": {
+                    "oneOf": [{"type": "number"}, {"type": "string", "pattern": QUANTITY_PATTERN}]
+                },
+            },
+            "kinetic": _expression("the kinetic energy T", "1/2*m*xdot**2"),
+            "potential": _expression("the potential energy V", "1/2*k*x**2"),
+            "dissipation": _expression("Rayleigh's dissipation function D (optional)", "1/2*c*xdot**2"),
+            "equilibrium": _signed("where the search for the equilibrium starts (default 0)", "30 deg"),
+            "initial": {
+                "description": "the initial conditions of the (linearised) free motion; x0 defaults to the equilibrium",
+                "type": "object",
+                "properties": {
+                    "x0": _signed("the coordinate at t = 0", "10 mm"),
+                    "v0": _signed("its rate at t = 0", "0.5 m/s"),
+                },
+                "minProperties": 1,
+                "additionalProperties": False,
+            },
+        },
+        ["coordinate", "kinetic", "potential"],
+    )
 
 
 def build() -> dict[str, Any]:
@@ -323,9 +380,10 @@ def build() -> dict[str, Any]:
         {"oneOf": [{"required": ["mass"]}, {"required": ["weight"]}]},
     ]
     compound["required"] = [k for k in compound["required"] if k != "mass"]
+    energy = _energy()
     translational["oneOf"] = [{"required": ["mass"]}, {"required": ["weight"]}, {"required": ["masses"]}]
     translational["required"] = [k for k in translational["required"] if k != "mass"]
-    systems = [translational, torsional, pendulum, compound]
+    systems = [translational, torsional, pendulum, compound, energy]
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "$id": "https://springnet.invalid/schema.json",
