@@ -107,6 +107,8 @@ def _split(name: str) -> list[str | int] | None:
 def resolve(system: System | Pendulum, data: Any, name: str) -> Parameter:
     """Where ``name`` is in the system's input ``data``; an :class:`InputError` otherwise."""
     kind = system.kind
+    if kind == "energy":
+        raise _error(system, "an energy system (kind: energy) is not swept or designed: its parameters are its own")
     if not isinstance(data, dict):
         raise _unknown(system, name)
     edge = None

@@ -12,6 +12,7 @@ from .errors import FreeBodyError, InputError, SpringnetError, StrictError, Unso
 from .loader import iter_systems
 from .model import (
     Damping,
+    EnergySystem,
     Failure,
     ModalResult,
     MultiMass,
@@ -135,12 +136,14 @@ def _damping_model(system: MultiMass) -> dict[str, Any]:
     return {"rayleigh": (model[1], model[2])}
 
 
-def solve_system(system: System | Pendulum, options: Options | None = None) -> Result:
+def solve_system(system: System | Pendulum | EnergySystem, options: Options | None = None) -> Result:
     """Reduce the network and find the natural frequency (and, where the input has them,
     the damping, the static deflection and the free motion); raises a ``SpringnetError``."""
     options = options or _DEFAULTS
     if isinstance(system, Pendulum):
         return _pendulum(system)
+    if isinstance(system, EnergySystem):
+        return _energy(system)
     reduction = reduce_system(system, options.method)
     if not 0.0 < reduction.keq < math.inf:
         # The rules refuse a parallel sum beyond the floats and nodal analysis a keq beyond
@@ -259,7 +262,7 @@ def _line_of(system: System, path: tuple[str | int, ...]) -> int | None:
     return found if found is not None else system.line
 
 
-def _natural(system: System | Pendulum, restoring: float, inertia: float, field: str) -> Oscillation:
+def _natural(system: System | Pendulum | EnergySystem, restoring: float, inertia: float, field: str) -> Oscillation:
     try:
         return natural(restoring, inertia)
     except UnsolvableError as exc:
@@ -346,7 +349,65 @@ def _pendulum(p: Pendulum) -> Result:
     return Result(system=p, reduction=None, oscillation=oscillation, motion=motion, extra=extra, notes=tuple(notes))
 
 
-def _representable(system: System | Pendulum, extra: dict[str, float]) -> None:
+def _energy(system: EnergySystem) -> Result:
+    """The energy method: the equilibrium, and M, K (and C) there, from the energies'
+    derivatives (:mod:`springnet.energy`); then ω, the damping and the free motion about the
+    equilibrium as for one mass. An unstable equilibrium (K < 0) has no ω: its result has
+    the rate at which a disturbance grows instead, and a warning."""
+    from .energy import AnalysisError, analyse
+    from .extras import need
+
+    need("formula", "kind: energy needs")
+    try:
+        found = analyse(system)
+    except AnalysisError as exc:
+        line = system.locate((exc.field,)) if system.locate is not None else None
+        raise UnsolvableError(exc.message, file=system.file, line=line or system.line, field=exc.field) from None
+    q0, K, M, C = found.equilibrium, found.stiffness, found.inertia, found.damping
+    stable = K > 0.0
+    extra: dict[str, Any] = {"equilibrium": q0, "stable": stable, "keq": K, "inertia": M}
+    notes: list[Note | str] = list(found.notes)
+    if system.standard_gravity:
+        notes.append("g = 9.80665 m/s² (standard gravity): the energies name g, and the parameters do not give it")
+    warnings: tuple[str, ...] = ()
+    damped = motion = None
+    if stable:
+        oscillation = _natural(system, K, M, "kinetic")
+        if C:
+            damped = damping(K, M, C)
+        if system.initial is not None:
+            x0, v0 = system.initial
+            motion = free_motion(oscillation.omega, (x0 if x0 is not None else q0) - q0, v0, damped)
+    else:
+        oscillation = Oscillation(math.nan, math.nan, math.nan)  # none: to_dict writes null
+        c = C or 0.0
+        # The positive root of M·s² + C·s + K = 0, s = 2|K| / (C + √(C² + 4M|K|)): no cancellation.
+        growth = 2.0 * -K / (c + math.sqrt(c * c + 4.0 * M * -K))
+        extra["growth_rate"] = growth
+        unit = "rad" if system.angular else "m"
+        stiffness = si_label(stiffness_of(system.family))
+        warnings = (
+            f"the equilibrium at {system.coordinate} = {q0:.6g} {unit} is unstable (∂²V/∂{system.coordinate}² = "
+            f"{K:.6g} {stiffness} < 0): it does not oscillate; a small disturbance grows as e^({growth:.6g}·t)",
+        )
+    if C is not None and damped is None:
+        extra["damping"] = C
+    extra["equation"] = found.equation
+    extra["nonlinear_equation"] = found.nonlinear_equation
+    _representable(system, {k: v for k, v in extra.items() if isinstance(v, float)})
+    return Result(
+        system=system,
+        reduction=None,
+        oscillation=oscillation,
+        damping=damped,
+        motion=motion,
+        extra=extra,
+        notes=tuple(notes),
+        warnings=warnings,
+    )
+
+
+def _representable(system: System | Pendulum | EnergySystem, extra: dict[str, float]) -> None:
     """Each derived figure a float can hold, or an error saying which is not (never an
     ``inf`` that JSON would write as null)."""
     for key, value in extra.items():
@@ -368,7 +429,7 @@ def solve_text(text: str | Iterable[str], file: str = "<input>", options: Option
 
 
 def solve_items(
-    items: Iterable[System | Pendulum | MultiMass | Failure], options: Options | None = None
+    items: Iterable[System | Pendulum | MultiMass | EnergySystem | Failure], options: Options | None = None
 ) -> Iterator[Outcome]:
     """Each loaded system solved (or its failure passed on), as :func:`solve_text` does."""
     for item in items:
@@ -378,7 +439,7 @@ def solve_items(
         del outcome
 
 
-def solve_item(item: System | Pendulum | MultiMass | Failure, options: Options | None = None) -> Outcome:
+def solve_item(item: System | Pendulum | MultiMass | EnergySystem | Failure, options: Options | None = None) -> Outcome:
     """A loaded system solved, or its failure; never raises for a user's system."""
     if isinstance(item, Failure):
         return item
@@ -402,9 +463,12 @@ def solve_item(item: System | Pendulum | MultiMass | Failure, options: Options |
     return Failure(name=item.name, source=item.source, error=error)
 
 
-def _strict(system: System | Pendulum | MultiMass, result: Result | ModalResult) -> StrictError:
+def _strict(system: System | Pendulum | MultiMass | EnergySystem, result: Result | ModalResult) -> StrictError:
     """With --strict, a system's warnings as its error, at the first spring (or damper)
-    they name."""
+    they name (an energy system's: at its potential energy)."""
+    if isinstance(system, EnergySystem):
+        line = system.locate(("potential",)) if system.locate is not None else None
+        return StrictError("; ".join(result.warnings) + " (--strict)", file=system.file, line=line, field="potential")
     assert not isinstance(system, Pendulum)
     if isinstance(result, ModalResult):
         key, unused = "springs", result.condensation.unused
@@ -596,6 +660,8 @@ def response(result: Result | ModalResult, duration: float | None = None, points
     if isinstance(result, ModalResult):
         return _several_motion(result, duration, points)
     system = result.system
+    if isinstance(system, EnergySystem):
+        return _energy_motion(result, duration, points)
     if result.motion is None:
         raise InputError(
             "no initial conditions to start the motion from: give 'initial: {x0: ..., v0: ...}'",
@@ -622,6 +688,39 @@ def response(result: Result | ModalResult, duration: float | None = None, points
         motion = dynamics.MOTION_NONLINEAR
     x, v, a = dynamics.pendulum_motion(omega, theta0, rate0, t)
     return Trajectory(system.name, system.source, result.kind, t, x, v, a, motion)
+
+
+def _energy_motion(result: Result, duration: float | None, points: int) -> Trajectory:
+    """An energy system's motion from ``initial:``, linearised about its equilibrium q₀:
+    q = q₀ + the one-mass closed form of M·q̈ + C·q̇ + K·(q − q₀) = 0."""
+    import numpy as np
+
+    system = result.system
+    where = {"file": system.file, "line": system.line, "field": "initial"}
+    if not result.extra["stable"]:
+        raise UnsolvableError(
+            "the equilibrium is unstable: there is no oscillation about it to follow (the linearised motion grows "
+            "without bound)",
+            **where,
+        )
+    if result.motion is None:
+        raise InputError("no initial conditions to start the motion from: give 'initial: {x0: ..., v0: ...}'", **where)
+    span = DEFAULT_PERIODS * result.oscillation.period if duration is None else duration
+    t = np.linspace(0.0, span, points)
+    x, v, a = sample(result.motion, t)
+    motion = f"linearised about the equilibrium, closed form ({result.motion.regime})"
+    # The kind of a rotor's trajectory or a mass's, by the coordinate: its samples' units follow it.
+    return Trajectory(
+        system.name,
+        system.source,
+        system.family,
+        t,
+        x + result.extra["equilibrium"],
+        v,
+        a,
+        motion,
+        nodes=(system.coordinate,),
+    )
 
 
 # Forced vibration: the glue between a solved system and springnet.forced.
@@ -667,7 +766,8 @@ def forced_network(result: Result | ModalResult) -> Any:
         return forced.network(K, masses, C, c.ground)
     system = result.system
     if isinstance(system, Pendulum) or result.reduction is None:
-        raise InputError("a pendulum is not driven here: forced vibration is for spring networks")
+        what = "an energy system" if isinstance(system, EnergySystem) else "a pendulum"
+        raise InputError(f"{what} is not driven here: forced vibration is for spring networks")
     k, m = result.reduction.keq, system.mass
     damping = result.damping.c if result.damping is not None else 0.0
     return forced.network(np.array([[k]]), [m], np.array([[damping]]) if damping else None, [k], [damping])
@@ -706,7 +806,8 @@ def _drive_nodes(result: Result | ModalResult) -> tuple[tuple[str, ...], Any]:
         return result.condensation.nodes, result.system.excitation
     system = result.system
     if not isinstance(system, System):
-        raise InputError("a pendulum is not driven here: forced vibration is for spring networks")
+        what = "an energy system" if isinstance(system, EnergySystem) else "a pendulum"
+        raise InputError(f"{what} is not driven here: forced vibration is for spring networks")
     return (system.mass_node,), system.excitation
 
 

@@ -224,6 +224,39 @@ _TAIL: list[Column] = [
     ("T", "time", _o("period")),
 ]
 _SWING: list[Column] = [("θ₀", "angle", _x("amplitude_angle")), ("T at θ₀", "time", _x("period_at_amplitude"))]
+
+
+def _stable(attr: str) -> Callable[[Result], float | None]:
+    """ω, f or T of an energy system: none about an unstable equilibrium."""
+    return lambda r: getattr(r.oscillation, attr) if r.extra.get("stable") else None
+
+
+def _energy_columns(coordinate: str, stiffness: str, inertia: tuple[str, str]) -> list[Column]:
+    return [
+        _NAME,
+        ("q₀", coordinate, _x("equilibrium")),
+        ("stable", None, lambda r: "yes" if r.extra.get("stable") else "no"),
+        ("keq", stiffness, _x("keq")),
+        (inertia[0], inertia[1], _x("inertia")),
+        ("ω", "angular velocity", _stable("omega")),
+        ("f", "frequency", _stable("frequency")),
+        ("T", "time", _stable("period")),
+        ("growth (1/s)", None, _x("growth_rate")),
+        _SOURCE,
+    ]
+
+
+def _family(r: Any) -> str:
+    """The kind whose units a result's figures are in: an energy system's are those of a
+    mass on springs or of a rotor, by its coordinate (a length or an angle)."""
+    return getattr(r.system, "family", None) or r.kind
+
+
+def _table_kind(r: Result) -> str:
+    """The summary table a result is in (:data:`SUMMARIES`)."""
+    return r.kind if r.kind != "energy" else ("energy-angle" if _family(r) == "torsional" else "energy")
+
+
 #: The summary table of each kind: its columns (a column no system fills is left out).
 SUMMARIES: dict[str, tuple[str, list[Column]]] = {
     "translational": (
@@ -266,6 +299,11 @@ SUMMARIES: dict[str, tuple[str, list[Column]]] = {
             _SOURCE,
         ],
     ),
+    "energy": ("energy method, the coordinate a length", _energy_columns("length", "stiffness", ("m_eq", "mass"))),
+    "energy-angle": (
+        "energy method, the coordinate an angle",
+        _energy_columns("angle", "torsional stiffness", ("J_eq", "moment of inertia")),
+    ),
 }
 
 
@@ -302,8 +340,12 @@ def _motion_text(units: Any) -> Callable[[Result], str]:
     def text(r: Result) -> str:
         m = r.motion
         assert m is not None
-        unit, factor = _in("length" if r.kind == "translational" else "angle", units)
-        x = "x" if r.kind == "translational" else "θ"
+        unit, factor = _in("length" if _family(r) == "translational" else "angle", units)
+        x = "x" if _family(r) == "translational" else "θ"
+        if r.kind == "energy":  # about the equilibrium q₀
+            from .energy import shown_name
+
+            x = shown_name(r.system.coordinate) + (" − q₀" if r.extra["equilibrium"] else "")
 
         def q(value: float) -> str:
             return f"{_num(value * factor)} {unit}"
@@ -330,7 +372,7 @@ def _motion_columns(rotational: bool, units: Any) -> list[Column]:
     dims = ("angle", "angular velocity") if rotational else ("length", "velocity")
     return [
         _NAME,
-        (x0, dims[0], lambda r: r.motion.x0),
+        (x0, dims[0], lambda r: r.motion.x0 + (r.extra["equilibrium"] if r.kind == "energy" else 0.0)),
         (v0, dims[1], lambda r: r.motion.v0),
         ("motion (t in s)", None, _motion_text(units)),
     ]
@@ -371,18 +413,18 @@ def _section(title: str | None, columns: list[Column], results: list[Result], un
 def _summaries(results: list[Result], units: Any = None) -> list[Section]:
     """The summary of each kind present, then damping and motion where systems have them."""
     sections = []
-    kinds = dict.fromkeys(r.kind for r in results)
+    kinds = dict.fromkeys(_table_kind(r) for r in results)
     for kind in kinds:
         title, columns = SUMMARIES[kind]
-        group = [r for r in results if r.kind == kind]
+        group = [r for r in results if _table_kind(r) == kind]
         sections.append(_section(title if len(kinds) > 1 else None, columns, group, units))
-    for kind in kinds:
-        damped = [r for r in results if r.damping is not None and r.kind == kind]
+    for kind in dict.fromkeys(_family(r) for r in results):
+        damped = [r for r in results if r.damping is not None and _family(r) == kind]
         if damped:
             title = "damping" if kind != "torsional" else "damping (rotors)"
             sections.append(_section(title, _damping_columns(kind), damped, units))
     for rotational, title in ((False, "free motion from x0, v0"), (True, "free motion from θ0, θ'0")):
-        moving = [r for r in results if r.motion is not None and (r.kind != "translational") == rotational]
+        moving = [r for r in results if r.motion is not None and (_family(r) != "translational") == rotational]
         if moving:
             sections.append(_section(title, _motion_columns(rotational, units), moving, units))
     return sections
@@ -391,7 +433,12 @@ def _summaries(results: list[Result], units: Any = None) -> list[Section]:
 def _step_rows(r: Result, max_steps: int | None, units: Any = None) -> tuple[list[list[str]], list[str]]:
     """The rows of a system's steps table, and the notes printed under it."""
     if r.reduction is None:
-        return [], [note_text(n, units) for n in r.notes]
+        lines: list[str] = []
+        if r.kind == "energy":  # its equations of motion, as the course writes them
+            for what, key in (("linearised", "equation"), ("nonlinear", "nonlinear_equation")):
+                text = r.extra.get(key)
+                lines.append(f"{what}: {text if text is not None else '(too long to write out)'}")
+        return [], [*lines, *(note_text(n, units) for n in r.notes)]
     unit, factor = _stiffness(r, units)
     steps = r.reduction.steps
     shown = steps if max_steps is None else steps[:max_steps]
@@ -732,14 +779,15 @@ def _moded(records: Iterable[tuple[Outcome, Any]]) -> Iterator[tuple[Outcome, An
     """Records whose objects list their modes: a one-mass result its one mode."""
     for outcome, obj in records:
         if isinstance(outcome, Result) and "modes" not in obj:
-            obj = {**obj, "modes": [single_mode(obj, outcome)]}
+            # (none about an unstable equilibrium of an energy system: it has no ω)
+            obj = {**obj, "modes": [single_mode(obj, outcome)] if obj["omega"] is not None else []}
         yield outcome, obj
 
 
 def single_mode(obj: dict[str, Any], result: Result) -> dict[str, Any]:
     """The one mode of a one-mass result's object: it moves alone, with all its mass."""
     inertia = obj.get("inertia", obj.get("mass"))
-    node = getattr(result.system, "mass_node", None)
+    node = getattr(result.system, "mass_node", None) or getattr(result.system, "coordinate", None)
     mode: dict[str, Any] = {
         "mode": 1,
         "omega": obj["omega"],
@@ -771,7 +819,7 @@ def _mode_records(outcomes: Iterable[Outcome], units: Any) -> Iterator[tuple[Out
 def _mode_table(obj: dict[str, Any], units: Any) -> tuple[tuple[str, ...], list[list[str]]]:
     """A system's modes as table rows, its quantities as ``obj`` has them (in ``units``)."""
     modes = obj["modes"]
-    rotational = obj.get("kind") == "torsional"
+    rotational = obj.get("kind") == "torsional" or "inertia" in obj  # (an energy system's in an angle too)
     w, f, t = (_in(d, units)[0] for d in ("angular velocity", "frequency", "time"))
     mass_unit = _in("moment of inertia" if rotational else "mass", units)[0]
     damped = any(m.get("damping_ratio") is not None for m in modes)
@@ -828,6 +876,9 @@ def _modal_sections(outcomes: Sequence[Outcome], units: Any) -> list[Section]:
             continue
         count = len(obj["modes"][0]["shape"]) if obj["modes"] else 0
         masses = "1 mass" if isinstance(outcome, Result) else f"{count} masses"
+        if obj["frequency"] is None:  # an energy system about an unstable equilibrium
+            sections.append((f"{outcome.name}: no mode: the equilibrium is unstable", (), []))
+            continue
         title = f"{outcome.name}: {masses}, f₁ = {_num(obj['frequency'])} {_in('frequency', units)[0]}"
         if isinstance(outcome, ModalResult):
             title += f" ({obj['method']}; damping {obj['damping_method']})"
@@ -902,8 +953,8 @@ def _written(
     )
     if _si(units) or isinstance(outcome, Failure):
         return outcome, obj
-    converted = units.convert(obj, outcome.kind)
-    problem = units.unrepresentable(obj, outcome.kind) if _overflows(obj, converted) else None
+    converted = units.convert(obj, _family(outcome))
+    problem = units.unrepresentable(obj, _family(outcome)) if _overflows(obj, converted) else None
     if problem is not None:  # (the number and its unit, found converting again: only here)
         from .errors import UnsolvableError
 

@@ -10,7 +10,7 @@ from typing import IO, Any, NoReturn
 
 import typer
 
-from ..model import Failure, MultiMass, Outcome, Pendulum, Result, System
+from ..model import EnergySystem, Failure, MultiMass, Outcome, Pendulum, Result, System
 from ..perf import collected
 from .app import EXIT_BROKEN_PIPE, EXIT_FAILED, EXIT_OK, EXIT_USAGE
 from .options import Format
@@ -48,14 +48,14 @@ def shows_progress(out: IO[str]) -> bool:
 
 
 def counted(
-    items: Iterable[System | MultiMass | Pendulum | Failure], progress: Any, name: str
-) -> Iterator[System | MultiMass | Pendulum | Failure]:
+    items: Iterable[System | MultiMass | Pendulum | EnergySystem | Failure], progress: Any, name: str
+) -> Iterator[System | MultiMass | Pendulum | EnergySystem | Failure]:
     """``items`` read from file ``name``, each named on the progress display while it is
     solved, the file while the next is read."""
     progress.doing(f"reading {name}")
     for item in items:
         if not isinstance(item, Failure):
-            springs = f" ({counted_text(len(item.springs), 'spring')})" if not isinstance(item, Pendulum) else ""
+            springs = f" ({counted_text(len(item.springs), 'spring')})" if isinstance(item, (System, MultiMass)) else ""
             progress.doing(f"solving {item.source}{springs}")
         yield item
         del item  # not held while the next system is read

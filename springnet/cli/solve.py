@@ -11,7 +11,7 @@ import typer
 
 from ..errors import SpringnetError
 from ..loader import iter_systems
-from ..model import Failure, MultiMass, Outcome, Pendulum
+from ..model import EnergySystem, Failure, MultiMass, Outcome, Pendulum
 from ..pipeline import Options, solve_items, solve_text
 from ..pipeline import response as trajectory
 from ..render import DEFAULT_MAX_STEPS, ProgressCount, diagnostics, render, render_modes, write_frf, write_response
@@ -305,6 +305,8 @@ def check(files: Files = None, strict: Strict = False) -> None:
                 system = outcome.system
                 if isinstance(system, Pendulum):
                     what = "simple pendulum" if system.kind == "pendulum" else "compound pendulum"
+                elif isinstance(system, EnergySystem):
+                    what = f"energy method in {system.coordinate}"
                 else:
                     n = len(system.masses) if isinstance(system, MultiMass) else 0
                     masses = f"{n:,} mass{'es' * (n != 1)}, " if n else ""
