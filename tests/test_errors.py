@@ -140,7 +140,7 @@ def messages(text: str, file: str = "fig.yaml") -> list[str]:
         ("mass: 1\nground: []\nsprings:\n" + GOOD, "fig.yaml:2: ground: give at least one support node"),
         (
             "mass: 1\nkind: magnetic\nsprings:\n" + GOOD,
-            "fig.yaml:2: kind: unknown kind 'magnetic'; springnet solves: translational, torsional, pendulum, compound",
+            "fig.yaml:2: kind: unknown kind 'magnetic'; springnet solves: translational, torsional, pendulum, compound, energy",
         ),
         (
             "mass: 1\nkind: torsional\nsprings:\n" + GOOD,

@@ -11,7 +11,7 @@ import pytest
 from conftest import nodal_keq
 from typer.testing import CliRunner
 
-from springnet import Pendulum, load
+from springnet import EnergySystem, Pendulum, load
 from springnet.cli import app
 from springnet.model import MultiMass
 
@@ -45,6 +45,9 @@ def test_example_solves_and_matches_a_nodal_solve(path: Path) -> None:
             omegas = np.sqrt(np.linalg.eigvalsh(root @ K @ root))
             assert obj["keq"] is None and [m["omega"] for m in obj["modes"]] == pytest.approx(list(omegas), rel=1e-12)
             continue
+        if isinstance(system, EnergySystem):  # the energies read by SymPy's own parser, differentiated by mpmath
+            assert_energy_oracle(system, obj)
+            continue
         if isinstance(system, Pendulum):  # Table 2.2: ω = √(g/l), or √(m·g·r/J) about the pivot
             if system.kind == "pendulum":
                 assert obj["omega"] == pytest.approx(math.sqrt(system.gravity / system.length), rel=1e-15)
@@ -59,6 +62,34 @@ def test_example_solves_and_matches_a_nodal_solve(path: Path) -> None:
         expected = nodal_keq(springs, system.mass_node, system.ground)
         assert obj["keq"] == pytest.approx(expected, rel=1e-7 if rigid else 1e-12)
         assert obj["omega"] == pytest.approx(math.sqrt(expected / system.mass), rel=1e-7 if rigid else 1e-12)
+
+
+def assert_energy_oracle(system: EnergySystem, obj: dict) -> None:
+    """K and M at the equilibrium by mpmath's numeric derivatives of T and V as SymPy's
+    parse_expr reads the file's texts (trusted text here): not springnet's parser, nor its
+    derivatives, nor its root-finding."""
+    import mpmath
+    import sympy
+    from sympy.parsing.sympy_parser import parse_expr
+
+    q, v = sympy.symbols(f"{system.coordinate} {system.coordinate}dot")
+    names = {n: sympy.Float(value, 30) for n, value in system.parameters}
+    texts = dict(system.texts)
+    T, V = (
+        sympy.lambdify((q, v), parse_expr(texts[k], local_dict={**names, q.name: q, v.name: v}), "mpmath")
+        for k in ("kinetic", "potential")
+    )
+    with mpmath.workdps(30):
+        q0 = mpmath.mpf(obj["equilibrium"])
+        K = mpmath.diff(lambda x: V(x, 0), q0, 2)
+        M = mpmath.diff(lambda w: T(q0, w), 0, 2)
+        assert abs(mpmath.diff(lambda x: V(x, 0), q0)) <= 1e-12 * abs(K) * max(abs(q0), 1e-3)
+    assert obj["keq"] == pytest.approx(float(K), rel=1e-12)
+    assert obj["inertia" if system.angular else "mass"] == pytest.approx(float(M), rel=1e-12)
+    if K > 0:
+        assert obj["omega"] == pytest.approx(math.sqrt(float(K / M)), rel=1e-12)
+    else:
+        assert obj["stable"] is False and obj["omega"] is None
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)

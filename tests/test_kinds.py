@@ -456,7 +456,7 @@ def test_formula_of_a_long_chain_stays_short_and_quick() -> None:
     [
         (
             "kind: [pendulum]\nlength: 1\n",
-            "k.yaml:1: kind: unknown kind a list; springnet solves: translational, torsional, pendulum, compound",
+            "k.yaml:1: kind: unknown kind a list; springnet solves: translational, torsional, pendulum, compound, energy",
         ),
         (
             "kind: torsional\ninertia: 1\nsprings:\n  - {between: [mass, ground], shaft: {G: 1e300, d: 1e100, length: 1e-300}}\n",
