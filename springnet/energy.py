@@ -655,27 +655,42 @@ def size(expr: Any, limit: int) -> int:
     return count
 
 
-def to_sympy(tree: Node, symbols: Mapping[str, Any]) -> Any:
-    """A parsed tree as a SymPy expression (names → ``symbols``)."""
+def to_sympy(tree: Node, symbols: Mapping[str, Any], literals: dict[Any, float] | None = None) -> Any:
+    """A parsed tree as a SymPy expression (names → ``symbols``).
+
+    A decimal (9.81) becomes a symbol of that name, its value put in ``literals``: SymPy
+    evaluates a function of a float at once, by mpmath, at any size (tanh(exp(1e308))
+    overflows inside it), and never one of a symbol. A whole number is an integer.
+    """
     import sympy
 
     kind = tree[0]
     if kind == "num":
         value = tree[1]
-        return sympy.Integer(value) if isinstance(value, int) else sympy.Float(value)
+        if isinstance(value, int) or (value.is_integer() and abs(value) < 2.0**53):
+            return sympy.Integer(int(value))
+        exact = Fraction(value)
+        if exact.denominator <= 1024 and abs(exact.numerator) < 2**53:  # 0.5, 0.25, 1.125: exact
+            return sympy.Rational(exact.numerator, exact.denominator)
+        symbol = sympy.Symbol(repr(value))
+        if literals is not None:
+            literals[symbol] = value
+        return symbol
     if kind == "const":
         return sympy.pi
     if kind == "name":
         return symbols[tree[1]]
     if kind == "neg":
-        return -to_sympy(tree[1], symbols)
+        return -to_sympy(tree[1], symbols, literals)
     if kind == "add":
-        return sympy.Add(*(to_sympy(t, symbols) if s > 0 else -to_sympy(t, symbols) for s, t in tree[1]))
+        terms = (to_sympy(t, symbols, literals) for _, t in tree[1])
+        return sympy.Add(*(t if s > 0 else -t for (s, _), t in zip(tree[1], terms, strict=True)))
     if kind == "mul":
-        return sympy.Mul(*(to_sympy(t, symbols) if s > 0 else 1 / to_sympy(t, symbols) for s, t in tree[1]))
+        factors = (to_sympy(t, symbols, literals) for _, t in tree[1])
+        return sympy.Mul(*(f if s > 0 else 1 / f for (s, _), f in zip(tree[1], factors, strict=True)))
     if kind == "pow":
-        return sympy.Pow(to_sympy(tree[1], symbols), to_sympy(tree[2], symbols))
-    return getattr(sympy, tree[1])(to_sympy(tree[2], symbols))
+        return sympy.Pow(to_sympy(tree[1], symbols, literals), to_sympy(tree[2], symbols, literals))
+    return getattr(sympy, tree[1])(to_sympy(tree[2], symbols, literals))
 
 
 class EvaluationError(ArithmeticError):
@@ -853,14 +868,6 @@ def _coefficient(expr: Any, printer: Any) -> str:
     return f"({text})" if re.search(r"[ /+]|.−", text) else text
 
 
-def _integral_floats(expr: Any) -> Any:
-    """``expr`` with each float that is a whole number as an integer (1.0·m is m)."""
-    import sympy
-
-    floats = {f: sympy.Integer(int(f)) for f in expr.atoms(sympy.Float) if float(f).is_integer() and abs(f) < 1e15}
-    return expr.xreplace(floats) if floats else expr
-
-
 def linear_equation(terms: list[tuple[Any, str]], printer: Any) -> str:
     """``M·q̈ + C·q̇ + K·q = 0`` from the coefficients and what each multiplies (a
     coefficient that is 0 is left out, a negative one subtracted)."""
@@ -950,13 +957,11 @@ def _analyse(system: Any, stage: dict[str, str]) -> tuple[Linearised, tuple[Any,
     q, v = symbols[q_name], symbols[rate_name]
     qdd = sympy.Symbol(q_name + "ddot")
     values = dict(system.parameters)
-    params = tuple(symbols[n] for n in values)
-    variables = (q, v, *params)
-    numbers = tuple(values.values())
+    literals: dict[Any, float] = {}
 
     def built(field: str, tree: Node) -> Any:
         stage["field"] = field
-        expr = _integral_floats(to_sympy(tree, symbols))
+        expr = to_sympy(tree, symbols, literals)
         if expr.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
             raise AnalysisError("the expression is infinite or undefined (a division by zero?)", field)
         return expr
@@ -964,6 +969,8 @@ def _analyse(system: Any, stage: dict[str, str]) -> tuple[Linearised, tuple[Any,
     T = built("kinetic", system.kinetic)
     V = built("potential", system.potential)
     D = built("dissipation", system.dissipation) if system.dissipation is not None else None
+    variables = (q, v, *(symbols[n] for n in values), *literals)
+    numbers = (*values.values(), *literals.values())
 
     def diff(expr: Any, by: Any, field: str) -> Any:
         stage["field"] = field
@@ -1030,7 +1037,7 @@ def _analyse(system: Any, stage: dict[str, str]) -> tuple[Linearised, tuple[Any,
             "order (a neutral equilibrium): the small motions about it are not an oscillation",
             "potential",
         )
-    parts = ((q, v, qdd), q0, T, T_v, T_vv, V_q, U_qq, D_v, D_vv)
+    parts = ((q, v, qdd), q0, (M, C or 0.0, K), T, T_v, T_vv, V_q, U_qq, D_v, D_vv)
     return Linearised(q0, M, K, C, None, None, tuple(notes)), parts
 
 
@@ -1038,6 +1045,7 @@ def _equations(
     system: Any,
     variables: tuple[Any, Any, Any],
     q0: float,
+    figures: tuple[float, float, float],
     T: Any,
     T_v: Any,
     T_vv: Any,
@@ -1046,9 +1054,10 @@ def _equations(
     D_v: Any,
     D_vv: Any,
 ) -> tuple[str | None, str | None]:
-    """The linearised equation, its coefficients in the parameters' names at q₀, and
-    Lagrange's own: ∂²T/∂q̇²·q̈ + ∂²T/∂q̇∂q·q̇² − ∂T/∂q + ∂V/∂q + ∂D/∂q̇ = 0 (its first two
-    terms are d/dt ∂T/∂q̇). ``None`` for one too long to write out."""
+    """The linearised equation, and Lagrange's own: ∂²T/∂q̇²·q̈ + ∂²T/∂q̇∂q·q̇² − ∂T/∂q +
+    ∂V/∂q + ∂D/∂q̇ = 0 (its first two terms are d/dt ∂T/∂q̇). A coefficient of the linear one
+    is in the parameters' names, or, where it varies with q and q₀ is not 0, its value there
+    (``figures``: M, C, K). ``None`` for one too long to write out."""
     import sympy
 
     q, v, qdd = variables
@@ -1058,10 +1067,13 @@ def _equations(
     else:
         rates = {v: f"{system.coordinate}dot", qdd: f"{system.coordinate}ddot"}
     printer = _printer(rates)
-    point = sympy.Integer(0) if q0 == 0.0 else sympy.Float(float(f"{q0:.6g}"))
+    point = sympy.Integer(0) if q0 == 0.0 else sympy.Symbol(f"{q0:.6g}")  # a symbol: not evaluated, as above
     zero = sympy.Integer(0)
     coefficients = [T_vv.subs(v, 0), D_vv.subs(v, 0) if D_vv is not None else zero, U_qq]
-    coefficients = [_integral_floats(c.subs(q, point)) for c in coefficients]
+    coefficients = [
+        (sympy.Symbol(f"{abs(value):.6g}") * (1 if value >= 0 else -1) if c.has(q) and q0 != 0.0 else c.subs(q, 0))
+        for c, value in zip(coefficients, figures, strict=True)
+    ]
     linear: str | None = None
     if sum(size(c, MAX_PRINTED_NODES) for c in coefficients) <= MAX_PRINTED_NODES:
         where = shown if q0 == 0.0 else f"({shown} − {_text(point, printer)})"

@@ -414,7 +414,8 @@ def test_check_and_modes() -> None:
         ("k1*x**2 + kappa*x**3", "k1·x² + κ·x³"),
         ("sqrt(x)/Omega", "sqrt(x)/Ω"),
         ("x**(1/3)", "x^(1/3)"),
-        ("0.5*x - 2*x**-2", "−2/x² + 0.5·x"),
+        ("0.5*x - 2*x**-2", "x/2 − 2/x²"),  # 0.5 is exactly ½
+        ("9.81*x + 0.1", "0.1 + 9.81·x"),  # other decimals as written, never evaluated by SymPy
     ],
 )
 def test_how_expressions_are_written(text: str, expected: str) -> None:
@@ -716,6 +717,49 @@ def test_without_sympy_energy_says_which_extra(monkeypatch: pytest.MonkeyPatch) 
     assert str(outcome.error) == (
         "e.yaml:1: kind: energy needs sympy, which is not installed: pip install 'springnet[formula]'"
     )
+
+
+def test_sympy_never_evaluates_a_decimal() -> None:
+    # As a float, 1e308 would make SymPy evaluate tanh(exp(1e308)) by mpmath at once, and
+    # overflow inside it; as a symbol it is a constant that differentiates away.
+    obj = solved(
+        energy("1/2*m*thetadot**2", "k*theta**2 + tanh(exp(1e308))", coordinate="theta", parameters="{m: 2, k: 100}")
+    )
+    assert obj["omega"] == pytest.approx(10.0, rel=1e-15)
+
+
+ATOMS = st.sampled_from(
+    ["theta", "thetadot", "k", "m", "1", "2", "0.5", "pi", "g", "0", "1e308", "-1", "1e-300", "7.5"]
+)
+EXPRESSIONS = st.recursive(
+    ATOMS,
+    lambda inner: st.one_of(
+        st.tuples(st.sampled_from(E.FUNCTIONS), inner).map(lambda t: f"{t[0]}({t[1]})"),
+        st.tuples(inner, st.sampled_from(["+", "-", "*", "/", "**"]), inner).map(lambda t: f"({t[0]}){t[1]}({t[2]})"),
+        inner.map(lambda t: f"-({t})"),
+    ),
+    max_leaves=12,
+)
+
+
+@settings(max_examples=150, deadline=None)
+@given(kinetic=EXPRESSIONS, potential=EXPRESSIONS, start=st.sampled_from(["0", "1", "-2", "1e10"]))
+def test_any_expression_solves_or_fails_cleanly(kinetic: str, potential: str, start: str) -> None:
+    text = energy(
+        f"1/2*m*thetadot**2 + {kinetic}",
+        f"k*theta**2 + {potential}",
+        coordinate="theta",
+        parameters="{m: 2, k: 100}",
+        more=f"equilibrium: {start}\ninitial: {{x0: 0.1}}\n",
+    )
+    outcome = one(text)
+    if isinstance(outcome, Failure):
+        assert "internal error" not in str(outcome.error)
+        assert outcome.error.field in ("kinetic", "potential"), outcome.error
+        return
+    obj = outcome.to_dict()
+    assert obj["keq"] != 0.0 and obj["inertia"] > 0.0
+    assert obj["equation"] is None or obj["equation"].endswith(" = 0")
 
 
 def test_the_evaluator_refuses_what_is_not_real() -> None:
