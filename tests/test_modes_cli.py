@@ -9,7 +9,6 @@ import csv
 import io
 import json
 import math
-import time
 from pathlib import Path
 
 import numpy as np
@@ -248,12 +247,11 @@ def test_bad_inputs_fail_cleanly() -> None:
     assert run("modes", TWO, "--normalize", "sum").exit_code == 2
 
 
-def test_2000_mass_chain_is_fast() -> None:
+def test_2000_mass_chain_gives_its_lowest_10_by_default() -> None:
+    """(Its speed is measured in benchmarks/bench_modes.py, not here.)"""
     text, _, _ = chain(2000, seed=0)
-    start = time.perf_counter()
     result = run("modes", "-", "-f", "csv", stdin=text)
     assert result.exit_code == 0
-    assert time.perf_counter() - start < 5.0
     assert len(result.stdout.splitlines()) == 11  # the lowest 10 by default beyond 1000 masses
 
 
@@ -272,9 +270,16 @@ def test_no_negative_zero_participation() -> None:
     assert "-0.0" not in result.stdout
 
 
-def test_damped_several_mass_response_is_fast_or_refused_at_once() -> None:
+def test_damped_several_mass_response_is_refused_before_any_state_space_work(monkeypatch) -> None:
     """Beyond the state space's limit (a dense eig of the 2n state matrix: 55 s at 2000
-    masses), the free motion with non-proportional dampers is refused, quickly and clearly."""
+    masses), the free motion with non-proportional dampers is refused, clearly, and before
+    any state-space eigenproblem is started (the dense eig is made to fail if called)."""
+    import scipy.linalg
+
+    def no_eig(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the state space was built before the refusal")
+
+    monkeypatch.setattr(scipy.linalg, "eig", no_eig)
     n = 600
     doc = {
         "name": "damped-chain",
@@ -283,7 +288,5 @@ def test_damped_several_mass_response_is_fast_or_refused_at_once() -> None:
         "dampers": [["ground", "m0", 5.0]],
         "initial": {f"m{n - 1}": {"x0": 0.01}},
     }
-    start = time.perf_counter()
     result = run("response", "-", "-f", "csv", "--points", "20", stdin=json.dumps(doc))
-    assert time.perf_counter() - start < 1.5
     assert result.exit_code == 1 and "solved in the state space, for at most 400 masses" in result.stderr
