@@ -206,10 +206,18 @@ def one_mass(k: float, m: float, c: float, omega: float) -> tuple[float, float, 
     in the closed forms (r = ω/ωₙ, ζ = c/2√(km))."""
     r = omega / math.sqrt(k / m)
     zeta = c / (2.0 * math.sqrt(k * m))
-    denominator = math.hypot(1.0 - r * r, 2.0 * zeta * r)
+    # 1 − r² = (k − mω²)/k, the difference exact: near r = 1, 1 − r·r from a rounded r
+    # would lose the digits that the amplification 1/(1 − r²) magnifies.
+    from fractions import Fraction
+
+    try:
+        detuning = float((Fraction(k) - Fraction(m) * Fraction(omega) ** 2) / Fraction(k))
+    except OverflowError:  # (k − mω²)/k beyond the floats: far above resonance
+        detuning = 1.0 - r * r
+    denominator = math.hypot(detuning, 2.0 * zeta * r)
     if denominator == 0.0:
         raise _resonance(omega)
-    return 1.0 / denominator, math.atan2(2.0 * zeta * r, 1.0 - r * r), math.hypot(1.0, 2.0 * zeta * r) / denominator
+    return 1.0 / denominator, math.atan2(2.0 * zeta * r, detuning), math.hypot(1.0, 2.0 * zeta * r) / denominator
 
 
 @dataclass(frozen=True, slots=True)

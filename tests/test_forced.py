@@ -45,7 +45,39 @@ def test_one_mass_is_the_closed_form(k: float, m: float, zeta: float, r: float) 
     assert abs(pushed.transmitted) == pytest.approx(T, rel=1e-9)  # of a 1 N force
     shaken = forced.under_base_motion(net, omega, 1.0)
     assert abs(shaken.displacement[0]) == pytest.approx(T, rel=1e-9)  # of a 1 m motion
-    assert forced.one_mass(k, m, c, omega) == pytest.approx((amplification, lag, T), rel=1e-12, abs=1e-15)
+    assert forced.one_mass(k, m, c, omega) == pytest.approx(exact_one_mass(k, m, c, omega), rel=1e-13, abs=1e-15)
+
+
+def exact_one_mass(k: float, m: float, c: float, omega: float) -> tuple[float, float, float]:
+    """The closed forms at 50 digits from the floats k, m, c, ω themselves (r rounded once
+    would already be 1e-16 off, which 1/(1 − r²) magnifies to 1e-11 at r = 0.99999)."""
+    import mpmath
+
+    with mpmath.workdps(50):
+        K, M, C, W = (mpmath.mpf(v) for v in (k, m, c, omega))
+        Z = mpmath.mpc(K - M * W**2, C * W)
+        return (
+            float(K / abs(Z)),
+            float(mpmath.atan2(C * W, K - M * W**2)),
+            float(abs(mpmath.mpc(K, C * W)) / abs(Z)),
+        )
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.floats(1e-3, 1e7), st.floats(1e-3, 1e4), st.floats(-1e-6, 1e-6))
+def test_one_mass_near_resonance_keeps_its_digits(k: float, m: float, detune: float) -> None:
+    """Undamped, at r = 1 + ε: 1/|1 − r²| to 1e-13 however small ε, against 50 digits; a
+    resonance said exactly where k − mω² is 0."""
+    from fractions import Fraction
+
+    omega = math.sqrt(k / m) * (1 + detune)
+    if Fraction(k) == Fraction(m) * Fraction(omega) ** 2:
+        with pytest.raises(forced.Resonance):
+            forced.one_mass(k, m, 0.0, omega)
+        return
+    got = forced.one_mass(k, m, 0.0, omega)
+    assert got[0] == pytest.approx(exact_one_mass(k, m, 0.0, omega)[0], rel=1e-13)
+    assert got[2] == pytest.approx(exact_one_mass(k, m, 0.0, omega)[2], rel=1e-13)
 
 
 def test_an_isolator_on_25_mm_of_static_deflection() -> None:
