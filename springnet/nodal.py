@@ -259,6 +259,31 @@ def keq(
     return _keq_from_compliance(float(y[0]), int(y_exp[0]) - exponent, unit)
 
 
+def keq_indexed(nodes: int, iu: Any, iv: Any, ks: Any, *, unit: str = "N/m") -> float:
+    """:func:`keq` of edges given by node index (NumPy arrays): the mass is node 0, the
+    fixed node -1, the others 1 … ``nodes`` − 1. No dict pass over the edges: for the
+    array engine (:mod:`springnet.engine`) and its 10^6-spring cores."""
+    import numpy as np
+
+    small = nodes <= FALLBACK_NODES
+    net = _Net(
+        list(range(nodes)),
+        iu.tolist() if small else np.asarray(iu, dtype=np.int64),
+        iv.tolist() if small else np.asarray(iv, dtype=np.int64),
+        ks.tolist() if small else np.asarray(ks, dtype=np.float64),
+        unit,
+    )
+    if nodes <= ELIMINATION_NODES:
+        return _eliminated(net, back=False)[0]
+    try:
+        y, y_exp, _, _, exponent = _sparse(net, stretch=False)
+    except _Inexact:
+        if not small:
+            raise _imprecise(net) from None
+        return _eliminated(net, back=False)[0]
+    return _keq_from_compliance(float(y[0]), int(y_exp[0]) - exponent, unit)
+
+
 def solve(
     edges: Sequence[tuple[Hashable, Hashable, float]],
     mass: Hashable,

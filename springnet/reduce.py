@@ -169,7 +169,11 @@ def reduce_system(system: System, method: str = "auto") -> Reduction:
     springs = system.springs
     if len(springs) > PLAN_MAX_SPRINGS:
         with no_gc():
-            return _reduce(system, method)
+            if len(springs) < ARRAY_MIN_SPRINGS:
+                return _reduce(system, method)
+            from .engine import reduce_arrays
+
+            return reduce_arrays(system, method)
     # The rules see only the network's shape: a network of a shape reduced before (a batch
     # of one network with other values) replays those steps with its own stiffnesses.
     shape = (
@@ -192,6 +196,9 @@ def reduce_system(system: System, method: str = "auto") -> Reduction:
 
 #: Networks of at most this many springs are remembered by their shape.
 PLAN_MAX_SPRINGS = 64
+#: Networks of this many springs or more go to the array engine (:mod:`springnet.engine`):
+#: below it, the walk is quicker (measured: see ``benchmarks/bench.py --crossover``).
+ARRAY_MIN_SPRINGS = 2000
 _PLANS_KEPT = 512
 
 _SERIES, _PARALLEL, _PAIR, _COPY, _KEEP, _NODAL = range(6)
