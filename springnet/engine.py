@@ -162,6 +162,7 @@ class _Rounds:
         self.chunks: list[tuple[int, Any, Any, Any, Any]] = []  # rule, results, members, offsets, k
         self.parent_of: list[tuple[Any, Any]] = []  # (member ids, result ids) for unused leaves
         self.work = 0
+        self.fresh: Any = None
 
     # -- the rules ---------------------------------------------------------------------
 
@@ -170,14 +171,25 @@ class _Rounds:
         self.result_names += _names_block(self.namer, prefix, count)
         return np.arange(start, start + count, dtype=np.int64)
 
-    def parallel(self) -> int:
-        """Merge every group of springs between the same two nodes; how many springs went."""
+    def parallel(self, fresh: Any = None) -> int:
+        """Merge every group of springs between the same two nodes; how many springs went.
+
+        With ``fresh`` (the positions of the springs that a series round made), only the
+        groups holding one of them: no other group can have changed."""
         a, b = self.a, self.b
         if len(a) < 2:
             return 0
-        lo, hi = np.minimum(a, b), np.maximum(a, b)
-        key = lo * self.count + hi
-        order = np.lexsort((self.name, key))
+        key = np.minimum(a, b) * self.count + np.maximum(a, b)
+        if fresh is None:
+            pick = np.arange(len(a))
+        else:
+            wanted = np.unique(key[fresh])
+            at = np.searchsorted(wanted, key)
+            pick = np.flatnonzero(wanted[np.minimum(at, len(wanted) - 1)] == key)
+            if len(pick) == len(wanted):  # every fresh spring alone between its nodes
+                return 0
+        sub = key[pick]
+        order = pick[np.argsort(sub, kind="stable")]
         sk = key[order]
         first = np.empty(len(sk), dtype=bool)
         first[0] = True
@@ -188,34 +200,39 @@ class _Rounds:
         if not multi.any():
             return 0
         gs, gz = starts[multi], sizes[multi]
-        ko = self.k[order]
-        total = _group_sums(ko, gs, gz)
+        # The groups' springs, each group in the order of its springs' names (inputs in
+        # input order, then results in the order they were made), and the groups in the
+        # order of their first names.
+        lead = np.cumsum(gz) - gz
+        group = np.repeat(np.arange(len(gs)), gz)
+        spots = order[np.repeat(gs, gz) + (np.arange(int(gz.sum())) - np.repeat(lead, gz))]
+        spots = spots[np.lexsort((self.name[spots], group))]
+        firsts = self.name[spots[lead]]
+        by = np.argsort(firsts, kind="stable")
+        if not np.all(by[:-1] < by[1:]):
+            gz = gz[by]
+            spots = spots[np.argsort(np.argsort(by)[group], kind="stable")]
+            lead = np.cumsum(gz) - gz
+        ks = self.k[spots]
+        total = _group_sums(ks, lead, gz)
         if np.isinf(total).any():
             from .reduce import _overflow
 
             g = int(np.flatnonzero(np.isinf(total))[0])
-            raise _overflow(ko[gs[g] : gs[g] + gz[g]].tolist())
-        # Members: the groups' name ids in order; steps ordered by their first member.
-        member_pos = np.repeat(gs, gz) + (np.arange(int(gz.sum())) - np.repeat(np.cumsum(gz) - gz, gz))
-        members = self.name[order[member_pos]]
-        firsts = members[np.cumsum(gz) - gz]
-        by = np.argsort(firsts, kind="stable")
-        if not np.all(by[:-1] < by[1:]):
-            gs, gz, total = gs[by], gz[by], total[by]
-            member_pos = np.repeat(gs, gz) + (np.arange(int(gz.sum())) - np.repeat(np.cumsum(gz) - gz, gz))
-            members = self.name[order[member_pos]]
-        results = self._new("P", len(gs))
-        offsets = np.concatenate([[0], np.cumsum(gz)])
+            raise _overflow(ks[lead[g] : lead[g] + gz[g]].tolist())
+        members = self.name[spots]
+        results = self._new("P", len(gz))
+        offsets = np.append(lead, len(spots))
         self.chunks.append((_PARALLEL, results, members, offsets, total))
         self.parent_of.append((members, np.repeat(results, gz)))
-        keep_at = order[gs]  # each group's first spring becomes the result
-        gone = np.ones(len(a), dtype=bool)
-        gone[order] = ~first
-        gone[keep_at] = False
+        keep_at = spots[lead]  # each group's first spring becomes the result
         self.k[keep_at] = total
         self.name[keep_at] = results
-        self._keep(~gone)
-        return int(gz.sum() - len(gz))
+        keep = np.ones(len(a), dtype=bool)
+        keep[spots] = False
+        keep[keep_at] = True
+        self._keep(keep)
+        return int(len(spots) - len(gz))
 
     def _keep(self, mask: Any) -> None:
         self.a, self.b, self.k, self.name = self.a[mask], self.b[mask], self.k[mask], self.name[mask]
@@ -269,6 +286,7 @@ class _Rounds:
         self.a[e1], self.b[e1], self.k[e1], self.name[e1] = o1, o2, k, results
         keep = np.ones(len(a), dtype=bool)
         keep[e2] = False
+        self.fresh = np.cumsum(keep)[e1] - 1  # where the results are once the others go
         self._keep(keep)
         return len(e1)
 
@@ -322,7 +340,7 @@ class _Rounds:
             if self.dead_ends(degree):
                 continue
             if self.series(degree):
-                self.parallel()
+                self.parallel(self.fresh)
                 continue
             if not self.hanging():
                 return
@@ -330,25 +348,26 @@ class _Rounds:
     # -- the result --------------------------------------------------------------------
 
     def steps(self) -> list[Step]:
-        names = [*self.input_names, *self.result_names]
-        take = names.__getitem__
+        names = np.array([*self.input_names, *self.result_names], dtype=object)
         new = tuple.__new__
         steps = list(self.rigid_steps)
         for rule, results, members, offsets, ks in self.chunks:
             label = _RULES[rule]
-            flat = list(map(take, members.tolist()))
             kk = ks.tolist()
             if rule == _DEAD:
-                springs: Any = zip(flat, strict=True)
-                outs: Any = repeat(None)
+                steps += [new(Step, (label, (n,), None, k)) for n, k in zip(names[members].tolist(), kk, strict=True)]
             elif rule == _SERIES:
-                springs = zip(flat[0::2], flat[1::2], strict=True)
-                outs = map(take, results.tolist())
+                pairs = names[members].reshape(-1, 2).tolist()
+                outs = names[results].tolist()
+                steps += [new(Step, (label, tuple(p), r, k)) for p, r, k in zip(pairs, outs, kk, strict=True)]
             else:
+                flat = names[members].tolist()
                 cuts = offsets.tolist()
-                springs = [tuple(flat[i:j]) for i, j in zip(cuts[:-1], cuts[1:], strict=True)]
-                outs = map(take, results.tolist())
-            steps += map(new, repeat(Step), zip(repeat(label), springs, outs, kk))
+                outs = names[results].tolist()
+                steps += [
+                    new(Step, (label, tuple(flat[i:j]), r, k))
+                    for i, j, r, k in zip(cuts[:-1], cuts[1:], outs, kk, strict=True)
+                ]
         return steps
 
     def unused(self) -> tuple[str, ...]:
