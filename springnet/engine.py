@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import math
 from collections import defaultdict
-from itertools import count, islice, repeat
+from itertools import count, islice
 from typing import Any
 
 import numpy as np
@@ -119,13 +119,15 @@ def _group_sums(k: Any, starts: Any, sizes: Any) -> Any:
 class _Rounds:
     """The network as arrays and the steps recorded so far."""
 
-    def __init__(self, system: System, namer: Any) -> None:
+    def __init__(self, system: System) -> None:
+        from .reduce import _Namer
+
         springs = system.springs
         self.system = system
-        self.namer = namer
         self.inputs = len(springs)
         names, ends_a, ends_b, ks = zip(*springs, strict=True) if springs else ((), (), (), ())
         self.input_names: tuple[str, ...] = names
+        self.namer = _Namer(names)
         k = np.array(ks, dtype=np.float64)
         self.rigid_steps: list[Step] = []
         self.idle: tuple[str, ...] = ()
@@ -469,10 +471,9 @@ def main_block(n: int, a: Any, b: Any) -> Any:
 def reduce_arrays(system: System, method: str) -> Reduction:
     """:func:`springnet.reduce.reduce_system` on arrays; the same errors, the same
     ``keq`` (to rounding), ``unused`` and ``method``, and a trace of the same rules."""
-    from .reduce import _Namer, _not_series_parallel, _reduce
+    from .reduce import _not_series_parallel, _reduce
 
-    namer = _Namer(s.name for s in system.springs)
-    net = _Rounds(system, namer)
+    net = _Rounds(system)
     try:
         net.reduce(method)
     except _Abandon:
@@ -493,10 +494,16 @@ def reduce_arrays(system: System, method: str) -> Reduction:
         raise _not_series_parallel(system, adj, left)
     keq = _core_keq(system, net)
     core = tuple(
-        zip(left, map(nodes.__getitem__, net.a.tolist()), map(nodes.__getitem__, net.b.tolist()), net.k.tolist())
+        zip(
+            left,
+            map(nodes.__getitem__, net.a.tolist()),
+            map(nodes.__getitem__, net.b.tolist()),
+            net.k.tolist(),
+            strict=True,
+        )
     )
     applied = method != "nodal" and any(s.rule != "rigid" for s in steps)
-    name = namer.next("N")
+    name = net.namer.next("N")
     steps.append(Step("nodal", tuple(left), name, keq))
     return Reduction(
         keq=keq,

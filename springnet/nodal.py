@@ -266,13 +266,9 @@ def keq_indexed(nodes: int, iu: Any, iv: Any, ks: Any, *, unit: str = "N/m") -> 
     import numpy as np
 
     small = nodes <= FALLBACK_NODES
-    net = _Net(
-        list(range(nodes)),
-        iu.tolist() if small else np.asarray(iu, dtype=np.int64),
-        iv.tolist() if small else np.asarray(iv, dtype=np.int64),
-        ks.tolist() if small else np.asarray(ks, dtype=np.float64),
-        unit,
-    )
+    # Lists where the elimination may iterate them; else the arrays (_sparse takes either).
+    columns: list[Any] = [iu, iv, ks] if not small else [np.asarray(c).tolist() for c in (iu, iv, ks)]
+    net = _Net(list(range(nodes)), *columns, unit)
     if nodes <= ELIMINATION_NODES:
         return _eliminated(net, back=False)[0]
     try:

@@ -9,6 +9,8 @@ appearance), so the same input gives the same trace every time.
 from __future__ import annotations
 
 import math
+import re
+import sys
 from collections import deque
 from collections.abc import Callable, Iterable, Mapping
 
@@ -66,6 +68,9 @@ def series(k1: float, k2: float) -> float:
     return lo / (1.0 + lo / hi)
 
 
+_RESULT_NAME = re.compile("[PSN][0-9]+")
+
+
 class _Namer:
     """Names for the springs that reductions make: ``P1, …``, ``S1, …`` and ``N1`` (nodal).
 
@@ -75,7 +80,7 @@ class _Namer:
     def __init__(self, taken: Iterable[str]) -> None:
         # Only names of the same shape can clash; most inputs have none, and then the
         # next name needs no look-up.
-        self._taken = {name for name in taken if name[:1] in ("P", "S", "N") and name[1:].isdigit()}
+        self._taken = set(filter(_RESULT_NAME.fullmatch, taken))
         self._count = {"P": 0, "S": 0, "N": 0}
 
     def next(self, prefix: str) -> str:
@@ -169,7 +174,7 @@ def reduce_system(system: System, method: str = "auto") -> Reduction:
     springs = system.springs
     if len(springs) > PLAN_MAX_SPRINGS:
         with no_gc():
-            if len(springs) < ARRAY_MIN_SPRINGS:
+            if len(springs) < (ARRAY_MIN_SPRINGS if "scipy.sparse.csgraph" in sys.modules else ARRAY_MIN_COLD):
                 return _reduce(system, method)
             from .engine import reduce_arrays
 
@@ -196,9 +201,13 @@ def reduce_system(system: System, method: str = "auto") -> Reduction:
 
 #: Networks of at most this many springs are remembered by their shape.
 PLAN_MAX_SPRINGS = 64
-#: Networks of this many springs or more go to the array engine (:mod:`springnet.engine`):
-#: below it, the walk is quicker (measured: see ``benchmarks/bench.py --crossover``).
-ARRAY_MIN_SPRINGS = 2000
+#: Networks of this many springs or more go to the array engine (:mod:`springnet.engine`);
+#: below it the walk is as quick. Measured (``benchmarks/bench.py --crossover``): at 5000
+#: springs the two take the same time, at 10^5 the engine half the walk's. Until NumPy and
+#: SciPy's graph routines are imported (0.3 s), the walk keeps networks below
+#: ARRAY_MIN_COLD: up to there it is done before the imports would be.
+ARRAY_MIN_SPRINGS = 5000
+ARRAY_MIN_COLD = 100_000
 _PLANS_KEPT = 512
 
 _SERIES, _PARALLEL, _PAIR, _COPY, _KEEP, _NODAL = range(6)

@@ -114,9 +114,7 @@ def random_graphs(draw: st.DrawFn) -> System:
     n = draw(st.integers(2, 12))
     names = ["mass", "ground", "g2", *[f"n{i}" for i in range(n)]]
     count = draw(st.integers(1, 30))
-    springs = [
-        (draw(st.sampled_from(names)), draw(st.sampled_from(names)), draw(stiffness)) for _ in range(count)
-    ]
+    springs = [(draw(st.sampled_from(names)), draw(st.sampled_from(names)), draw(stiffness)) for _ in range(count)]
     return make(springs, ground=("ground", "g2"))
 
 
@@ -228,6 +226,7 @@ def test_large_networks_go_to_the_engine(monkeypatch: pytest.MonkeyPatch) -> Non
         calls.append(len(system.springs))
         return real(system, method)
 
+    engine.reduce_arrays(make([("mass", "ground", 1.0)]), "auto")  # SciPy imported: the lower threshold
     monkeypatch.setattr(engine, "reduce_arrays", spy)
     small = make([("mass", "ground", 1.0)] * 3)
     big = make(random_sp(walk.ARRAY_MIN_SPRINGS + 1, random.Random(1)))
