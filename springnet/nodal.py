@@ -267,8 +267,8 @@ def keq_indexed(nodes: int, iu: Any, iv: Any, ks: Any, *, unit: str = "N/m") -> 
 
     small = nodes <= FALLBACK_NODES
     # Lists where the elimination may iterate them; else the arrays (_sparse takes either).
-    columns: list[Any] = [iu, iv, ks] if not small else [np.asarray(c).tolist() for c in (iu, iv, ks)]
-    net = _Net(list(range(nodes)), *columns, unit)
+    iu, iv, ks = (iu, iv, ks) if not small else (np.asarray(c).tolist() for c in (iu, iv, ks))
+    net = _Net(list(range(nodes)), iu, iv, ks, unit)
     if nodes <= ELIMINATION_NODES:
         return _eliminated(net, back=False)[0]
     try:
