@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import random
 import subprocess
 import sys
 import time
@@ -41,6 +42,30 @@ def write_parallel_chains(path: Path, branches: int, length: int, *, compact: bo
             prev = nxt
     path.write_text("\n".join(lines) + "\n")
     return n
+
+
+def write_random_sp(path: Path, springs: int, seed: int = 1) -> int:
+    """A random series-parallel network of ``springs`` springs as ``[a, b, k]``: from one
+    spring mass–ground, a spring chosen at random is split in two in series or doubled in
+    parallel, again and again; then the springs are shuffled."""
+    rng = random.Random(seed)
+    ends = [("mass", "ground")]
+    nodes = 0
+    while len(ends) < springs:
+        i = rng.randrange(len(ends))
+        a, b = ends[i]
+        if rng.random() < 0.5:
+            nodes += 1
+            middle = f"n{nodes}"
+            ends[i] = (a, middle)
+            ends.append((middle, b))
+        else:
+            ends.append((a, b))
+    rng.shuffle(ends)
+    lines = ["name: random-sp", "mass: 10.0", "springs:"]
+    lines += [f"  - [{a}, {b}, {100.0 + rng.randrange(10000) / 8}]" for a, b in ends]
+    path.write_text("\n".join(lines) + "\n")
+    return springs
 
 
 def write_grid(path: Path, side: int) -> int:
@@ -150,6 +175,65 @@ def timed(cmd: list[str], repeat: int) -> tuple[float, float]:
     return best, peak
 
 
+def parse_floor(path: Path, repeat: int) -> float:
+    """The floor of a YAML → JSON solve: yaml-rs reading the file, in a fresh process."""
+    code = "import sys, yaml_rs; yaml_rs.loads(open(sys.argv[1]).read())"
+    return timed([sys.executable, "-c", code, str(path)], repeat)[0]
+
+
+def sparse_floor(side: int, repeat: int) -> float:
+    """The floor of a grid's nodal solve: its grounded Laplacian assembled from arrays and
+    factored by SuperLU (the ordering springnet uses), one solve; best of ``repeat``."""
+    import numpy as np
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.linalg import splu
+
+    best = float("inf")
+    for _ in range(repeat):
+        start = time.perf_counter()
+        n = side * side
+        index = np.arange(n).reshape(side, side)
+        iu = np.concatenate([index[:, :-1].ravel(), index[:-1, :].ravel()])
+        iv = np.concatenate([index[:, 1:].ravel(), index[1:, :].ravel()])
+        w = 1000.0 + np.arange(len(iu)) % 89
+        iu, iv = np.where(iu == n - 1, -1, iu), np.where(iv == n - 1, -1, iv)  # the ground: the last node
+        fu, fv = iu >= 0, iv >= 0
+        both = fu & fv
+        rows = np.concatenate([iu[fu], iv[fv], iu[both], iv[both]])
+        cols = np.concatenate([iu[fu], iv[fv], iv[both], iu[both]])
+        data = np.concatenate([w[fu], w[fv], -w[both], -w[both]])
+        stiffness = coo_matrix((data, (rows, cols)), shape=(n - 1, n - 1)).tocsc()
+        lu = splu(stiffness, permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
+        force = np.zeros(n - 1)
+        force[0] = 1.0
+        lu.solve(force)
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def crossover() -> None:
+    """The walk against the array engine, in process, at sizes around the threshold."""
+    import springnet
+    from springnet import engine
+    from springnet import reduce as walk
+
+    engine.reduce_arrays(springnet.System("warm", 1.0, (springnet.Spring("k1", "mass", "ground", 1.0),)), "auto")
+    print(f"{'springs':>8}  {'walk s':>8}  {'engine s':>8}  (random series-parallel, best of 5)")
+    for n in (1000, 2000, 5000, 10_000, 20_000, 50_000, 100_000):
+        path = DATA / f"sp-{n}.yaml"
+        write_random_sp(path, n, seed=n)
+        (system,) = springnet.load(path.read_text(), str(path))
+        row = []
+        for run in (walk._reduce, engine.reduce_arrays):
+            best = float("inf")
+            for _ in range(5):
+                start = time.perf_counter()
+                run(system, "auto")
+                best = min(best, time.perf_counter() - start)
+            row.append(best)
+        print(f"{n:>8}  {row[0]:8.4f}  {row[1]:8.4f}")
+
+
 def stages(path: Path) -> dict[str, float]:
     """Seconds spent reading, loading and solving one file, in this process."""
     import springnet
@@ -172,7 +256,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true", help="best of 2 instead of 5")
     parser.add_argument("--heavy", action="store_true", help="also the 10^6-spring grid (a minute or more)")
+    parser.add_argument("--crossover", action="store_true", help="only the walk against the array engine, by size")
     args = parser.parse_args()
+    if args.crossover:
+        DATA.mkdir(exist_ok=True)
+        crossover()
+        return
     repeat = 2 if args.quick else 5
     DATA.mkdir(exist_ok=True)
     big = DATA / "chains-1e5.yaml"
@@ -240,6 +329,7 @@ def main() -> None:
         ),
     ]
     heavy = []
+    floors: dict[str, float] = {}
     if args.heavy:
         named = DATA / "chains-1e6.yaml"
         compact = DATA / "chains-compact-1e6.yaml"
@@ -251,8 +341,22 @@ def main() -> None:
         huge_springs = write_grid(huge, 708)
         long_chain = DATA / "mass-chain-1e6.yaml"
         write_mass_chain(long_chain, 1_000_000)
+        random_sp = DATA / "sp-1e6.yaml"
+        write_random_sp(random_sp, 1_000_000)
         solve = [str(SCRIPT), "solve"]
+        once = 1 if args.quick else 2
+        floors.update(
+            {
+                "random-sp": parse_floor(random_sp, once),
+                "grid": parse_floor(huge, once) + sparse_floor(708, once),
+            }
+        )
         heavy += [
+            (
+                "solve 10^6-spring random series-parallel network, [a, b, k] form",
+                [*solve, str(random_sp), "-f", "json"],
+                "≤ 3 s, < 1 GB",
+            ),
             ("solve 10^6-spring network, [a, b, k] form", [*solve, str(compact), "-f", "json"], "< 8 s, < 2 GB"),
             ("solve 10^6-spring network, {name, between, k}", [*solve, str(named), "-f", "json"], "< 8 s, < 2 GB"),
             ("solve 10^5 systems --format ndjson", [*solve, str(many), "-f", "ndjson"], "< 10 s"),
@@ -275,6 +379,13 @@ def main() -> None:
     print(f"{'case':<{width}}  {'best s':>7}  {'peak MiB':>8}  target")
     for label, seconds, rss, target in rows:
         print(f"{label:<{width}}  {seconds:7.3f}  {rss:8.1f}  {target}")
+    if floors:
+        by_label = {r[0]: r[1] for r in rows}
+        sp_time = by_label["solve 10^6-spring random series-parallel network, [a, b, k] form"]
+        grid_time = next(v for k, v in by_label.items() if k.startswith("solve 1,00") and "grid" in k)
+        sp_floor, grid_floor = floors["random-sp"], floors["grid"]
+        print(f"\nfloor of the random network (parsing it): {sp_floor:.3f} s, ratio {sp_time / sp_floor:.2f}")
+        print(f"floor of the grid (parsing it, one sparse LU): {grid_floor:.3f} s, ratio {grid_time / grid_floor:.2f}")
     print(f"\nsmall solve / imports: {rows[2][1] / baseline:.2f}× (json), {rows[1][1] / baseline:.2f}× (table)")
     first, end = first_result(batch)
     print(f"10^4 systems piped to stdin: first result after {first:.3f} s, last after {end:.3f} s")

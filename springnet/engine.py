@@ -35,7 +35,8 @@ from __future__ import annotations
 
 import math
 from collections import defaultdict
-from itertools import count, islice
+from itertools import chain, count, islice
+from operator import itemgetter
 from typing import Any
 
 import numpy as np
@@ -124,28 +125,28 @@ class _Rounds:
 
         springs = system.springs
         self.system = system
-        self.inputs = len(springs)
-        names, ends_a, ends_b, ks = zip(*springs, strict=True) if springs else ((), (), (), ())
+        self.inputs = n = len(springs)
+        names = tuple(map(itemgetter(0), springs))
         self.input_names: tuple[str, ...] = names
         self.namer = _Namer(names)
-        k = np.array(ks, dtype=np.float64)
+        k = np.fromiter(map(itemgetter(3), springs), dtype=np.float64, count=n)
         self.rigid_steps: list[Step] = []
         self.idle: tuple[str, ...] = ()
-        # Node ids: every support 0, the mass 1, the others by first appearance.
+        # Node ids: every support 0, the mass 1, the others by first appearance. One pass
+        # over both ends, each spring's two names looked up while they are in the cache.
         ids: defaultdict[Node, int] = defaultdict(count(2).__next__)
         ids.update(dict.fromkeys(system.ground, 0))
         ids[system.mass_node] = 1
         fixed = len(ids)
-        at = ids.__getitem__
-        a = np.fromiter(map(at, ends_a), dtype=np.int64, count=len(springs))
-        b = np.fromiter(map(at, ends_b), dtype=np.int64, count=len(springs))
+        ends = np.fromiter(map(ids.__getitem__, chain.from_iterable(map(itemgetter(1, 2), springs))), np.int64, 2 * n)
+        a, b = ends[0::2], ends[1::2]
         nodes: list[Node] = [GROUND, system.mass_node, *islice(ids, fixed, None)]
         self.nodes = nodes
         name = np.arange(len(springs), dtype=np.int64)
         rigid = np.isinf(k)
         if rigid.any():
             joins = join_rigid(system)
-            self.rigid_steps = [Step("rigid", (n,), None, None) for n in joins.links]
+            self.rigid_steps = [Step("rigid", (link,), None, None) for link in joins.links]
             self.idle = joins.idle
             where = np.arange(len(nodes), dtype=np.int64)
             for node, into in joins.where.items():
