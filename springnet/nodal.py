@@ -259,6 +259,27 @@ def keq(
     return _keq_from_compliance(float(y[0]), int(y_exp[0]) - exponent, unit)
 
 
+def keq_indexed(nodes: int, iu: Any, iv: Any, ks: Any, *, unit: str = "N/m") -> float:
+    """:func:`keq` of edges given by node index (NumPy arrays): the mass is node 0, the
+    fixed node -1, the others 1 … ``nodes`` − 1. No dict pass over the edges: for the
+    array engine (:mod:`springnet.engine`) and its 10^6-spring cores."""
+    import numpy as np
+
+    small = nodes <= FALLBACK_NODES
+    # Lists where the elimination may iterate them; else the arrays (_sparse takes either).
+    iu, iv, ks = (iu, iv, ks) if not small else (np.asarray(c).tolist() for c in (iu, iv, ks))
+    net = _Net(list(range(nodes)), iu, iv, ks, unit)
+    if nodes <= ELIMINATION_NODES:
+        return _eliminated(net, back=False)[0]
+    try:
+        y, y_exp, _, _, exponent = _sparse(net, stretch=False)
+    except _Inexact:
+        if not small:
+            raise _imprecise(net) from None
+        return _eliminated(net, back=False)[0]
+    return _keq_from_compliance(float(y[0]), int(y_exp[0]) - exponent, unit)
+
+
 def solve(
     edges: Sequence[tuple[Hashable, Hashable, float]],
     mass: Hashable,
