@@ -41,6 +41,7 @@ class Condensation:
     method: str
     rigid: int
     ground: tuple[float, ...] | None = None  # each mass node's springs to the support, when K is assembled whole
+    constrained: Any = None  # levers or springs' own mass: springnet.levers.Constrained (M, the nodes shown)
 
 
 class _Union:
@@ -99,9 +100,15 @@ def _joins(system: MultiMass, masses: set[str], steps: list[Step]) -> dict[str, 
 
 
 def condense(system: MultiMass) -> Condensation:
-    """K (and C) between the mass nodes of ``system``, by the rules and static condensation."""
+    """K (and C) between the mass nodes of ``system``, by the rules and static condensation
+    (with levers or springs' own mass, over their coordinates: :mod:`springnet.levers`)."""
     import numpy as np
     import scipy.sparse as sp
+
+    if system.levers or system.spring_masses:
+        from .levers import condense_constrained
+
+        return condense_constrained(system)
 
     names = [name for name, _ in system.masses]
     n = len(names)

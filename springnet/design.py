@@ -154,10 +154,13 @@ def resolve(system: System | Pendulum, data: Any, name: str) -> Parameter:
             dimension = FIELD_DIMENSIONS.get(str(parent), "") if parent in ("mass", "weight", "inertia") else ""
         elif parts[0] in ("springs", "dampers") and last in (edges_of(str(parts[0]), kind).value, 2):
             dimension = edges_of(str(parts[0]), kind).dimension
+        elif parts[0] == "levers" and len(parts) == 4 and parts[2] == "arms":  # levers[0].arms.A: a length
+            dimension = "length"
         else:
             dimension = FIELD_DIMENSIONS.get(str(last), "")
         if dimension:
-            on = str(parts[0]) if parts[0] in ("springs", "dampers") and len(parts) == 3 else None
+            its_value = parts[0] in ("springs", "dampers") and len(parts) == 3 and last != "mass"  # not its own mass
+            on = str(parts[0]) if its_value else None
             return Parameter(name, tuple(parts), dimension, edge=on, monotonic=kind != "compound")
     raise _unknown(system, name)
 

@@ -34,6 +34,8 @@ def keq_formula(system: System, reduction: Reduction) -> Formula:
     from .extras import need
 
     sympy = need("formula")
+    if system.levers:
+        return Formula(None, note="no formula: keq with levers is referred through their arms (see the steps)")
 
     used = len(system.springs) - len(reduction.unused)
     if used > MAX_SPRINGS:

@@ -16,7 +16,7 @@ from typing import Any
 
 from . import yamlio
 from .errors import FieldError, InputError, SpringnetError, clipped
-from .model import Excitation, Failure, MultiMass, Pendulum, Spring, System
+from .model import Excitation, Failure, Lever, MultiMass, Pendulum, Spring, System
 from .perf import no_gc
 from .yamlio import field_name
 
@@ -41,6 +41,7 @@ KINDS: dict[str, tuple[str, ...]] = {
         "gravity",
         "initial",
         "excitation",
+        "levers",
     ),
     "torsional": (
         "name",
@@ -356,7 +357,11 @@ _QUICK_KEYS = {"k": frozenset(("name", "between", "k")), "c": frozenset(("name",
 _DEFAULT_NAMES = {prefix: [f"{prefix}{i}" for i in range(1, 257)] for prefix in ("k", "c")}
 
 
-def _springs(doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS) -> tuple[Spring, ...]:
+def _springs(
+    doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS, massive: list[int] | None = None
+) -> tuple[Spring, ...]:
+    """The edges under ``edges.key``; ``massive`` gets the positions of those that give
+    their own mass (``mass:``)."""
     key, value_key, prefix = edges.key, edges.value, edges.value
     if key not in data:
         raise doc.error((), f"{key}: missing: list the {key}, e.g. '{key}: {edges.example}'")
@@ -402,6 +407,8 @@ def _springs(doc: _Document, data: dict[str, Any], edges: _Edges = SPRINGS) -> t
             spring = new(Spring, (name or default, a, b, k if type(k) is float else float(k)))
         else:
             spring = _spring(doc, i, item, explicit, edges)
+            if massive is not None and kind is dict and "mass" in item:
+                massive.append(i)
             name = spring.name if spring.name else None
             if name is None:
                 spring = Spring(f"{prefix}{i + 1}", spring.a, spring.b, spring.k)
@@ -434,7 +441,15 @@ def _spring(doc: _Document, i: int, item: Any, explicit: dict[str, int], edges: 
     elif isinstance(item, dict):
         if "shaft" in item and not edges.shaft:
             raise doc.error((*path, "shaft"), "a shaft is a torsional spring: it needs 'kind: torsional'", key=True)
-        _check_keys(doc, path, item, edges.keys)
+        if "mass" in item and edges.shaft:
+            raise doc.error(
+                (*path, "mass"),
+                "a torsional spring's own inertia is not modelled: add its share to the rotors' inertias "
+                "(a third of a shaft's J to a rotor at its free end)",
+                key=True,
+            )
+        # A translational spring may give its own mass (mass:, read by _spring_masses).
+        _check_keys(doc, path, item, (*edges.keys, "mass") if key == "springs" and not edges.shaft else edges.keys)
         if "between" not in item:
             raise doc.error(path, "missing 'between'")
         if edges.shaft and "shaft" in item:
@@ -598,6 +613,126 @@ def _shape(doc: _Document, path: Path, shape: str, value: Any) -> float:
     return _in_range(doc, path, j, f"the {shape}'s moment of inertia")
 
 
+def _spring_masses(
+    sub: _Document, data: dict[str, Any], massive: list[int], springs: tuple[Spring, ...]
+) -> tuple[tuple[str, float], ...]:
+    """(name, m_s) of each spring that gives its own mass (kg, ≥ 0; 0 is none)."""
+    out = []
+    for i in massive:
+        path: Path = ("springs", i, "mass")
+        m = _finite(sub, path, data["springs"][i]["mass"], "a spring's mass", FIELD_DIMENSIONS["mass"])
+        if m < 0:
+            raise sub.error(path, f"a spring's mass must not be negative, got {m!r}")
+        if springs[i].k == math.inf:
+            raise sub.error(path, "a rigid link has no stiffness to spread a mass over: put the mass on a node")
+        if m > 0:
+            out.append((springs[i].name, m))
+    return tuple(out)
+
+
+_LEVER_FORM = "{name: bar, pivot: O, arms: {A: 0.3, B: -200 mm}, inertia: 0.5 kg*m^2}"
+
+
+def _levers(
+    sub: _Document,
+    data: dict[str, Any],
+    ground: tuple[str, ...],
+    springs: tuple[Spring, ...],
+    dampers: tuple[Spring, ...],
+    masses: list[str],
+) -> tuple[Lever, ...]:
+    """``levers:``: rigid bars turning about a support, each node of ``arms`` at its signed
+    distance d from the pivot (x = d·θ), with the bar's own inertia about the pivot."""
+    value = data["levers"]
+    if not isinstance(value, list) or not value:
+        got = "an empty list" if value == [] else _shown(value)
+        raise sub.error(("levers",), f"give a list of levers, e.g. [{_LEVER_FORM}], got {got}")
+    supports = set(ground)
+    nodes = {n for e in (*springs, *dampers) for n in (e.a, e.b)} | set(masses)
+    on: dict[str, int] = {}  # each arm's node → its lever
+    levers: list[Lever] = []
+    for i, item in enumerate(value):
+        path: Path = ("levers", i)
+        if not isinstance(item, dict):
+            raise sub.error(path, f"a lever is {_LEVER_FORM}, got {_shown(item)}")
+        _check_keys(sub, path, item, ("name", "pivot", "arms", "inertia"))
+        for required in ("pivot", "arms"):
+            if required not in item:
+                raise sub.error(path, f"missing {required!r}: a lever is {_LEVER_FORM}")
+        named = "name" in item
+        name = _node(sub, (*path, "name"), item["name"], "a lever's name") if named else f"lever{i + 1}"
+        where: Path = (*path, "name") if named else path
+        taken = next((j for j, other in enumerate(levers) if other.name == name), None)
+        if taken is not None:
+            raise sub.error(where, f"lever name {name!r} is already used by levers[{taken}]")
+        if name in nodes:
+            what = "name" if named else "default name"
+            raise sub.error(where, f"the lever's {what} {name!r} is also a node's: give the lever a name of its own")
+        pivot = _node(sub, (*path, "pivot"), item["pivot"])
+        if pivot not in supports:
+            raise sub.error(
+                (*path, "pivot"),
+                f"pivot {pivot!r} is not a support: a lever turns about a fixed point; list {pivot!r} in 'ground'",
+            )
+        given = item["arms"]
+        if not isinstance(given, dict) or not given:
+            raise sub.error(
+                (*path, "arms"),
+                "give each node on the lever and its signed distance from the pivot, e.g. {A: 0.3, B: -200 mm}, "
+                f"got {_shown(given)}",
+            )
+        arms = []
+        for node_key, d_given in given.items():
+            where = (*path, "arms", node_key)
+            if isinstance(node_key, bool) or not isinstance(node_key, (str, int, float)) or node_key == "":
+                raise sub.error((*path, "arms"), f"a node's name must be text, got {_shown(node_key)}")
+            node = sub.text(where, node_key, key=True)
+            if node in supports:
+                raise sub.error(
+                    where, f"node {node!r} is a support: it does not move, so it cannot be on a lever", key=True
+                )
+            if node in on:
+                j = on[node]
+                raise sub.error(
+                    where,
+                    f"node {node!r} is already on lever {levers[j].name!r} (levers[{j}]): a node is on one lever",
+                    key=True,
+                )
+            d = _finite(sub, where, d_given, "an arm", FIELD_DIMENSIONS["length"])
+            if d == 0:
+                raise sub.error(
+                    where, f"an arm of 0 puts node {node!r} at the pivot, where it cannot move: join it to {pivot!r}"
+                )
+            on[node] = i
+            arms.append((node, d))
+        inertia = 0.0
+        if "inertia" in item:
+            inertia = _finite(sub, (*path, "inertia"), item["inertia"], "a lever's inertia", "moment of inertia")
+            if inertia < 0:
+                raise sub.error((*path, "inertia"), f"a lever's inertia must not be negative, got {inertia!r}")
+        levers.append(Lever(name, pivot, tuple(arms), inertia))
+    for j, s in enumerate(springs):
+        if s.k == math.inf and (s.a in on or s.b in on):
+            node = s.a if s.a in on else s.b
+            raise sub.error(
+                ("springs", j),
+                f"rigid link {s.name} ends at node {node!r} of lever {levers[on[node]].name!r}: a lever's nodes "
+                "take springs; put the arm at the node the link joins instead",
+            )
+    return tuple(levers)
+
+
+def _constrained(sub: _Document, data: dict[str, Any], what: str) -> None:
+    """What levers and springs' own mass are not yet solved with (``what`` says which is there)."""
+    if "excitation" in data:
+        raise sub.error(
+            ("excitation",),
+            f"forced vibration is not solved with {what}: the support forces are not those of one "
+            "spring at the mass; solve its free vibration",
+            key=True,
+        )
+
+
 def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | MultiMass:
     if not isinstance(data, dict):
         raise sub.error((), f"a system is a mapping with mass and springs, got {_shown(data)}")
@@ -648,13 +783,15 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
         raise sub.error(
             place, f"node {at!r} holds the mass and is also a support: a mass fixed to the ground cannot move"
         )
-    springs = _springs(sub, data, spring_kind)
+    massive: list[int] = []
+    springs = _springs(sub, data, spring_kind, massive)
     torsional = kind == "torsional"
     dampers = _springs(sub, data, TORSION_DAMPERS if torsional else DAMPERS) if "dampers" in data else ()
     if _may_hide_controls(sub):
         _printable(sub, name, at, ground, springs, dampers)
+    parts = _parts(sub, data, ground, springs, dampers, [at], massive)
     one = (mass, at, ground, springs, dampers, _initial(sub, data, rotational=torsional), gravity)
-    return _one_mass(sub, data, name, kind, where, *one)
+    return _one_mass(sub, data, name, kind, where, *one, *parts)
 
 
 def _one_mass(
@@ -670,10 +807,21 @@ def _one_mass(
     dampers: tuple[Spring, ...],
     initial: tuple[float, float] | None,
     gravity: float | None,
+    levers: tuple[Lever, ...] = (),
+    spring_masses: tuple[tuple[str, float], ...] = (),
 ) -> System:
     """A one-mass system, its static force and excitation read here (from ``mass:`` or a
     ``masses:`` of one entry alike)."""
     torsional = kind == "torsional"
+    for i, lever in enumerate(levers):
+        if lever.inertia > 0 and all(node != at for node, _ in lever.arms):
+            raise sub.error(
+                ("levers", i, "inertia"),
+                f"lever {lever.name!r} does not carry the mass ({at!r}): with an inertia it would be a second "
+                "degree of freedom; put the mass on it, or give several masses ('masses:')",
+            )
+    if levers or spring_masses:
+        _constrained(sub, data, "levers" if levers else "springs' own mass")
     force = _force(sub, data["force"], "torque" if torsional else "force") if "force" in data else 1.0
     return System(
         name=name,
@@ -687,6 +835,8 @@ def _one_mass(
         initial=initial,
         gravity=gravity,
         excitation=_excitation(sub, data, [at], torsional) if "excitation" in data else None,
+        levers=levers,
+        spring_masses=spring_masses,
         **where,
     )
 
@@ -732,8 +882,11 @@ def _several(sub: _Document, data: dict[str, Any], name: str, kind: str, where: 
                 path, f"node {node!r} holds a {what} and is also a support: a mass fixed to the ground cannot move"
             )
         masses.append((node, m))
-    springs = _springs(sub, data, TORSION_SPRINGS if torsional else SPRINGS)
+    massive: list[int] = []
+    springs = _springs(sub, data, TORSION_SPRINGS if torsional else SPRINGS, massive)
     touched = {n for s in springs for n in (s.a, s.b)}
+    if "levers" in data:  # a mass on a lever sits on the network through it
+        touched |= _arm_nodes(sub, data["levers"])
     for (node, _), node_key in zip(masses, value, strict=True):
         if node not in touched:
             raise sub.error((key, node_key), f"no spring touches node {node!r}: a {what} must sit on the network")
@@ -743,11 +896,14 @@ def _several(sub: _Document, data: dict[str, Any], name: str, kind: str, where: 
         for node, _ in masses:
             if not node.isprintable():
                 raise sub.error((key,), f"a name must be printable text, got {ascii(clipped(node))}")
+    parts = _parts(sub, data, ground, springs, dampers, [n for n, _ in masses], massive)
     initial = _initials(sub, data, [n for n, _ in masses], torsional)
     if len(masses) == 1 and "damping" not in data:
         (node, m), x = masses[0], (initial[0][1], initial[0][2]) if initial else None
         gravity = None if torsional else _gravity(sub, data, None)
-        return _one_mass(sub, data, name, kind, where, m, node, ground, springs, dampers, x, gravity)
+        return _one_mass(sub, data, name, kind, where, m, node, ground, springs, dampers, x, gravity, *parts)
+    if parts[0] or parts[1]:
+        _several_constrained(sub, data, springs, *parts)
     if "force" in data or "gravity" in data:
         what = "force" if "force" in data else "gravity"
         why = (
@@ -766,8 +922,63 @@ def _several(sub: _Document, data: dict[str, Any], name: str, kind: str, where: 
         initial=tuple(initial),
         damping=_damping_model(sub, data),
         excitation=_excitation(sub, data, [n for n, _ in masses], torsional) if "excitation" in data else None,
+        levers=parts[0],
+        spring_masses=parts[1],
         **where,
     )
+
+
+def _parts(
+    sub: _Document,
+    data: dict[str, Any],
+    ground: tuple[str, ...],
+    springs: tuple[Spring, ...],
+    dampers: tuple[Spring, ...],
+    masses: list[str],
+    massive: list[int],
+) -> tuple[tuple[Lever, ...], tuple[tuple[str, float], ...]]:
+    """The system's levers and its springs' own masses (both empty for most systems)."""
+    levers = _levers(sub, data, ground, springs, dampers, masses) if "levers" in data else ()
+    return levers, _spring_masses(sub, data, massive, springs) if massive else ()
+
+
+def _arm_nodes(sub: _Document, value: Any) -> set[str]:
+    """The nodes on the levers of ``levers:`` as written, before they are checked."""
+    out: set[str] = set()
+    for i, lever in enumerate(value if isinstance(value, list) else ()):
+        arms = lever.get("arms") if isinstance(lever, dict) else None
+        for key in arms if isinstance(arms, dict) else ():
+            if type(key) in (str, int, float):  # (a float key is looked up as it is)
+                out.add(sub.text(("levers", i, "arms", key), key, key=True))
+    return out
+
+
+def _several_constrained(
+    sub: _Document,
+    data: dict[str, Any],
+    springs: tuple[Spring, ...],
+    levers: tuple[Lever, ...],
+    spring_masses: tuple[tuple[str, float], ...],
+) -> None:
+    """Several masses with levers or springs' own mass: what is not yet solved with them."""
+    what = "levers" if levers else "springs' own mass"
+    _constrained(sub, data, what)
+    if "initial" in data:
+        raise sub.error(
+            ("initial",),
+            f"the free motion of several masses is not sampled with {what}: ask for the modes",
+            key=True,
+        )
+    heavy = {name for name, _ in spring_masses}
+    ends = {n for s in springs if s.name in heavy for n in (s.a, s.b)}
+    for j, s in enumerate(springs):
+        if s.k == math.inf and (s.a in ends or s.b in ends):
+            node = s.a if s.a in ends else s.b
+            raise sub.error(
+                ("springs", j),
+                f"rigid link {s.name} ends at node {node!r}, the end of a spring with its own mass: "
+                "with several masses, give the link a stiffness or join the spring to the other node",
+            )
 
 
 _EXCITATION = "{force: {amplitude: 250 N, at: NODE}} or {base: {displacement: 1 mm}}, and frequency: 1500 rpm"

@@ -74,6 +74,10 @@ def static_loads(system: System, reduction: Reduction, oscillation: Oscillation)
 
     from . import nodal
 
+    if system.levers or system.spring_masses:
+        from .levers import static_loads as constrained_loads
+
+        return constrained_loads(system, reduction, oscillation)
     where = node_map(system)
     ends = [(where(s.a), where(s.b)) for s in system.springs]
     idle = set(reduction.unused)  # no deflection: solving for them only risks a singular matrix

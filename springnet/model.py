@@ -23,6 +23,17 @@ class Spring(NamedTuple):
     k: float
 
 
+class Lever(NamedTuple):
+    """A rigid bar turning about ``pivot`` (a support): each node of ``arms`` moves x = d·θ,
+    d its signed distance from the pivot (m). ``inertia`` is the bar's own moment of inertia
+    about the pivot (kg·m²)."""
+
+    name: str
+    pivot: str
+    arms: tuple[tuple[str, float], ...]
+    inertia: float = 0.0
+
+
 @dataclass(frozen=True, slots=True)
 class Excitation:
     """A harmonic drive: a force at a node (``kind`` "force", ``amplitude`` in N, or N·m on
@@ -67,6 +78,8 @@ class System:
     locate: Callable[..., int | None] | None = field(default=None, compare=False, repr=False)
     origin: Any = field(default=None, compare=False, repr=False)  # loader.Origin: to build it anew
     excitation: Excitation | None = None
+    levers: tuple[Lever, ...] = ()
+    spring_masses: tuple[tuple[str, float], ...] = ()  # (spring's name, its own mass in kg)
 
 
 @dataclass(frozen=True, slots=True)
@@ -94,6 +107,8 @@ class MultiMass:
     locate: Callable[..., int | None] | None = field(default=None, compare=False, repr=False)
     origin: Any = field(default=None, compare=False, repr=False)
     excitation: Excitation | None = None
+    levers: tuple[Lever, ...] = ()
+    spring_masses: tuple[tuple[str, float], ...] = ()
 
     @property
     def mass(self) -> float:
@@ -305,6 +320,12 @@ class Result:
     def kind(self) -> str:
         return str(self.system.kind)
 
+    @property
+    def equivalent_mass(self) -> float:
+        """The inertia that ω is found with: the mass, or where levers or springs' own mass
+        add to it, the equivalent mass at the mass (``extra["equivalent_mass"]``)."""
+        return float(self.extra.get("equivalent_mass", self.system.mass))
+
     def to_dict(self, *, steps: bool = True) -> dict[str, Any]:
         """The result object of the JSON formats (SI units, plain numbers)."""
         system = self.system
@@ -415,10 +436,13 @@ class ModalResult:
             out["steps"] = step_dicts(condensation.steps)
         out["unused"] = list(condensation.unused)
         if matrices:
+            constrained = getattr(condensation, "constrained", None)  # levers, springs' own mass: M may be full
             out["matrices"] = {
                 "nodes": list(condensation.nodes),
                 "stiffness": matrix_json(condensation.stiffness),
-                "mass": list(condensation.masses),
+                "mass": list(condensation.masses)
+                if constrained is None or constrained.diagonal
+                else constrained.mass.tolist(),
                 "damping": matrix_json(condensation.damping) if condensation.damping is not None else None,
             }
         return out

@@ -57,7 +57,7 @@ def solve_several(system: MultiMass, options: Options | None = None) -> ModalRes
         raise InputError(f"the number of modes must be a whole number ≥ 1, got {count!r}")
     if options.normalize not in ("max", "mass"):
         raise InputError(f"mode shapes are normalised by 'max' or 'mass', got {options.normalize!r}")
-    condensed = condense(system)
+    condensed = condense(system)  # with levers or springs' own mass, over their coordinates
     masses = np.array(condensed.masses)
     with np.errstate(all="ignore"):
         scale = condensed.stiffness.diagonal() / masses
@@ -70,19 +70,24 @@ def solve_several(system: MultiMass, options: Options | None = None) -> ModalRes
             line=system.locate(("masses", node)) if system.locate is not None else None,
         )
     with np.errstate(all="ignore"):
-        found = natural_modes(
-            condensed.stiffness,
-            masses,
-            nodes=condensed.nodes,
-            C=condensed.damping,
-            count=count,
-            normalize=options.normalize,
-            rigid=condensed.rigid,
-            ground=condensed.ground,
-            **_damping_model(system),
-        )
+        if condensed.constrained is not None:
+            from .levers import constrained_modes
+
+            found = constrained_modes(condensed, count=count, normalize=options.normalize, **_damping_model(system))
+        else:
+            found = natural_modes(
+                condensed.stiffness,
+                masses,
+                nodes=condensed.nodes,
+                C=condensed.damping,
+                count=count,
+                normalize=options.normalize,
+                rigid=condensed.rigid,
+                ground=condensed.ground,
+                **_damping_model(system),
+            )
     _finite_modes(found)
-    notes: list[Note | str] = []
+    notes: list[Note | str] = list(condensed.constrained.notes) if condensed.constrained is not None else []
     rigid = sum(m.rigid for m in found.modes)
     if rigid:
         parts = "a part" if condensed.rigid <= 1 else f"{condensed.rigid} parts"
@@ -156,15 +161,25 @@ def solve_system(system: System | Pendulum, options: Options | None = None) -> R
             line=system.line,
             field="springs",
         )
-    oscillation = _natural(system, reduction.keq, system.mass, "mass" if system.kind == "translational" else "inertia")
     extra: dict[str, float] = {}
     notes: list[Note | str] = []
+    inertia = system.mass
+    if system.levers or system.spring_masses:  # the equivalent mass at the mass
+        from .levers import equivalent_mass
+
+        found = equivalent_mass(system, reduction.keq)
+        inertia, extra, notes = found.mass, dict(found.extra), list(found.notes)
+        _representable(system, extra)
+    oscillation = _natural(system, reduction.keq, inertia, "mass" if system.kind == "translational" else "inertia")
     if system.gravity is not None:
         delta = system.mass * system.gravity / reduction.keq
         extra["static_deflection"] = delta
-        notes.append(Note("under gravity the mass settles {0} lower; ω = √(g/δ)", ((delta, "length"),)))
+        if inertia == system.mass:
+            notes.append(Note("under gravity the mass settles {0} lower; ω = √(g/δ)", ((delta, "length"),)))
+        else:  # ω is not √(g/δ): the lever's and the springs' inertia move too, their weight is left out
+            notes.append(Note("under gravity the mass settles {0} lower (its own weight alone)", ((delta, "length"),)))
         _representable(system, extra)
-    damped = _damping(system, reduction) if system.dampers else None
+    damped = _damping(system, reduction, inertia) if system.dampers else None
     idle_dampers = damped.unused if damped is not None else ()
     warnings = _warnings(system, reduction.unused, idle_dampers) if reduction.unused or idle_dampers else ()
     motion = None
@@ -227,6 +242,7 @@ def _hints(system: System | MultiMass, edges: tuple[Spring, ...], idle: set[str]
     import difflib
 
     supports = set(system.ground)
+    supports |= {n for lever in system.levers for n, _ in lever.arms}  # on a lever: held by it, no hint
     masses = _mass_nodes(system)
     known = [*system.ground, *masses]
     degree: dict[str, int] = {}
@@ -266,7 +282,7 @@ def _natural(system: System | Pendulum, restoring: float, inertia: float, field:
         raise UnsolvableError(exc.message, file=system.file, line=system.line, field=field) from None
 
 
-def _damping(system: System, reduction: Reduction) -> Damping:
+def _damping(system: System, reduction: Reduction, inertia: float | None = None) -> Damping:
     """The dampers reduced, by the springs' own rules, to one at the mass, and what it does.
 
     The damper network must join the mass to the supports on its own: a damper that meets
@@ -275,20 +291,26 @@ def _damping(system: System, reduction: Reduction) -> Damping:
     """
     where = node_map(system)
     mass = where(system.mass_node)
+    body = where
+    if system.levers:  # a node on a lever moves with it: with the mass, if the mass is on it
+        from .levers import body_map
+
+        body = body_map(system, where)
     spring_at: dict[Any, str] = {}
     for s in system.springs:
         # Even a spring that carries no static load counts: with a damper it is a
         # spring-and-damper in series, which moves.
         if math.isfinite(s.k):
-            for n in (where(s.a), where(s.b)):
+            for n in (body(s.a), body(s.b)):
                 spring_at.setdefault(n, s.name)
     dampers = []
     for i, d in enumerate(system.dampers):
         a, b = where(d.a), where(d.b)
-        for n in (a, b):
+        for n in (body(d.a), body(d.b)):
             if n is not GROUND and n != mass and n in spring_at:
+                place = f"lever {n[1]!r}" if isinstance(n, tuple) else f"node {_node_name(n)!r}"  # (a lever's body)
                 raise UnsolvableError(
-                    f"damper {d.name} and spring {spring_at[n]} meet at node {_node_name(n)!r}, which has no mass: "
+                    f"damper {d.name} and spring {spring_at[n]} meet at {place}, which has no mass: "
                     "a spring and a damper in series are not a single-degree-of-freedom system",
                     file=system.file,
                     line=_line_of(system, ("dampers", i)),
@@ -308,7 +330,7 @@ def _damping(system: System, reduction: Reduction) -> Damping:
             line=system.line,
             field="dampers",
         ) from None
-    found = damping(reduction.keq, system.mass, reduced.keq)
+    found = damping(reduction.keq, system.mass if inertia is None else inertia, reduced.keq)
     return replace(found, steps=reduced.steps, unused=reduced.unused)
 
 
@@ -657,6 +679,13 @@ def forced_network(result: Result | ModalResult) -> Any:
 
     from . import forced
 
+    system = result.system
+    one = isinstance(system, System) and bool(system.levers or system.spring_masses)
+    if one or (isinstance(result, ModalResult) and result.condensation.constrained is not None):
+        raise InputError(
+            "forced vibration is not solved with levers or springs' own mass: the support forces are not "
+            "those of one spring at the mass"
+        )
     if isinstance(result, ModalResult):
         c = result.condensation
         K, masses = c.stiffness, np.array(c.masses)

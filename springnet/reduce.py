@@ -166,6 +166,10 @@ def reduce_system(system: System, method: str = "auto") -> Reduction:
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {', '.join(METHODS)}, not {method!r}")
+    if system.levers:
+        from .levers import reduce_levers
+
+        return reduce_levers(system, method)
     springs = system.springs
     if len(springs) > PLAN_MAX_SPRINGS:
         with no_gc():

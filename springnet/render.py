@@ -232,6 +232,7 @@ SUMMARIES: dict[str, tuple[str, list[Column]]] = {
             _NAME,
             ("keq", "stiffness", _keq),
             ("mass", "mass", _system("mass")),
+            ("m eq", "mass", _x("equivalent_mass")),  # with levers or springs' own mass
             *_TAIL,
             ("δ static", "length", _x("static_deflection")),
             _SOURCE,
@@ -827,7 +828,7 @@ def _modal_sections(outcomes: Sequence[Outcome], units: Any) -> list[Section]:
         if isinstance(outcome, Failure):
             continue
         count = len(obj["modes"][0]["shape"]) if obj["modes"] else 0
-        masses = "1 mass" if isinstance(outcome, Result) else f"{count} masses"
+        masses = "1 mass" if isinstance(outcome, Result) else f"{len(outcome.system.masses)} masses"
         title = f"{outcome.name}: {masses}, f₁ = {_num(obj['frequency'])} {_in('frequency', units)[0]}"
         if isinstance(outcome, ModalResult):
             title += f" ({obj['method']}; damping {obj['damping_method']})"

@@ -316,6 +316,11 @@ OUTPUT_KEYS = {
     "keq": ("stiffness", "torsional stiffness"),
     "mass": ("mass", "mass"),
     "inertia": ("moment of inertia", "moment of inertia"),
+    "equivalent_mass": ("mass", "mass"),  # with levers or springs' own mass
+    "added_mass": ("mass", "mass"),
+    "spring_mass": ("mass", "mass"),
+    "exact_omega": ("angular velocity", "angular velocity"),
+    "exact_frequency": ("frequency", "frequency"),
     "effective_mass": ("mass", "moment of inertia"),  # a mode's, in the modes' CSV
     "inertia_pivot": ("moment of inertia", "moment of inertia"),
     "omega": ("angular velocity", "angular velocity"),

@@ -99,7 +99,7 @@ def messages(text: str, file: str = "fig.yaml") -> list[str]:
         ("mass: 1\nsprings:\n  - {k: 3}\n", "fig.yaml:3: springs[0]: missing 'between'"),
         (
             "mass: 1\nsprings:\n  - {between: [mass, ground], k: 1, colour: red}\n",
-            "fig.yaml:3: springs[0].colour: unknown key; expected one of name, between, k",
+            "fig.yaml:3: springs[0].colour: unknown key; expected one of name, between, k, mass",
         ),
         (
             "mass: 1\nsprings:\n  - [mass, ~, 1]\n",
