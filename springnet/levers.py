@@ -124,8 +124,9 @@ class Static:
     shape: Any  # each coordinate's value for x_mass = 1 (numpy array)
     moving: frozenset[int]  # the coordinates the mass moves
     idle: tuple[str, ...]  # springs that carry nothing (not joined to the mass)
-    solve: Callable[[Any], Any]  # K⁻¹·r over the moving coordinates (for the adjoint)
+    solve: Callable[[Any], Any]  # (K/2**shift)⁻¹·r over the moving coordinates (for the adjoint)
     order: tuple[int, ...]  # the moving coordinates, as ``solve`` takes them
+    shift: int = 0
 
     def u(self, node: str) -> float:
         at = self.place(node)
@@ -231,7 +232,7 @@ def _static(
         )
     shape = np.zeros(len(names))
     shape[moving] = q / x_mass
-    return Static(keq, tuple(names), place, shape, frozenset(moving), idle, solve, tuple(moving))
+    return Static(keq, tuple(names), place, shape, frozenset(moving), idle, solve, tuple(moving), shift)
 
 
 def _floats(edges: list[Any], start: int) -> bool:
@@ -350,8 +351,9 @@ def reduce_levers(system: System, method: str = "auto") -> Reduction:
     whole network exactly in one ``lever`` step; ``series-parallel`` refuses a network the
     rules and the levers' referral cannot reduce (:class:`NotSeriesParallelError`).
     """
-    from .reduce import reduce_system
+    from .reduce import parallel, reduce_system
 
+    node_map(system)  # a rigid path from the mass to a support is an error here, at its own link
     supports = set(system.ground)
     g0 = system.ground[0]
     mass = system.mass_node
@@ -369,10 +371,10 @@ def reduce_levers(system: System, method: str = "auto") -> Reduction:
         renamed: dict[str, str] = {}
         for step in reduction.steps:
             parts = tuple(renamed.get(p, p) for p in step.springs)
-            result = step.result
-            if result is not None:
-                result = renamed[result] = names.fresh(result[0], parts)
-            steps.append(Step(step.rule, parts, result, step.k))
+            made = step.result
+            if made is not None:
+                renamed[made] = names.fresh(made[0], parts)
+            steps.append(Step(step.rule, parts, renamed[made] if made is not None else None, step.k))
         unused.extend(x for u in reduction.unused for x in names.inputs(renamed.get(u, u)))
         if reduction.method not in methods:
             methods.append(reduction.method)
@@ -386,7 +388,8 @@ def reduce_levers(system: System, method: str = "auto") -> Reduction:
         name = names.fresh("L", ())
         unused += list(found.idle)
         used = tuple(s.name for s in springs if s.name not in found.idle)
-        return Reduction(found.keq, (Step("lever", used, name, found.keq),), tuple(unused), "nodal+lever", spring=name)
+        steps = [Step("lever", used, name, found.keq)]
+        return Reduction(found.keq, tuple(steps), _ordered(system, unused), "nodal+lever", spring=name)
     while True:
         arm = arm_map(levers)
         terminals = {*arm, mass}
@@ -413,7 +416,7 @@ def reduce_levers(system: System, method: str = "auto") -> Reduction:
             kept.append(spring)
         for t, side in grounded.items():
             if len(side) > 1 and t != mass:  # springs side by side at a lever's node: one, to refer
-                k = math.fsum(x.k for x in side)
+                k = parallel([x.k for x in side])
                 name = names.fresh("P", [x.name for x in side])
                 steps.append(Step("parallel", tuple(x.name for x in side), name, k))
                 kept = [x for x in kept if x not in side]
@@ -660,7 +663,7 @@ def static_loads(system: System, reduction: Reduction, oscillation: Any) -> Any:
     heavy = dict(system.spring_masses)
     # The gradient of the springs' Rayleigh mass R(v) over the coordinates, and w = K_oo⁻¹·∇R.
     w = np.zeros(len(found.coordinates))
-    meq = found_meq = equivalent_mass(system, found.keq).mass
+    meq = equivalent_mass(system, found.keq).mass
     if heavy:
         grad = np.zeros(len(found.coordinates))
         for name, m_s in heavy.items():
@@ -675,11 +678,10 @@ def static_loads(system: System, reduction: Reduction, oscillation: Any) -> Any:
         order = list(found.order)
         r = grad[order]
         r[order.index(mass_at[0])] = 0.0
-        z = found.solve(r)
+        z = found.solve(r) * 2.0**-found.shift  # K⁻¹·r: the solve's stiffnesses are over 2**shift
         q = found.shape[order]  # ∝ K⁻¹ e_m
         z = z - q * (z[order.index(mass_at[0])] / q[order.index(mass_at[0])])
         w[order] = z
-    del found_meq
     loads = []
     sensitivity: dict[str, float] = {}
     energies = []
@@ -703,7 +705,7 @@ def static_loads(system: System, reduction: Reduction, oscillation: Any) -> Any:
             pa, pb = found.place(s.a), found.place(s.b)
             wa = pa[1] * w[pa[0]] if pa is not None else 0.0
             wb = pb[1] * w[pb[0]] if pb is not None else 0.0
-            d_mass = -stretch * (wb - wa) * found.keq  # w is per unit force: scaled to x_mass = 1
+            d_mass = -stretch * (wb - wa)
         sensitivity[s.name] = f / 2.0 * (d_keq / found.keq - d_mass / meq) + 0.0
     total = math.fsum(energies)
     springs = tuple(
@@ -903,7 +905,10 @@ def condense_constrained(system: MultiMass) -> Any:
         Krr = K[np.ix_(heavy_rows, heavy_rows)]
         Krl = K[np.ix_(heavy_rows, light_rows)]
         Kll = K[np.ix_(light_rows, light_rows)]
-        K = Krr - Krl @ np.linalg.pinv(Kll, hermitian=True) @ Krl.T
+        through = Krl @ np.linalg.pinv(Kll, hermitian=True) @ Krl.T
+        K = Krr - through
+        # What cancels to rounding (a dead end through a massless lever) is zero, not ±1e-16 of it.
+        K[np.abs(K) <= 64.0 * np.finfo(float).eps * (np.abs(Krr) + np.abs(through))] = 0.0
         K = (K + K.T) / 2.0
         M = M[np.ix_(heavy_rows, heavy_rows)]
         b = b[heavy_rows]

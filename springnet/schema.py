@@ -38,7 +38,9 @@ def _signed(description: str, example: str) -> dict[str, Any]:
 NODE = {"description": "a node's name (a number is taken as its text)", "type": ["string", "number"]}
 
 
-def _edges(value: str, what: str, example: str, *, rigid: bool = False, shaft: bool = False) -> dict[str, Any]:
+def _edges(
+    value: str, what: str, example: str, *, rigid: bool = False, shaft: bool = False, massive: bool = False
+) -> dict[str, Any]:
     number = _quantity(what, example)
     if rigid:
         number = {
@@ -64,6 +66,13 @@ def _edges(value: str, what: str, example: str, *, rigid: bool = False, shaft: b
         "required": ["between"],
         "additionalProperties": False,
     }
+    if massive:
+        long_form["properties"]["mass"] = {
+            "description": "the spring's own mass: with one mass Rayleigh's share of it (m_s/3 from the mass to a "
+            "support), with several a consistent mass on its ends: a number in SI (kg), or a number and a unit "
+            "such as '50 g'",
+            "oneOf": [{"type": "number", "minimum": 0}, {"type": "string", "pattern": QUANTITY_PATTERN}],
+        }
     if shaft:
         long_form["properties"]["shaft"] = {
             "description": "a round shaft: κ = G·Jp/l, Jp = π(d⁴ − d_inner⁴)/32",
@@ -232,6 +241,32 @@ def _excitation(rotational: bool) -> dict[str, Any]:
     }
 
 
+LEVERS = {
+    "description": "rigid bars turning about a support: each node of 'arms' moves d·θ (d its signed distance "
+    "from the pivot); springs, dampers and masses there count k·d², c·d², m·d²",
+    "type": "array",
+    "minItems": 1,
+    "items": {
+        "type": "object",
+        "properties": {
+            "name": {"description": "its name (default: lever1, lever2, … by position)", "type": ["string", "number"]},
+            "pivot": {"description": "the support it turns about (a node of 'ground')", **NODE},
+            "arms": {
+                "description": "each node on the bar and its signed distance from the pivot, e.g. {A: 0.3, B: -200 mm}",
+                "type": "object",
+                "additionalProperties": _signed("a signed distance from the pivot", "300 mm"),
+                "minProperties": 1,
+            },
+            "inertia": {
+                "description": "the bar's own moment of inertia about the pivot (default 0): a number in SI "
+                "(kg·m²), or a number and a unit such as '0.5 kg*m^2'",
+                "oneOf": [{"type": "number", "minimum": 0}, {"type": "string", "pattern": QUANTITY_PATTERN}],
+            },
+        },
+        "required": ["pivot", "arms"],
+        "additionalProperties": False,
+    },
+}
 GROUND = {
     "description": "the fixed supports (all one fixed node); default [ground]",
     "oneOf": [NODE, {"type": "array", "items": NODE, "minItems": 1}],
@@ -268,9 +303,10 @@ def build() -> dict[str, Any]:
             },
             "masses": _masses("masses", MASS),
             "ground": GROUND,
-            "springs": _edges("k", "stiffness", "2 kN/m", rigid=True),
+            "springs": _edges("k", "stiffness", "2 kN/m", rigid=True, massive=True),
             "dampers": _edges("c", "damping coefficient", "12 N*s/m"),
             "damping": DAMPING_MODEL,
+            "levers": LEVERS,
             "force": _signed("the static force at the mass for --loads", "10 N"),
             "gravity": GRAVITY,
             "initial": _initials(False),

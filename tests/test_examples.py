@@ -30,6 +30,8 @@ def test_example_solves_and_matches_a_nodal_solve(path: Path) -> None:
     systems = load(path.read_text(), str(path))
     assert [o["name"] for o in objects] == [s.name for s in systems]
     for obj, system in zip(objects, systems, strict=True):
+        if getattr(system, "levers", ()) or getattr(system, "spring_masses", ()):
+            continue  # their oracles (a constrained solve, Rayleigh's shape): tests/test_levers.py, test_spring_mass.py
         if isinstance(system, MultiMass):  # K and M assembled here, and a dense eigensolve
             nodes = [n for n, _ in system.masses]
             at = {n: i for i, n in enumerate(nodes)}

@@ -50,6 +50,10 @@ def test_every_example_points_at_the_schema_and_is_valid(path: Path) -> None:
         "kind: compound\nmass: 1\npivot_to_cm: 0.5\n",
         "kind: magnetic\nmass: 1\nsprings: [[mass, ground, 1]]\n",
         "mass: 1\nsprings: [[mass, ground, 1]]\ninitial: {x: 1}\n",
+        "mass: 1\nsprings: [[A, ground, 1]]\nlevers: [{pivot: ground}]\n",
+        "mass: 1\nsprings: [[A, ground, 1]]\nlevers: [{pivot: ground, arms: {A: 0.3}, inertia: -1}]\n",
+        "mass: 1\nsprings: [{between: [mass, ground], k: 1, mass: -2}]\n",
+        "kind: torsional\ninertia: 1\nsprings: [{between: [mass, ground], k: 1, mass: 2}]\n",
     ],
 )
 def test_typical_mistakes_are_rejected(text: str) -> None:
@@ -63,6 +67,8 @@ def test_typical_mistakes_are_rejected(text: str) -> None:
         'mass: "2 kg"\nsprings: [[mass, ground, "2 kN/m"], {between: [mass, ground], k: rigid}]\n',
         "systems:\n  - {mass: 1, springs: [[mass, ground, 1]]}\n  - {kind: pendulum, length: 1}\n",
         "kind: compound\nmass: 1\npivot_to_cm: 0.5\nradius_of_gyration_pivot: 0.6\n",
+        "mass: 1\nground: [ground, O]\nsprings: [{between: [A, ground], k: 1, mass: 50 g}]\n"
+        "levers: [{name: bar, pivot: O, arms: {A: 300 mm, mass: -0.9}, inertia: 0.5 kg*m^2}]\n",
     ],
 )
 def test_valid_files_pass(text: str) -> None:
