@@ -110,6 +110,9 @@ def _graph(system: System | MultiMass) -> Any:
     graph.add_nodes_from(_blocks(system))
     for damper in system.dampers:
         graph.add_edge(damper.a, damper.b, key=damper.name, k=damper.k, kind="damper")
+    for lever in system.levers:  # a bar from its pivot to each node on it
+        for node, d in lever.arms:
+            graph.add_edge(lever.pivot, node, key=f"{lever.name}: {node}", k=d, kind="lever", lever=lever.name)
     return graph
 
 
@@ -142,6 +145,10 @@ def _draw_graph(
             (x0, y0), (x1, y1) = pos[a], pos[b]
             ax.plot([x0, x1], [y0, y1], "--", color="tab:orange", lw=1.5)
             label = f"{_clip(str(key))}\nc={data['k']:.4g}"
+        elif data.get("kind") == "lever":
+            (x0, y0), (x1, y1) = pos[a], pos[b]
+            ax.plot([x0, x1], [y0, y1], "-", color="darkgoldenrod", lw=3, alpha=0.7)
+            label = f"{_clip(str(data['lever']))}\nd={data['k']:.4g} m"
         elif math.isinf(data.get("k", 1.0)):
             (x0, y0), (x1, y1) = pos[a], pos[b]
             ax.plot([x0, x1], [y0, y1], "-", color="black", lw=4)

@@ -481,6 +481,12 @@ def _several_motion(result: ModalResult, duration: float | None, points: int) ->
 
     system = result.system
     c = result.condensation
+    if c.constrained is not None:
+        raise InputError(
+            "the free motion of several masses is not sampled with levers or springs' own mass: ask for the modes",
+            file=system.file,
+            line=system.line,
+        )
     if not system.initial:
         raise InputError(
             f"no initial conditions to start the motion from: give e.g. 'initial: {{{c.nodes[0]}: {{x0: 0.01}}}}'",

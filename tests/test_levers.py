@@ -646,3 +646,22 @@ def test_the_lever_example_against_the_oracles() -> None:
     assert [m.omega for m in found.modes.modes] == pytest.approx(omega, rel=1e-12)
     table = CliRunner().invoke(app, ["solve", str(path)]).stdout
     assert "m eq (kg)" in table and "2.61728" in table and "lever     kA       L1" in table
+
+
+def test_a_drawing_shows_the_bars(tmp_path) -> None:
+    pytest.importorskip("matplotlib")
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent.parent / "examples" / "lever.yaml"
+    out = tmp_path / "levers.svg"
+    done = CliRunner().invoke(app, ["draw", str(path), "-o", str(out)])
+    assert done.exit_code == 0, done.stderr
+    assert "d=0.9 m" in out.read_text() or "d=0.9" in out.read_text()
+
+
+def test_the_response_of_several_masses_with_a_lever_is_refused() -> None:
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent.parent / "examples" / "lever.yaml"
+    done = CliRunner().invoke(app, ["response", str(path), "--points", "3"])
+    assert "the free motion of several masses is not sampled with levers or springs' own mass" in done.stderr
