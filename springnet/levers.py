@@ -16,8 +16,11 @@ only such branches is then one spring at that node: each branch referred to it
 (``lever`` steps, k·(d/d_hub)²). Until every lever is gone, or none can be taken so: then
 what is left is solved exactly (:func:`_static`: the stiffness matrix over the coordinates,
 every node on a lever replaced by d·θ, that is K' = Tᵀ K T, condensed to the mass by a
-linear solve), one ``lever`` step. A spring between two nodes of one lever never stretches
-(within a rigid bar): it is left out, with a note.
+linear solve), one ``lever`` step. The solve is in rational arithmetic on the floats as given
+for small systems (:data:`EXACT_MAX`), so nothing cancels; beyond, in floating point, and a
+K' too ill-conditioned for that to be right to 1e-8 is refused (:data:`CONDITION_MAX`). A
+spring between two nodes of one lever never stretches (within a rigid bar): it is left out,
+with a note.
 
 A spring's own mass m_s, by Rayleigh's method (:func:`equivalent_mass`): the network deflects
 in the shape of its static deflection under a force at the mass (u = 1 at the mass), and a
@@ -42,12 +45,19 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, replace
+from fractions import Fraction
 from typing import Any
 
 from .errors import FieldError, FreeBodyError, NotSeriesParallelError, SpringnetError, UnsolvableError
 from .graph import GROUND, Node, node_map
 from .model import Lever, MultiMass, Note, Reduction, Spring, Step, System
 
+#: Coordinates solved exactly (rational arithmetic) up to this many, when the factors hold at
+#: most EXACT_FILL entries; in floating point beyond.
+EXACT_MAX = 12
+EXACT_FILL = 80
+#: Beyond EXACT_MAX, a K' whose condition number is above this is refused (not solved to 1e-8).
+CONDITION_MAX = 1e8
 #: Coordinates solved densely up to this many; a sparse LU beyond.
 DENSE_MAX = 1500
 #: Several masses with levers or springs' own mass: at most this many coordinates (M is dense).
@@ -201,28 +211,57 @@ def _static(
     if _floats(live, mass[0]):
         raise _free(system)
     at = {c: i for i, c in enumerate(moving)}
-    rows: list[int] = []
-    cols: list[int] = []
-    values: list[float] = []
-    top = max(e[2] for e in live)
-    shift = math.frexp(top)[1]  # every stiffness over 2**shift: no overflow on the way
-    for pa, pb, k, _ in live:
-        ks = math.ldexp(k, -shift)
-        ends = [(at[p[0]], p[1], sign) for p, sign in ((pa, 1.0), (pb, -1.0)) if p is not None]
-        for i, ci, si in ends:
-            for j, cj, sj in ends:
-                rows.append(i)
-                cols.append(j)
-                values.append(ks * si * sj * ci * cj)
     n = len(moving)
-    solve = _factor(n, rows, cols, values)
-    f = np.zeros(n)
-    f[at[mass[0]]] = mass[1]
-    q = solve(f)  # per unit force, stiffnesses over 2**shift
-    x_mass = mass[1] * float(q[at[mass[0]]])
-    if not (x_mass > 0.0 and math.isfinite(x_mass)):
-        raise _free(system)
-    keq = math.ldexp(1.0 / x_mass, shift) if 1.0 / x_mass < math.inf else math.inf
+    m = at[mass[0]]
+    shape = np.zeros(len(names))
+    order = _ordering(n, live, at) if n <= EXACT_MAX else None
+    if order is not None:
+        # Exactly, in rational arithmetic on the floats as given: no rounding in K' (a spring
+        # of 1e300 beside one of 1 keeps the 1), none in the elimination; keq rounded once.
+        entries: dict[tuple[int, int], Fraction] = {}
+        for pa, pb, k, _ in live:
+            kf = Fraction(k)
+            ends = [(at[p[0]], Fraction(p[1]) * sign) for p, sign in ((pa, 1), (pb, -1)) if p is not None]
+            for i, ci in ends:
+                for j, cj in ends:
+                    entries[i, j] = entries.get((i, j), Fraction(0)) + kf * ci * cj
+        exact = _Exact(n, entries, order)
+        q = exact.solve({m: Fraction(mass[1])})
+        compliance = Fraction(mass[1]) * q[m]
+        if compliance <= 0:
+            raise _free(system)
+        keq: float = _float(1 / compliance)
+        shape[moving] = [_float(x / compliance) for x in q]
+
+        def exactly(r: Any) -> Any:
+            found = exact.solve({i: Fraction(float(x)) for i, x in enumerate(r) if x})
+            return np.array([_float(x) for x in found])
+
+        solve: Callable[[Any], Any] = exactly
+        shift = 0
+    else:
+        rows: list[int] = []
+        cols: list[int] = []
+        values: list[float] = []
+        top = max(e[2] for e in live)
+        shift = math.frexp(top)[1]  # every stiffness over 2**shift: no overflow on the way
+        for pa, pb, k, _ in live:
+            ks = math.ldexp(k, -shift)
+            ends_f = [(at[p[0]], p[1], sign) for p, sign in ((pa, 1.0), (pb, -1.0)) if p is not None]
+            for i, ai, si in ends_f:
+                for j, aj, sj in ends_f:
+                    rows.append(i)
+                    cols.append(j)
+                    values.append(ks * si * sj * ai * aj)
+        solve = _factor(n, rows, cols, values, system)
+        f = np.zeros(n)
+        f[m] = mass[1]
+        qf = solve(f)  # per unit force, stiffnesses over 2**shift
+        x_mass = mass[1] * float(qf[m])
+        if not (x_mass > 0.0 and math.isfinite(x_mass)):
+            raise _free(system)
+        keq = math.ldexp(1.0 / x_mass, shift) if 1.0 / x_mass < math.inf else math.inf
+        shape[moving] = qf / x_mass
     if not 0.0 < keq < math.inf:
         raise UnsolvableError(
             f"keq is beyond the range of floating-point numbers ({keq!r} N/m)",
@@ -230,9 +269,98 @@ def _static(
             line=system.line,
             field="springs",
         )
-    shape = np.zeros(len(names))
-    shape[moving] = q / x_mass
     return Static(keq, tuple(names), place, shape, frozenset(moving), idle, solve, tuple(moving), shift)
+
+
+def _float(x: Fraction) -> float:
+    """A rational as the nearest float; ±inf beyond them."""
+    try:
+        return float(x)
+    except OverflowError:
+        return math.inf if x > 0 else -math.inf
+
+
+def _ordering(n: int, edges: list[Any], at: dict[int, int]) -> list[int] | None:
+    """An elimination order that keeps the factors sparse (greedy minimum degree), or ``None``
+    when even so they would hold more than :data:`EXACT_FILL` entries (too much work exactly)."""
+    around: list[set[int]] = [set() for _ in range(n)]
+    for pa, pb, _, _ in edges:
+        if pa is not None and pb is not None and pa[0] != pb[0]:
+            i, j = at[pa[0]], at[pb[0]]
+            around[i].add(j)
+            around[j].add(i)
+    left = set(range(n))
+    order = []
+    fill = 0
+    while left:
+        k = min(left, key=lambda x: (len(around[x]), x))
+        near = around[k]
+        fill += len(near) + 1
+        if fill > EXACT_FILL:
+            return None
+        for i in near:
+            around[i] |= near - {i}
+            around[i].discard(k)
+        left.discard(k)
+        order.append(k)
+    return order
+
+
+class _Exact:
+    """Gaussian elimination of a symmetric positive definite K in rational arithmetic (sparse
+    rows, in ``order``, no pivoting: every pivot is positive), kept to solve for any
+    right-hand side."""
+
+    def __init__(self, n: int, entries: dict[tuple[int, int], Fraction], order: list[int]) -> None:
+        place = {old: new for new, old in enumerate(order)}  # eliminated in order: renumbered so
+        self.place = place
+        rows: list[dict[int, Fraction]] = [{} for _ in range(n)]
+        for (i, j), v in entries.items():
+            if v:
+                rows[place[i]][place[j]] = v
+        self.n = n
+        self.upper: list[dict[int, Fraction]] = []  # row k of U, from its diagonal on
+        self.lower: list[list[tuple[int, Fraction]]] = []  # the multipliers of column k
+        for k in range(n):
+            row = rows[k]
+            pivot = row.get(k, Fraction(0))
+            if pivot <= 0:
+                raise UnsolvableError("the stiffness matrix with the levers is singular")
+            upper = {j: v for j, v in row.items() if j >= k}
+            below = []
+            for i in [j for j in upper if j > k]:
+                factor = rows[i].get(k)
+                if not factor:
+                    continue
+                factor = factor / pivot
+                below.append((i, factor))
+                target = rows[i]
+                for j, v in upper.items():
+                    if j > k:
+                        new = target.get(j, Fraction(0)) - factor * v
+                        if new:
+                            target[j] = new
+                        else:
+                            target.pop(j, None)
+                target.pop(k, None)
+            self.upper.append(upper)
+            self.lower.append(below)
+
+    def solve(self, rhs: dict[int, Fraction]) -> list[Fraction]:
+        place = self.place
+        y = [Fraction(0)] * self.n
+        for i, v in rhs.items():
+            y[place[i]] = v
+        for k in range(self.n):
+            if y[k]:
+                for i, factor in self.lower[k]:
+                    y[i] -= factor * y[k]
+        x = [Fraction(0)] * self.n
+        for k in reversed(range(self.n)):
+            upper = self.upper[k]
+            total = y[k] - sum((v * x[j] for j, v in upper.items() if j > k), Fraction(0))
+            x[k] = total / upper[k]
+        return [x[place[i]] for i in range(self.n)]
 
 
 def _floats(edges: list[Any], start: int) -> bool:
@@ -258,39 +386,55 @@ def _floats(edges: list[Any], start: int) -> bool:
     return True
 
 
-def _factor(n: int, rows: list[int], cols: list[int], values: list[float]) -> Callable[[Any], Any]:
+def _factor(n: int, rows: list[int], cols: list[int], values: list[float], system: System) -> Callable[[Any], Any]:
     """K⁻¹·r for the symmetric positive definite K given by its entries (duplicates add),
-    with a round of iterative refinement."""
+    with a round of iterative refinement; :class:`UnsolvableError` when K's condition number
+    is above :data:`CONDITION_MAX` (the solve would be right to less than about 1e-8)."""
+    import numpy as np
     import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
 
     K = sp.csr_matrix((values, (rows, cols)), shape=(n, n))
+    norm = float(abs(K).sum(axis=0).max())
     if n <= DENSE_MAX:
         import scipy.linalg as la
+        from scipy.linalg import lapack
 
         dense = K.toarray()
         try:
-            factors = la.cho_factor(dense)
-
-            def base(r: Any) -> Any:
-                return la.cho_solve(factors, r)
-
+            factors = la.cho_factor(dense, lower=False)
         except la.LinAlgError:
-            lu = la.lu_factor(dense)
+            raise _ill(system, math.inf) from None
+        rcond = float(lapack.dpocon(factors[0], norm, uplo="U")[0])
 
-            def base(r: Any) -> Any:
-                return la.lu_solve(lu, r)
+        def base(r: Any) -> Any:
+            return la.cho_solve(factors, r)
 
     else:
-        import scipy.sparse.linalg as spla
-
         lu = spla.splu(K.tocsc())
         base = lu.solve
+        inverse = spla.LinearOperator((n, n), matvec=lu.solve, rmatvec=lu.solve, dtype=float)
+        rcond = 1.0 / (norm * spla.onenormest(inverse))
+    if not rcond * CONDITION_MAX >= 1.0:
+        raise _ill(system, 1.0 / rcond if rcond > 0 else math.inf)
+    del np
 
     def solve(r: Any) -> Any:
         x = base(r)
         return x + base(r - K @ x)
 
     return solve
+
+
+def _ill(system: System, condition: float) -> UnsolvableError:
+    return UnsolvableError(
+        f"the network with its levers is too ill-conditioned to solve to full precision (condition number "
+        f"{condition:.2g}; springnet solves it exactly up to {EXACT_MAX} coordinates, and in floating point "
+        f"beyond up to a condition of {CONDITION_MAX:.0e})",
+        file=system.file,
+        line=system.line,
+        field="springs",
+    )
 
 
 def _free(system: System) -> FreeBodyError:
@@ -450,7 +594,8 @@ def reduce_levers(system: System, method: str = "auto") -> Reduction:
             if hub is None:  # a lever that holds nothing of the mass
                 unused.extend(names.inputs(spring.name))
                 continue
-            k = spring.k * (dn / d[hub]) ** 2
+            ratio = dn / d[hub]
+            k = spring.k * ratio * ratio  # (not **: a float's power raises beyond the floats)
             if not 0.0 < k < math.inf:
                 raise UnsolvableError(
                     f"spring {spring.name} at arm {dn!r} m of lever {lever.name!r}, referred to {hub!r} at "
@@ -522,8 +667,16 @@ def equivalent_mass(system: System, keq: float) -> Equivalent:
     if on is not None:
         lever = system.levers[on[0]]
         d = on[1]
-        referred = lever.inertia / (d * d)
+        referred = lever.inertia / d / d
         meq += referred
+        if not meq < math.inf:
+            raise UnsolvableError(
+                f"lever {lever.name!r}'s inertia referred to the mass at {d!r} m, J/d_m², is beyond the range of "
+                "floating-point numbers",
+                file=system.file,
+                line=system.line,
+                field="levers",
+            )
         if lever.inertia > 0:
             notes.append(
                 Note(
@@ -604,8 +757,14 @@ def exact_frequency(system: System, keq: float) -> tuple[float, float, float] | 
     rest = max(keq - k, 0.0)
     if rest <= 1e-12 * keq:
         rest = 0.0
-    beta = first_root(system.mass / m_s, rest / k)
-    omega = beta * math.sqrt(k / m_s)
+    r, p = system.mass / m_s, rest / k
+    if not (0.0 < r < 1e300 and p < 1e300):  # a spring that much lighter: Rayleigh's is exact to the last place
+        return None
+    try:
+        beta = first_root(r, p)
+    except ValueError:
+        return None
+    omega = beta * math.sqrt(k) / math.sqrt(m_s)
     return (beta, omega, rest) if math.isfinite(omega) and omega > 0 else None
 
 

@@ -190,6 +190,39 @@ def test_a_network_the_referral_cannot_reduce_is_solved_exactly() -> None:
     )
 
 
+def test_a_stiff_spring_beside_a_soft_one_is_solved_exactly() -> None:
+    # The mass joined to both arms, one spring 1e300 times the other: K' in floats would lose the 1s.
+    # By hand (x, θ): keq = k1 + k2 − (k1 − k2)²/(k1 + k2 + k3) = (4·k1·k2 + k3·(k1 + k2))/(k1 + k2 + k3).
+    k1, k2, k3 = Fraction(10**300), Fraction(1), Fraction(1)
+    text = "mass: 1\nground: [ground, O]\nsprings: [[mass, A, 1e300], [mass, B, 1], [C, ground, 1]]\nlevers:\n  - {pivot: O, arms: {A: 1, B: -1, C: 1}}\n"
+    expected = (4 * k1 * k2 + k3 * (k1 + k2)) / (k1 + k2 + k3)
+    assert solve1(text).reduction.keq == float(expected) == 5.0
+
+
+def test_a_large_ill_conditioned_network_with_a_lever_is_refused() -> None:
+    # A 5×5 grid between the mass and two arms (27 coordinates: solved in floating point), its
+    # springs from 1e-12 to 1e12 N/m: no float solve is right to 1e-8 here, so it says so.
+    rows = []
+    for i in range(5):
+        for j in range(5):
+            if i < 4:
+                rows.append(f"  - [g{i}{j}, g{i + 1}{j}, {10.0 ** (6 * ((i + j) % 5 - 2))}]")
+            if j < 4:
+                rows.append(f"  - [g{i}{j}, g{i}{j + 1}, {10.0 ** (-6 * ((i * j) % 5 - 2))}]")
+    text = (
+        "mass: 1\nground: [ground, O]\nsprings:\n"
+        + "\n".join(rows)
+        + "\n  - [mass, g00, 1]\n  - [A, g44, 1]\n  - [B, g04, 1]\n  - [g40, ground, 1]\n  - [mass, A, 1]\nlevers:\n  - {pivot: O, arms: {A: 0.3, B: -0.7}}\n"
+    )
+    message = error(text)
+    assert message.startswith(
+        "f.yaml:1: springs: the network with its levers is too ill-conditioned to solve to full precision (condition number "
+    )
+    assert message.endswith(
+        "springnet solves it exactly up to 12 coordinates, and in floating point beyond up to a condition of 1e+08)"
+    )
+
+
 def test_levers_in_a_chain_refer_one_into_the_other() -> None:
     text = """
 mass: 2
@@ -473,8 +506,18 @@ def system_of(springs, levers, masses=None, heavy=None) -> System | MultiMass:
 
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(lever_networks())
-def test_keq_with_levers_matches_the_constrained_solve(network) -> None:
+@given(lever_networks(), st.booleans())
+def test_keq_with_levers_matches_the_constrained_solve(network, exactly: bool) -> None:
+    import springnet.levers
+
+    springnet.levers.EXACT_MAX, saved = (12 if exactly else 0), springnet.levers.EXACT_MAX
+    try:
+        check_keq(network)
+    finally:
+        springnet.levers.EXACT_MAX = saved
+
+
+def check_keq(network) -> None:
     springs, levers = network
     system = system_of(springs, [(name, arms, 0.0, pivot) for name, arms, pivot in levers])
     expected = oracle_keq(springs, [(n, a, 0.0) for n, a, _ in levers], "mass", {"ground"})
