@@ -253,6 +253,8 @@ def _static(
                     rows.append(i)
                     cols.append(j)
                     values.append(ks * si * sj * ai * aj)
+        if not levers:  # a plain network: nodal analysis, which is exact where a float K is not
+            return _nodal(system, live, m, at, names, place, idle, (n, rows, cols, values, shift))
         solve = _factor(n, rows, cols, values, system)
         f = np.zeros(n)
         f[m] = mass[1]
@@ -270,6 +272,41 @@ def _static(
             field="springs",
         )
     return Static(keq, tuple(names), place, shape, frozenset(moving), idle, solve, tuple(moving), shift)
+
+
+def _nodal(
+    system: System,
+    live: list[Any],
+    m: int,
+    at: dict[int, int],
+    names: list[str],
+    place: Callable[[str], tuple[int, float] | None],
+    idle: tuple[str, ...],
+    matrix: tuple[int, list[int], list[int], list[float], int],
+) -> Static:
+    """The static shape of a network with no lever by :func:`springnet.nodal.solve` (its
+    scaled, refined solve); the float K' is factored only if the adjoint asks for it."""
+    import numpy as np
+
+    from . import nodal
+
+    solution = nodal.solve([(at[pa[0]] if pa else -1, at[pb[0]] if pb else -1, k) for pa, pb, k, _ in live], m, -1)
+    keq = solution.keq
+    my, ey = math.frexp(float(solution.y[solution.index[m]]))
+    ey += int(solution.y_exp[solution.index[m]])
+    shape = np.zeros(len(names))
+    moving = [c for c, i in sorted(at.items(), key=lambda item: item[1])]
+    for node, i in solution.index.items():
+        mi, ei = math.frexp(float(solution.y[i]))
+        shape[moving[int(node)]] = nodal.scaled(mi / my, ei + int(solution.y_exp[i]) - ey)  # type: ignore[call-overload]
+    factored: list[Callable[[Any], Any]] = []
+
+    def solve(r: Any) -> Any:
+        if not factored:
+            factored.append(_factor(*matrix[:4], system))
+        return factored[0](r)
+
+    return Static(keq, tuple(names), place, shape, frozenset(moving), idle, solve, tuple(moving), matrix[4])
 
 
 def _float(x: Fraction) -> float:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+from fractions import Fraction
 
 import mpmath
 import numpy as np
@@ -273,3 +274,17 @@ def test_exact_messages(text: str, message: str) -> None:
 def test_a_mass_of_zero_is_no_mass() -> None:
     r = solve1("mass: 2\nsprings:\n  - {between: [mass, ground], k: 1000, mass: 0}\n")
     assert r.system.spring_masses == () and "equivalent_mass" not in r.extra
+
+
+def test_a_long_chain_of_stiff_and_soft_heavy_springs_by_its_closed_form() -> None:
+    # 20 heavy springs in series, 1e9 and 10 N/m by turns (beyond the exact solve's size: nodal
+    # analysis gives the shape): node i moves the compliance up to it over the whole, exactly.
+    ks = [10.0 if i % 2 == 0 else 1e9 for i in range(20)]
+    nodes = ["ground", *(f"n{i}" for i in range(1, 20)), "mass"]
+    rows = "\n".join(f"  - {{between: [{nodes[i]}, {nodes[i + 1]}], k: {k}, mass: 0.05}}" for i, k in enumerate(ks))
+    r = solve1("mass: 1\nsprings:\n" + rows + "\n")
+    total = sum(Fraction(1) / Fraction(k) for k in ks)
+    u = [sum((Fraction(1) / Fraction(k) for k in ks[:i]), Fraction(0)) / total for i in range(21)]
+    added = sum(Fraction(0.05) / 3 * (u[i] ** 2 + u[i] * u[i + 1] + u[i + 1] ** 2) for i in range(20))
+    assert r.extra["added_mass"] == pytest.approx(float(added), rel=1e-14)
+    assert r.reduction.keq == pytest.approx(float(1 / total), rel=1e-15)
