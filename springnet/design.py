@@ -462,6 +462,9 @@ def design(
         raise InputError(f"the target must be a positive finite number, got {target!r}")
     if quantity == "isolation" and not (target < 1 and running is not None and 0 < running < math.inf):
         raise InputError("an isolation target is below 100% and at a positive finite running frequency")
+    if quantity == "isolation" and isinstance(system, System) and (system.levers or system.spring_masses):
+        message = "isolation is not solved with levers or springs' own mass: the support forces are not those of one "
+        raise _error(system, message + "spring at the mass")
     from scipy.optimize import brentq
 
     variation = variation or Variation(system, parameter)

@@ -233,6 +233,7 @@ SUMMARIES: dict[str, tuple[str, list[Column]]] = {
             ("keq", "stiffness", _keq),
             ("mass", "mass", _system("mass")),
             ("m eq", "mass", _x("equivalent_mass")),  # with levers or springs' own mass
+            ("m springs", "mass", _x("added_mass")),
             *_TAIL,
             ("δ static", "length", _x("static_deflection")),
             _SOURCE,

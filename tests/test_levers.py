@@ -453,6 +453,15 @@ def test_forced_vibration_is_refused_with_levers() -> None:
     assert "forced vibration is not solved with levers or springs' own mass" in done.stderr
 
 
+def test_an_isolation_target_is_refused_with_levers() -> None:
+    text = "mass: 2\nground: [ground, O]\nsprings: [[A, ground, 9000]]\ndampers: [[A, ground, 9]]\nlevers:\n  - {pivot: O, arms: {A: 0.3, mass: 0.9}}\n"
+    done = CliRunner().invoke(
+        app, ["design", "-", "--vary", "mass", "--target", "90% isolation at 1500 rpm"], input=text
+    )
+    assert done.exit_code != 0
+    assert "isolation is not solved with levers or springs' own mass" in done.stderr
+
+
 def test_the_formula_says_why_there_is_none() -> None:
     pytest.importorskip("sympy")
     text = "mass: 2\nground: [ground, O]\nsprings: [[A, ground, 9000]]\nlevers:\n  - {pivot: O, arms: {A: 0.3, mass: 0.9}}\n"
