@@ -60,6 +60,8 @@ class System:
     ``file#n`` (the n-th system in the file), ``line`` the line where the system starts;
     where finding that line costs a second parse, ``locate(path)`` finds it on demand
     instead, for the system (``path=()``) or any part of it (``("dampers", 2)``).
+    ``levers`` tie nodes to a pivot's rotation, ``spring_masses`` give springs (by name) their
+    own mass (kg): both are solved by :mod:`springnet.levers`.
     """
 
     name: str
@@ -90,7 +92,8 @@ class MultiMass:
     ``kind`` is torsional); the other nodes are massless. ``initial`` is (node, x0, v0)
     for each node given in ``initial:`` (the others start at rest at 0). ``damping`` is a
     model of damping besides the dampers: ``("modal", ζ)``, ``("rayleigh", α, β)``,
-    ``("rayleigh-band", ζ, ω1, ω2)`` (the α and β giving ζ at both ω), or ``None``. The rest is as in :class:`System`.
+    ``("rayleigh-band", ζ, ω1, ω2)`` (the α and β giving ζ at both ω), or ``None``. The rest is as in :class:`System`
+    (with levers or springs' own mass, the modes are over their coordinates: :mod:`springnet.levers`).
     """
 
     name: str

@@ -717,3 +717,25 @@ def test_the_response_of_several_masses_with_a_lever_is_refused() -> None:
     path = Path(__file__).resolve().parent.parent / "examples" / "lever.yaml"
     done = CliRunner().invoke(app, ["response", str(path), "--points", "3"])
     assert "the free motion of several masses is not sampled with levers or springs' own mass" in done.stderr
+
+
+@pytest.mark.parametrize("damping", ["", "damping: {rayleigh: {alpha: 0.5, beta: 0.002}}\n"])
+def test_dampers_on_a_lever_with_several_masses_against_the_state_space(damping: str) -> None:
+    # θ (A on the bar, J) and the block: C' = TᵀCT has c·d_B² on θ; ζ and ω_d from the eigenvalues
+    # of the first-order system, assembled here.
+    text = (
+        "masses: {A: 1.0, block: 2.0}\nground: [ground, O]\nsprings: [[A, ground, 1000], [B, block, 500], [block, ground, 300]]\n"
+        "dampers: [[B, ground, 3.0], [block, ground, 1.5]]\nlevers:\n  - {name: bar, pivot: O, arms: {A: 0.3, B: -0.6}, inertia: 0.1}\n"
+        + damping
+    )
+    (r,) = solve_text(text, "f.yaml", Options())
+    assert r.ok, r.error
+    K = np.array([[1000 * 0.09 + 500 * 0.36, 500 * 0.6], [500 * 0.6, 800.0]])
+    M = np.diag([0.09 + 0.1, 2.0])
+    C = np.diag([3.0 * 0.36, 1.5])
+    if damping:
+        C = C + 0.5 * M + 0.002 * K
+    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+    lam = sorted((x for x in np.linalg.eigvals(A) if x.imag > 0), key=abs)
+    assert [m.damping_ratio for m in r.modes.modes] == pytest.approx([-x.real / abs(x) for x in lam], rel=1e-9)
+    assert [m.damped_omega for m in r.modes.modes] == pytest.approx([x.imag for x in lam], rel=1e-9)
