@@ -711,6 +711,10 @@ def _levers(
             if inertia < 0:
                 raise sub.error((*path, "inertia"), f"a lever's inertia must not be negative, got {inertia!r}")
         levers.append(Lever(name, pivot, tuple(arms), inertia))
+        if _may_hide_controls(sub):  # no escape sequence in a name that reaches a screen
+            for shown in (name, pivot, *(node for node, _ in arms)):
+                if not shown.isprintable():
+                    raise sub.error(path, f"a name must be printable text, got {ascii(clipped(shown))}")
     for j, s in enumerate(springs):
         if s.k == math.inf and (s.a in on or s.b in on):
             node = s.a if s.a in on else s.b

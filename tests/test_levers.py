@@ -439,6 +439,11 @@ def test_exact_messages(text: str, message: str) -> None:
     assert error(text) == message
 
 
+def test_a_levers_name_must_be_printable() -> None:
+    text = 'mass: 2\nground: [ground, O]\nsprings: [[A, ground, 1]]\nlevers:\n  - {name: "\\e[31mbar", pivot: O, arms: {A: 0.3, mass: 0.9}}\n'
+    assert error(text) == "f.yaml:5: levers[0]: a name must be printable text, got '\\x1b[31mbar'"
+
+
 def test_a_mass_on_a_lever_needs_no_spring_of_its_own() -> None:
     text = "masses: {A: 1, m2: 2}\nground: [ground, O]\nsprings: [[B, m2, 100], [m2, ground, 50]]\nlevers:\n  - {pivot: O, arms: {A: 0.3, B: 0.6}}\n"
     assert solve1(text).ok
