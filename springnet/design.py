@@ -182,10 +182,13 @@ def resolve(system: System | Pendulum | MultiMass, data: Any, name: str) -> Para
             dimension = "angle"
         elif parts[0] == "springs" and len(parts) > 3 and parts[2] in _PART_KEYS:
             dimension = PART_DIMENSIONS.get(str(last), "")
+        elif parts[0] == "levers" and len(parts) == 4 and parts[2] == "arms":  # levers[0].arms.A: a length
+            dimension = "length"
         else:
             dimension = FIELD_DIMENSIONS.get(str(last), "")
         if dimension:
-            value_key = parts[0] in ("springs", "dampers") and len(parts) == 3 and last != "angle"
+            # the k or c itself, not its angle or its own mass
+            value_key = parts[0] in ("springs", "dampers") and len(parts) == 3 and last not in ("angle", "mass")
             on = str(parts[0]) if value_key else None
             # A beam's k falls and rises again as its load moves across its span.
             across = (
@@ -517,6 +520,9 @@ def design(
         raise InputError(f"the target must be a positive finite number, got {target!r}")
     if quantity == "isolation" and not (target < 1 and running is not None and 0 < running < math.inf):
         raise InputError("an isolation target is below 100% and at a positive finite running frequency")
+    if quantity == "isolation" and isinstance(system, System) and (system.levers or system.spring_masses):
+        message = "isolation is not solved with levers or springs' own mass: the support forces are not those of one "
+        raise _error(system, message + "spring at the mass")
     from scipy.optimize import brentq
 
     variation = variation or Variation(system, parameter)

@@ -24,6 +24,17 @@ class Spring(NamedTuple):
     k: float
 
 
+class Lever(NamedTuple):
+    """A rigid bar turning about ``pivot`` (a support): each node of ``arms`` moves x = d·θ,
+    d its signed distance from the pivot (m). ``inertia`` is the bar's own moment of inertia
+    about the pivot (kg·m²)."""
+
+    name: str
+    pivot: str
+    arms: tuple[tuple[str, float], ...]
+    inertia: float = 0.0
+
+
 @dataclass(frozen=True, slots=True)
 class Excitation:
     """A harmonic drive: a force at a node (``kind`` "force", ``amplitude`` in N, or N·m on
@@ -61,6 +72,8 @@ class System:
     ``file#n`` (the n-th system in the file), ``line`` the line where the system starts;
     where finding that line costs a second parse, ``locate(path)`` finds it on demand
     instead, for the system (``path=()``) or any part of it (``("dampers", 2)``).
+    ``levers`` tie nodes to a pivot's rotation, ``spring_masses`` give springs (by name) their
+    own mass (kg): both are solved by :mod:`springnet.levers`.
     """
 
     name: str
@@ -82,6 +95,8 @@ class System:
     static_deflection: float | None = None
     damping: DampingGiven | None = None
     parts: tuple[Part, ...] = ()  # where the springs given as parts (or at an angle) got their k
+    levers: tuple[Lever, ...] = ()
+    spring_masses: tuple[tuple[str, float], ...] = ()  # (spring's name, its own mass in kg)
 
 
 @dataclass(frozen=True, slots=True)
@@ -92,7 +107,8 @@ class MultiMass:
     ``kind`` is torsional); the other nodes are massless. ``initial`` is (node, x0, v0)
     for each node given in ``initial:`` (the others start at rest at 0). ``damping`` is a
     model of damping besides the dampers: ``("modal", ζ)``, ``("rayleigh", α, β)``,
-    ``("rayleigh-band", ζ, ω1, ω2)`` (the α and β giving ζ at both ω), or ``None``. The rest is as in :class:`System`.
+    ``("rayleigh-band", ζ, ω1, ω2)`` (the α and β giving ζ at both ω), or ``None``. The rest is as in :class:`System`
+    (with levers or springs' own mass, the modes are over their coordinates: :mod:`springnet.levers`).
     """
 
     name: str
@@ -110,6 +126,8 @@ class MultiMass:
     origin: Any = field(default=None, compare=False, repr=False)
     excitation: Excitation | None = None
     parts: tuple[Part, ...] = ()  # as in System
+    levers: tuple[Lever, ...] = ()
+    spring_masses: tuple[tuple[str, float], ...] = ()
 
     @property
     def mass(self) -> float:
@@ -372,6 +390,12 @@ class Result:
     def kind(self) -> str:
         return str(self.system.kind)
 
+    @property
+    def equivalent_mass(self) -> float:
+        """The inertia that ω is found with: the mass, or where levers or springs' own mass
+        add to it, the equivalent mass at the mass (``extra["equivalent_mass"]``)."""
+        return float(self.extra.get("equivalent_mass", self.system.mass))
+
     def to_dict(self, *, steps: bool = True) -> dict[str, Any]:
         """The result object of the JSON formats (SI units, plain numbers)."""
         system = self.system
@@ -522,10 +546,13 @@ class ModalResult:
         if system.parts:
             out["parts"] = [p.to_dict() for p in system.parts]
         if matrices:
+            constrained = getattr(condensation, "constrained", None)  # levers, springs' own mass: M may be full
             out["matrices"] = {
                 "nodes": list(condensation.nodes),
                 "stiffness": matrix_json(condensation.stiffness),
-                "mass": list(condensation.masses),
+                "mass": list(condensation.masses)
+                if constrained is None or constrained.diagonal
+                else constrained.mass.tolist(),
                 "damping": matrix_json(condensation.damping) if condensation.damping is not None else None,
             }
         return out

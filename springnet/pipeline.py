@@ -68,7 +68,7 @@ def solve_several(system: MultiMass, options: Options | None = None) -> ModalRes
         raise InputError(f"the number of modes must be a whole number ≥ 1, got {count!r}")
     if options.normalize not in ("max", "mass"):
         raise InputError(f"mode shapes are normalised by 'max' or 'mass', got {options.normalize!r}")
-    condensed = condense(system)
+    condensed = condense(system)  # with levers or springs' own mass, over their coordinates
     masses = np.array(condensed.masses)
     with np.errstate(all="ignore"):
         scale = condensed.stiffness.diagonal() / masses
@@ -81,19 +81,24 @@ def solve_several(system: MultiMass, options: Options | None = None) -> ModalRes
             line=system.locate(("masses", node)) if system.locate is not None else None,
         )
     with np.errstate(all="ignore"):
-        found = natural_modes(
-            condensed.stiffness,
-            masses,
-            nodes=condensed.nodes,
-            C=condensed.damping,
-            count=count,
-            normalize=options.normalize,
-            rigid=condensed.rigid,
-            ground=condensed.ground,
-            **_damping_model(system),
-        )
+        if condensed.constrained is not None:
+            from .levers import constrained_modes
+
+            found = constrained_modes(condensed, count=count, normalize=options.normalize, **_damping_model(system))
+        else:
+            found = natural_modes(
+                condensed.stiffness,
+                masses,
+                nodes=condensed.nodes,
+                C=condensed.damping,
+                count=count,
+                normalize=options.normalize,
+                rigid=condensed.rigid,
+                ground=condensed.ground,
+                **_damping_model(system),
+            )
     _finite_modes(found)
-    notes: list[Note | str] = []
+    notes: list[Note | str] = list(condensed.constrained.notes) if condensed.constrained is not None else []
     rigid = sum(m.rigid for m in found.modes)
     if rigid:
         parts = "a part" if condensed.rigid <= 1 else f"{condensed.rigid} parts"
@@ -169,9 +174,16 @@ def solve_system(system: System | Pendulum | EnergySystem, options: Options | No
             line=system.line,
             field="springs",
         )
-    oscillation = _natural(system, reduction.keq, system.mass, "mass" if system.kind == "translational" else "inertia")
     extra: dict[str, float] = {}
     notes: list[Note | str] = []
+    inertia = system.mass
+    if system.levers or system.spring_masses:  # the equivalent mass at the mass
+        from .levers import equivalent_mass
+
+        found = equivalent_mass(system, reduction.keq)
+        inertia, extra, notes = found.mass, dict(found.extra), list(found.notes)
+        _representable(system, extra)
+    oscillation = _natural(system, reduction.keq, inertia, "mass" if system.kind == "translational" else "inertia")
     if system.static_deflection is not None and system.gravity is not None:
         notes.append(
             Note(
@@ -182,11 +194,14 @@ def solve_system(system: System | Pendulum | EnergySystem, options: Options | No
     if system.gravity is not None:
         delta = system.mass * system.gravity / reduction.keq
         extra["static_deflection"] = delta
-        notes.append(Note("under gravity the mass settles {0} lower; ω = √(g/δ)", ((delta, "length"),)))
+        if inertia == system.mass:
+            notes.append(Note("under gravity the mass settles {0} lower; ω = √(g/δ)", ((delta, "length"),)))
+        else:  # ω is not √(g/δ): the lever's and the springs' inertia move too, their weight is left out
+            notes.append(Note("under gravity the mass settles {0} lower (its own weight alone)", ((delta, "length"),)))
         _representable(system, extra)
-    damped = _damping(system, reduction) if system.dampers else None
+    damped = _damping(system, reduction, inertia) if system.dampers else None
     if system.damping is not None:
-        damped = _given_damping(system, reduction)
+        damped = _given_damping(system, reduction, inertia)
         notes.append(_given_damping_note(system, damped))
     idle_dampers = damped.unused if damped is not None else ()
     warnings = _warnings(system, reduction.unused, idle_dampers) if reduction.unused or idle_dampers else ()
@@ -251,6 +266,7 @@ def _hints(system: System | MultiMass, edges: tuple[Spring, ...], idle: set[str]
     import difflib
 
     supports = set(system.ground)
+    supports |= {n for lever in system.levers for n, _ in lever.arms}  # on a lever: held by it, no hint
     masses = _mass_nodes(system)
     known = [*system.ground, *masses]
     degree: dict[str, int] = {}
@@ -290,7 +306,7 @@ def _natural(system: System | Pendulum | EnergySystem, restoring: float, inertia
         raise UnsolvableError(exc.message, file=system.file, line=system.line, field=field) from None
 
 
-def _damping(system: System, reduction: Reduction) -> Damping:
+def _damping(system: System, reduction: Reduction, inertia: float | None = None) -> Damping:
     """The dampers reduced, by the springs' own rules, to one at the mass, and what it does.
 
     The damper network must join the mass to the supports on its own: a damper that meets
@@ -299,20 +315,26 @@ def _damping(system: System, reduction: Reduction) -> Damping:
     """
     where = node_map(system)
     mass = where(system.mass_node)
+    body = where
+    if system.levers:  # a node on a lever moves with it: with the mass, if the mass is on it
+        from .levers import body_map
+
+        body = body_map(system, where)
     spring_at: dict[Any, str] = {}
     for s in system.springs:
         # Even a spring that carries no static load counts: with a damper it is a
         # spring-and-damper in series, which moves.
         if math.isfinite(s.k):
-            for n in (where(s.a), where(s.b)):
+            for n in (body(s.a), body(s.b)):
                 spring_at.setdefault(n, s.name)
     dampers = []
     for i, d in enumerate(system.dampers):
         a, b = where(d.a), where(d.b)
-        for n in (a, b):
+        for n in (body(d.a), body(d.b)):
             if n is not GROUND and n != mass and n in spring_at:
+                place = f"lever {n[1]!r}" if isinstance(n, tuple) else f"node {_node_name(n)!r}"  # (a lever's body)
                 raise UnsolvableError(
-                    f"damper {d.name} and spring {spring_at[n]} meet at node {_node_name(n)!r}, which has no mass: "
+                    f"damper {d.name} and spring {spring_at[n]} meet at {place}, which has no mass: "
                     "a spring and a damper in series are not a single-degree-of-freedom system",
                     file=system.file,
                     line=_line_of(system, ("dampers", i)),
@@ -332,15 +354,15 @@ def _damping(system: System, reduction: Reduction) -> Damping:
             line=system.line,
             field="dampers",
         ) from None
-    found = damping(reduction.keq, system.mass, reduced.keq)
+    found = damping(reduction.keq, system.mass if inertia is None else inertia, reduced.keq)
     return replace(found, steps=reduced.steps, unused=reduced.unused)
 
 
-def _given_damping(system: System, reduction: Reduction) -> Damping:
-    """The damping that ``damping:`` gives: c = 2ζ√(keq·m), and what it does."""
+def _given_damping(system: System, reduction: Reduction, mass: float) -> Damping:
+    """The damping that ``damping:`` gives: c = 2ζ√(keq·m), m the (equivalent) mass, and what it does."""
     assert system.damping is not None
     try:
-        found = damping_from_ratio(reduction.keq, system.mass, system.damping.ratio)
+        found = damping_from_ratio(reduction.keq, mass, system.damping.ratio)
     except UnsolvableError as exc:
         raise UnsolvableError(
             exc.message, file=system.file, line=_line_of(system, ("damping",)), field="damping"
@@ -582,6 +604,12 @@ def _several_motion(result: ModalResult, duration: float | None, points: int) ->
 
     system = result.system
     c = result.condensation
+    if c.constrained is not None:
+        raise InputError(
+            "the free motion of several masses is not sampled with levers or springs' own mass: ask for the modes",
+            file=system.file,
+            line=system.line,
+        )
     if not system.initial:
         raise InputError(
             f"no initial conditions to start the motion from: give e.g. 'initial: {{{c.nodes[0]}: {{x0: 0.01}}}}'",
@@ -872,6 +900,13 @@ def forced_network(result: Result | ModalResult) -> Any:
 
     from . import forced
 
+    system = result.system
+    one = isinstance(system, System) and bool(system.levers or system.spring_masses)
+    if one or (isinstance(result, ModalResult) and result.condensation.constrained is not None):
+        raise InputError(
+            "forced vibration is not solved with levers or springs' own mass: the support forces are not "
+            "those of one spring at the mass"
+        )
     if isinstance(result, ModalResult):
         c = result.condensation
         K, masses = c.stiffness, np.array(c.masses)

@@ -265,6 +265,8 @@ SUMMARIES: dict[str, tuple[str, list[Column]]] = {
             _NAME,
             ("keq", "stiffness", _keq),
             ("mass", "mass", _system("mass")),
+            ("m eq", "mass", _x("equivalent_mass")),  # with levers or springs' own mass
+            ("m springs", "mass", _x("added_mass")),
             *_TAIL,
             ("δ static", "length", _x("static_deflection")),
             _SOURCE,
@@ -928,7 +930,7 @@ def _modal_sections(outcomes: Sequence[Outcome], units: Any) -> list[Section]:
         if isinstance(outcome, Failure):
             continue
         count = len(obj["modes"][0]["shape"]) if obj["modes"] else 0
-        masses = "1 mass" if isinstance(outcome, Result) else f"{count} masses"
+        masses = f"{len(outcome.system.masses)} masses" if isinstance(outcome, ModalResult) else "1 mass"
         if obj["frequency"] is None:  # an energy system about an unstable equilibrium
             sections.append((f"{outcome.name}: no mode: the equilibrium is unstable", (), []))
             continue
