@@ -259,25 +259,41 @@ class Variation:
             if p.edge == "dampers" and not data["dampers"]:
                 del data["dampers"]
             return self._origin.build(data)
+        self.edit(data, value)
+        return self._origin.build(data)
+
+    def edit(self, data: Any, value: float) -> None:
+        """Set the parameter to ``value`` (SI, not 0 for an edge) in ``data``, a copy of the
+        input as this variation holds it (``data()``): several variations of one system
+        edit one copy, each its own part (a study varies several parameters at once)."""
+        p = self.parameter
         if p.edge is not None and isinstance(data[p.edge][int(p.path[1])], dict):
             data[p.edge][int(p.path[1])].pop("shaft", None)
         if p.name == "mass" and "weight" in data:
             weight = data.pop("weight")
             data["mass"] = {**weight, "value": value} if isinstance(weight, dict) else value
-            return self._origin.build(data)
+            return
         if p.name == "weight" and "mass" in data:
             mass = data.pop("mass")
             data["weight"] = {**mass, "value": value} if isinstance(mass, dict) else value
-            return self._origin.build(data)
+            return
         if p.name in INERTIA_KEYS:
             for other in INERTIA_KEYS:
                 data.pop(other, None)
         if p.name == "inertia" and isinstance(data.get("inertia"), dict):
             at = data["inertia"].get("at")
             data["inertia"] = {"value": value, **({"at": at} if at is not None else {})}
-            return self._origin.build(data)
+            return
         _set(data, p.path, value)
-        return self._origin.build(data)
+
+    def data(self) -> Any:
+        """A copy of the input as this variation holds it (every edge named), to edit."""
+        return self._copy()
+
+    @property
+    def origin(self) -> Any:
+        """The loader's Origin of the system: ``origin.build(data)`` builds it from edited data."""
+        return self._origin
 
     def _copy(self) -> Any:
         import copy

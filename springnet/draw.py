@@ -503,3 +503,57 @@ def plot_sweep(name: str, parameter: str, rows: list[dict[str, Any]], out: IO[by
     ax.grid(alpha=0.3)
     fig.tight_layout()
     _save(fig, out, fmt)
+
+
+#: Bars of a study's histogram.
+HISTOGRAM_BINS = 80
+
+
+def plot_study(summary: Any, out: IO[bytes], fmt: str = "png", *, units: Any = None) -> None:
+    """A study's histograms: each figure a limit is set on (else f), the limits marked
+    with the share outside each, and the percentiles dotted."""
+    from .study import dimension_of
+
+    plt = _pyplot()
+    limited = list(dict.fromkeys(limit.quantity for limit, _ in summary.limits))
+    shown = limited or [q for q in ("frequency",) if q in summary.values] or list(summary.values)[:1]
+    fig, axes = plt.subplots(len(shown), 1, figsize=(7, 3.2 * len(shown)), squeeze=False)
+    for ax, quantity in zip(axes[:, 0], shown, strict=True):
+        dimension = dimension_of(quantity, summary.kind)
+        factor = units.factor(dimension) if units is not None and dimension else 1.0
+        unit = (units.unit(dimension) if units is not None else si_label(dimension)) if dimension else ""
+        values = summary.values[quantity] * factor
+        ax.hist(values, bins=HISTOGRAM_BINS, color="tab:blue", alpha=0.75)
+        figure = next(f for f in summary.figures if f.quantity == quantity)
+        for percent, value in figure.percentiles:
+            ax.axvline(value * factor, color="0.35", ls=":", lw=1)
+            ax.annotate(
+                f"{percent:g}%",
+                (value * factor, 1.0),
+                xycoords=("data", "axes fraction"),
+                fontsize=7,
+                ha="center",
+                va="bottom",
+                color="0.35",
+            )
+        for limit, share in summary.limits:
+            if limit.quantity != quantity:
+                continue
+            ax.axvline(
+                limit.value * factor,
+                color="tab:red",
+                ls="--",
+                lw=1.5,
+                label=_clip(f"{limit.text}: {100 * share:.3g}% outside", 60),
+            )
+        if any(limit.quantity == quantity for limit, _ in summary.limits):
+            ax.legend(fontsize=8, loc="upper right")
+        ax.set_xlabel(f"{quantity} ({unit})" if unit else quantity)
+        ax.set_ylabel("samples")
+        ax.ticklabel_format(axis="x", useOffset=False)
+        ax.grid(alpha=0.3)
+        del values
+    varied = ", ".join(v.name for v in summary.varied)
+    fig.suptitle(_clip(f"{summary.name}: {summary.samples:,} samples of {varied}", 90), fontsize=10)
+    fig.tight_layout()
+    _save(fig, out, fmt)

@@ -1,7 +1,8 @@
-"""The optional parts of springnet: matplotlib for pictures, SymPy for ``--formula``.
+"""The optional parts of springnet: matplotlib for pictures, SymPy for ``--formula``, Dask
+for ``--scheduler``.
 
-Each is an extra of the package (``pip install 'springnet[plot]'``, ``[formula]``, or
-``[all]``); without it, what needs it says which to install instead of failing on import.
+Each is an extra of the package (``pip install 'springnet[plot]'``, ``[formula]``,
+``[dask]``, or ``[all]``); without it, what needs it says which to install instead of failing on import.
 """
 
 from __future__ import annotations
@@ -12,7 +13,11 @@ from types import ModuleType
 from .errors import MissingExtraError
 
 #: What each extra brings, and what it is for.
-EXTRAS = {"plot": ("matplotlib", "pictures need"), "formula": ("sympy", "--formula needs")}
+EXTRAS = {
+    "plot": ("matplotlib", "pictures need"),
+    "formula": ("sympy", "--formula needs"),
+    "dask": ("distributed", "--scheduler needs dask's"),
+}
 
 
 def need(extra: str) -> ModuleType:

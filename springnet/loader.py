@@ -41,6 +41,7 @@ KINDS: dict[str, tuple[str, ...]] = {
         "gravity",
         "initial",
         "excitation",
+        "tolerances",
     ),
     "torsional": (
         "name",
@@ -54,8 +55,9 @@ KINDS: dict[str, tuple[str, ...]] = {
         "force",
         "initial",
         "excitation",
+        "tolerances",
     ),
-    "pendulum": ("name", "kind", "length", "gravity", "initial"),
+    "pendulum": ("name", "kind", "length", "gravity", "initial", "tolerances"),
     "compound": (
         "name",
         "kind",
@@ -66,6 +68,7 @@ KINDS: dict[str, tuple[str, ...]] = {
         "radius_of_gyration",
         "gravity",
         "initial",
+        "tolerances",
     ),
 }
 STANDARD_GRAVITY = 9.80665  # m/s²
@@ -612,6 +615,8 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
                 (wrong,), f"a {kind} system has {right!r}; {wrong!r} is for a {other} one ('kind: {other}')", key=True
             )
     _check_keys(sub, (), data, KINDS[kind])
+    if "tolerances" in data:
+        _tolerances(sub, data["tolerances"])
     given = data.get("name")
     name = _node(sub, ("name",), given, "a system's name") if given is not None else f"{_stem(sub.file)}#{number}"
     where: dict[str, Any] = {
@@ -655,6 +660,22 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
         _printable(sub, name, at, ground, springs, dampers)
     one = (mass, at, ground, springs, dampers, _initial(sub, data, rotational=torsional), gravity)
     return _one_mass(sub, data, name, kind, where, *one)
+
+
+def _tolerances(doc: _Document, value: Any) -> None:
+    """``tolerances: {k1: 5%, mass: "uniform(1.9, 2.1)"}``: each a distribution as a study
+    reads it (checked here, where its line is known; springnet.study resolves the names)."""
+    from .study import read_distribution
+
+    if not isinstance(value, dict) or not value:
+        raise doc.error(("tolerances",), f"tolerances are a mapping of parameters to spreads, got {_shown(value)}")
+    for name, text in value.items():
+        if not isinstance(name, str):
+            raise doc.error(("tolerances",), f"a parameter's name is text, got {_shown(name)}")
+        try:
+            read_distribution(text)
+        except InputError as exc:
+            raise doc.error(("tolerances", name), exc.message) from None
 
 
 def _one_mass(

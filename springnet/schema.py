@@ -238,6 +238,14 @@ GROUND = {
 }
 NAME = {"description": "the system's name", "type": ["string", "number"]}
 GRAVITY = _quantity("gravity", "32.174 ft/s^2")
+TOLERANCES = {
+    "description": "for 'springnet study': each parameter's spread, a bare percentage (a normal spread "
+    "about the value written, '5%') or a distribution ('normal(1000, 5%)', 'lognormal(2 kg, 3%)', "
+    "'uniform(1.9, 2.1)', 'triangular(900, 1000, 1200) N/m')",
+    "type": "object",
+    "additionalProperties": {"type": "string"},
+    "minProperties": 1,
+}
 
 
 def _system(kind: str, properties: dict[str, Any], required: list[str]) -> dict[str, Any]:
@@ -249,7 +257,7 @@ def _system(kind: str, properties: dict[str, Any], required: list[str]) -> dict[
     return {
         "title": f"a {kind} system",
         "type": "object",
-        "properties": {"name": NAME, "kind": kind_schema, **properties},
+        "properties": {"name": NAME, "kind": kind_schema, **properties, "tolerances": TOLERANCES},
         "required": required,
         "additionalProperties": False,
     }

@@ -9,14 +9,14 @@ the output has gone (``| head -1``).
 - :mod:`.inputs`: files and standard input, read whole or as a stream;
 - :mod:`.files`: every file springnet writes;
 - :mod:`.report`: messages, exit codes and progress, on stderr;
-- :mod:`.solve` (solve, check, response, schema) and :mod:`.studies` (draw, plot, sweep,
-  design): the commands, thin: parse, call the library, render;
+- :mod:`.solve` (solve, check, response, schema), :mod:`.studies` (draw, plot, sweep,
+  design) and :mod:`.study` (study): the commands, thin: parse, call the library, render;
 - :mod:`.shell`: the entry point, and what a shell can do to the process.
 """
 
 from __future__ import annotations
 
-from . import solve, studies  # noqa: F401 - registers the commands
+from . import solve, studies, study  # noqa: F401 - registers the commands
 from .app import app
 from .shell import main
 
