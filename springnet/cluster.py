@@ -28,7 +28,7 @@ from .errors import SpringnetError
 CONNECT_TIMEOUT = 10.0
 
 
-class ClusterError(SpringnetError, OSError):
+class ClusterError(SpringnetError, RuntimeError):
     """The cluster cannot be reached, or cannot do the work."""
 
 
@@ -83,7 +83,7 @@ def connected(scheduler: str) -> Iterator[Any]:
                 n_workers=workers,
                 threads_per_worker=1,
                 processes=True,
-                dashboard_address=None,
+                dashboard_address="127.0.0.1:0",  # (None still serves one, on 8787)
                 silence_logs=logging.ERROR,
             ) as cluster,
             Client(cluster, set_as_default=False) as client,
@@ -109,6 +109,23 @@ def connected(scheduler: str) -> Iterator[Any]:
         yield client
 
 
+@contextmanager
+def _failures(client: Any) -> Iterator[None]:
+    """The cluster failing mid-run (its scheduler gone, a task's workers killed again and
+    again): a :class:`ClusterError` in one line. An error of springnet's own passes."""
+    from distributed import KilledWorker
+
+    try:
+        yield
+    except SpringnetError:
+        raise
+    except KilledWorker as exc:
+        raise ClusterError(f"the Dask cluster lost the workers of a task too often: {exc}") from None
+    except (OSError, TimeoutError) as exc:
+        address = getattr(client, "scheduler", None)
+        raise ClusterError(f"the Dask scheduler {getattr(address, 'address', '')} went away: {exc}") from None
+
+
 def _same(value: Any) -> Any:
     return value
 
@@ -128,10 +145,11 @@ def study_partitions(client: Any, spec: Any, indices: list[int]) -> Iterator[Any
     held = client.submit(_same, spec, key=f"springnet-spec-{token}", pure=True)
     futures = [client.submit(partition, held, i, key=f"springnet-study-{token}-{i}", pure=True) for i in indices]
     try:
-        for future in as_completed(futures):
-            part = future.result()
-            future.release()
-            yield part
+        with _failures(client):
+            for future in as_completed(futures, loop=client.loop):
+                part = future.result()
+                future.release()
+                yield part
     finally:
         client.cancel([*futures, held])
 
@@ -168,7 +186,8 @@ def solve_on(
             hand_out()
         while window:
             batch, pending = window.popleft()
-            outcomes, exact = pending.result()
+            with _failures(client):
+                outcomes, exact = pending.result()
             pending.release()
             if exact:
                 emitted += len(outcomes)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 import sys
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from typing import Annotated, Any
 
 import typer
@@ -94,6 +94,15 @@ def solve(
             help="Solve a batch on this many processes (at most 4 a CPU); results stay in input order.",
         ),
     ] = 1,
+    scheduler: Annotated[
+        str | None,
+        typer.Option(
+            "--scheduler",
+            help="Solve a batch on a Dask cluster: processes (a LocalCluster, one worker a CPU), or a scheduler's "
+            "address (tcp://host:8786) or scheduler file; results stay in input order. Needs springnet[dask].",
+            show_default=False,
+        ),
+    ] = None,
 ) -> None:
     """Reduce each system's springs to keq and report ω, f and T.
 
@@ -117,6 +126,8 @@ def solve(
         count=count,
         normalize=normalize.value,
     )
+    if scheduler is not None and scheduler != "local":
+        _solve_on_cluster(scheduler, sources, options, fmt, chosen, output, all_steps, matrices)
     if jobs > 1 and fmt is not Format.table and not matrices:
         _solve_on(jobs, sources, options, fmt.value, chosen, output)
     with output_to(output, sources) as out:
@@ -193,13 +204,71 @@ def modes(
     raise typer.Exit(code)
 
 
-def _solve_on(jobs: int, sources: list[str], options: Options, fmt: str, units: Any, output: str | None) -> None:
-    """A batch on ``jobs`` processes, rendered by the workers; exits."""
+def _solve_on_cluster(
+    scheduler: str,
+    sources: list[str],
+    options: Options,
+    fmt: Format,
+    units: Any,
+    output: str | None,
+    all_steps: bool,
+    matrices: bool,
+) -> None:
+    """A batch on a Dask cluster, in input order: rendered by the workers (JSON, NDJSON,
+    CSV), or rendered here (a table, --matrices); exits."""
+    from ..cluster import connected, solve_on
+
+    need_extra("dask")
+    try:
+        with connected(scheduler) as client:
+            if fmt is not Format.table and not matrices:
+                _solve_on(
+                    1,
+                    sources,
+                    options,
+                    fmt.value,
+                    units,
+                    output,
+                    solver=lambda text, name: solve_on(client, text, name, options, fmt=fmt.value, units=units),
+                )
+            with output_to(output, sources) as out:
+                outcomes = each_file(
+                    sources, lambda text, name: solve_on(client, text, name, options), stream=False
+                )
+                written = render(
+                    outcomes,
+                    out,
+                    fmt.value,
+                    terminal=is_terminal(out),
+                    max_steps=None if all_steps else DEFAULT_MAX_STEPS,
+                    units=units,
+                    matrices=matrices,
+                )
+                code = report_quietly(written)
+    except SpringnetError as exc:  # the cluster cannot be reached, or went away
+        typer.echo(f"springnet: {exc.message}", err=True)
+        raise typer.Exit(EXIT_FAILED) from None
+    raise typer.Exit(code)
+
+
+def _solve_on(
+    jobs: int,
+    sources: list[str],
+    options: Options,
+    fmt: str,
+    units: Any,
+    output: str | None,
+    solver: Callable[[str, str], Iterable[Any]] | None = None,
+) -> None:
+    """A batch on ``jobs`` processes (or by ``solver``, on a cluster), rendered by the
+    workers; exits."""
     from ..parallel import solve_parallel
     from ..render import rendered as render_outcome
     from ..render import write_rendered
 
     progress = None  # set below when shown; items() reads it as it runs
+    if solver is None:
+        solver = lambda text, name: solve_parallel(text, name, options, jobs=jobs, fmt=fmt, units=units)  # noqa: E731
 
     def items() -> Iterator[Any]:
         for path in sources:
@@ -208,7 +277,7 @@ def _solve_on(jobs: int, sources: list[str], options: Options, fmt: str, units: 
             except SpringnetError as exc:
                 yield render_outcome(Failure(name=None, source=path, error=exc), fmt, units)
                 continue
-            yield from solve_parallel(text, name, options, jobs=jobs, fmt=fmt, units=units)
+            yield from solver(text, name)
 
     code = EXIT_OK
     with output_to(output, sources) as out:
