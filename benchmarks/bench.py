@@ -238,6 +238,27 @@ def main() -> None:
             [str(SCRIPT), "modes", str(mass_grid), "--count", "10", "-f", "json"],
             "≤ 10 s",
         ),
+        (
+            "study fig-2-8.yaml: 10^6 samples of k1 and mass, a limit, JSON",
+            [
+                str(SCRIPT),
+                "study",
+                str(small),
+                "--vary",
+                "k1=normal(1000, 5%)",
+                "--vary",
+                "mass=uniform(1.9, 2.1)",
+                "--samples",
+                "1000000",
+                "--seed",
+                "7",
+                "--limit",
+                "frequency>=4.4 Hz",
+                "-f",
+                "json",
+            ],
+            "≤ 2 s",
+        ),
     ]
     heavy = []
     if args.heavy:

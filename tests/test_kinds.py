@@ -120,7 +120,7 @@ def test_inertia_of_each_shape(shape: str, inertia: float) -> None:
         ),
         (
             "kind: torsional\ninertia: 1\ngravity: 9.8\nsprings: [[ground, mass, 10]]\n",
-            "k.yaml:3: gravity: unknown key; expected one of name, kind, inertia, inertias, ground, springs, dampers, damping, force, initial, excitation",
+            "k.yaml:3: gravity: unknown key; expected one of name, kind, inertia, inertias, ground, springs, dampers, damping, force, initial, excitation, tolerances",
         ),
     ],
 )

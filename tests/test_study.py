@@ -602,3 +602,17 @@ def test_a_study_without_dask_says_which_extra(monkeypatch: pytest.MonkeyPatch) 
 def test_load_keeps_tolerances_out_of_the_system() -> None:
     (system,) = load((ROOT / "examples" / "tolerances.yaml").read_text())
     assert system.name == "mounted-machine" and len(system.springs) == 4
+
+
+def test_solve_on_an_unreachable_scheduler_is_one_line_and_exit_1() -> None:
+    pytest.importorskip("distributed")
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    done = runner.invoke(
+        app, ["solve", "examples/batch.yaml", "-f", "ndjson", "--scheduler", f"tcp://127.0.0.1:{port}"]
+    )
+    assert done.exit_code == 1 and done.stdout == ""
+    assert done.stderr == f"springnet: cannot reach the Dask scheduler at tcp://127.0.0.1:{port}: Connection refused\n"

@@ -34,7 +34,18 @@ class Cluster:
         self.file = folder / "scheduler.json"
         self.folder = folder
         self.scheduler = subprocess.Popen(
-            [DASK, "scheduler", "--host", "127.0.0.1", "--port", "0", "--dashboard-address", "127.0.0.1:0", "--scheduler-file", str(self.file)],
+            [
+                DASK,
+                "scheduler",
+                "--host",
+                "127.0.0.1",
+                "--port",
+                "0",
+                "--dashboard-address",
+                "127.0.0.1:0",
+                "--scheduler-file",
+                str(self.file),
+            ],
             env=ENV,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
@@ -49,7 +60,17 @@ class Cluster:
 
     def add_worker(self) -> subprocess.Popen[bytes]:
         worker = subprocess.Popen(
-            [DASK, "worker", self.address, "--nthreads", "1", "--no-nanny", "--no-dashboard", "--local-directory", str(self.folder)],
+            [
+                DASK,
+                "worker",
+                self.address,
+                "--nthreads",
+                "1",
+                "--no-nanny",
+                "--no-dashboard",
+                "--local-directory",
+                str(self.folder),
+            ],
             env=ENV,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
@@ -97,7 +118,18 @@ def two_workers(cluster: Cluster) -> Cluster:
     return cluster
 
 
-STUDY = ["study", "examples/tolerances.yaml", "-n", "150000", "--seed", "5", "-f", "json", "--limit", "frequency>=12 Hz"]
+STUDY = [
+    "study",
+    "examples/tolerances.yaml",
+    "-n",
+    "150000",
+    "--seed",
+    "5",
+    "-f",
+    "json",
+    "--limit",
+    "frequency>=12 Hz",
+]
 
 
 def test_a_study_on_the_cluster_is_the_local_study_byte_for_byte(two_workers: Cluster) -> None:
@@ -112,7 +144,18 @@ def test_a_study_on_the_cluster_is_the_local_study_byte_for_byte(two_workers: Cl
 
 
 def test_local_processes_give_the_same_bytes() -> None:
-    args = ["study", "examples/fig-2-8.yaml", "--vary", "k1=normal(1000, 5%)", "-n", "40000", "--seed", "2", "-f", "csv"]
+    args = [
+        "study",
+        "examples/fig-2-8.yaml",
+        "--vary",
+        "k1=normal(1000, 5%)",
+        "-n",
+        "40000",
+        "--seed",
+        "2",
+        "-f",
+        "csv",
+    ]
     local = runner.invoke(app, args)
     spread = runner.invoke(app, [*args, "--scheduler", "processes"])
     assert spread.exit_code == 0, spread.stderr
@@ -124,7 +167,15 @@ def test_a_batch_solved_on_the_cluster_comes_back_in_input_order(two_workers: Cl
     lines = []
     for i in range(1500):
         k = 100 + i % 50
-        lines.append(json.dumps({"name": f"s{i}", "mass": 1 + i % 7, "springs": [["ground", "a", k], ["a", "mass", k], ["ground", "mass", 2 * k]]}))
+        lines.append(
+            json.dumps(
+                {
+                    "name": f"s{i}",
+                    "mass": 1 + i % 7,
+                    "springs": [["ground", "a", k], ["a", "mass", k], ["ground", "mass", 2 * k]],
+                }
+            )
+        )
     lines.insert(700, '{"name": "bad", "mass": -1, "springs": [["ground", "mass", 1]]}')
     path.write_text("\n".join(lines) + "\n")
     for fmt in ("ndjson", "csv", "table"):
@@ -138,7 +189,13 @@ def test_a_worker_killed_mid_run_loses_no_result(two_workers: Cluster) -> None:
     # A compound pendulum's r has no vectorised path: each sample is built again from the
     # input, so that each partition takes a while (a tenth of a second or so).
     text = "name: rod\nkind: compound\nmass: 3\npivot_to_cm: 0.5\ninertia_cm: 0.25\n"
-    spec = study.spec_of(text, {"pivot_to_cm": "uniform(0.3, 0.6)", "mass": "normal(3, 2%)"}, samples=24 * 1500, seed=8, partition_size=1500)
+    spec = study.spec_of(
+        text,
+        {"pivot_to_cm": "uniform(0.3, 0.6)", "mass": "normal(3, 2%)"},
+        samples=24 * 1500,
+        seed=8,
+        partition_size=1500,
+    )
     expected = study.run(spec)
     victim = two_workers.alive()[0]
     seen: list[int] = []

@@ -232,9 +232,7 @@ def _solve_on_cluster(
                     solver=lambda text, name: solve_on(client, text, name, options, fmt=fmt.value, units=units),
                 )
             with output_to(output, sources) as out:
-                outcomes = each_file(
-                    sources, lambda text, name: solve_on(client, text, name, options), stream=False
-                )
+                outcomes = each_file(sources, lambda text, name: solve_on(client, text, name, options), stream=False)
                 written = render(
                     outcomes,
                     out,
