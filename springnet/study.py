@@ -5,8 +5,9 @@ the system at every sample: keq, ω, f, T, ζ (and the modes of several masses);
 spread of each figure (mean, standard deviation, percentiles, min and max), the share of
 samples outside the limits given, and each parameter's share of the variance.
 
-Reproducible. The samples are cut into partitions of :data:`PARTITION` (a constant: never
-the number of workers); partition ``i`` draws its samples from
+Reproducible. The samples are cut into partitions of :data:`PARTITION` samples (of
+:data:`PARTITION_ALONE` where each sample is solved alone: a constant of the system and its
+parameters, never of the scheduler or the number of workers); partition ``i`` draws its samples from
 ``numpy.random.SeedSequence(seed, spawn_key=(i,))`` (what ``SeedSequence(seed).spawn`` gives
 as its i-th child), one stream a parameter. A partition's figures are a pure function of
 (the system's input, the distributions, the seed, its index): :func:`partition`. Run here,
@@ -50,9 +51,12 @@ from .errors import InputError, SpringnetError, UnsolvableError
 #: Samples a partition: the unit of work, and of the random streams. Changing it changes
 #: the samples a seed gives.
 PARTITION = 1 << 14
+#: Samples a partition where each is solved alone (several masses, a parameter with no
+#: vectorised path): small enough to share out and to show progress.
+PARTITION_ALONE = 1 << 8
 #: The most samples a study may ask for: its figures are held in memory (8 bytes a sample
 #: each), so that percentiles are exact.
-MAX_SAMPLES = 100_000_000
+MAX_SAMPLES = 10_000_000
 #: Several masses: the lowest modes reported.
 MODES = 10
 #: Bins of a parameter for its share of the variance, at most; fewer for few samples.
@@ -568,10 +572,20 @@ def _system_of(spec: StudySpec) -> Any:
     raise InputError(f"no system {spec.source} in {spec.file}")
 
 
-@lru_cache(maxsize=8)
 def prepared(spec: StudySpec) -> Model:
     """The model a partition evaluates (kept, per process, for the partitions that follow)."""
-    return Model(_system_of(spec), spec.varied)
+    return _model(spec.text, spec.file, spec.source, spec.varied)
+
+
+@lru_cache(maxsize=8)
+def _model(text: str, file: str, source: str, varied: tuple[Varied, ...]) -> Model:
+    return Model(_system_of(StudySpec(text, file, source, varied, 1, 0)), varied)
+
+
+def size_for(text: str, file: str, source: str, varied: tuple[Varied, ...]) -> int:
+    """The partition size of a study of this system and these parameters: :data:`PARTITION`
+    where it is vectorised, :data:`PARTITION_ALONE` where each sample is solved alone."""
+    return PARTITION if _model(text, file, source, varied).vectorised else PARTITION_ALONE
 
 
 def _stripped(system: Any) -> Any:
@@ -691,18 +705,14 @@ class Model:
             self.dampers = _Replay(reduce_system(network), network)
 
     def _weighed(self) -> None:
-        """A mass given as a weight, with the weight or gravity varied: m = W/g, as the
-        loader finds it."""
+        """The weight varied (the mass then W/g, as the loader finds it), or gravity with a
+        mass given as a weight."""
         from .design import Variation
         from .loader import STANDARD_GRAVITY
 
         data = self.variations[self.varied[0].name].data()
-        self.weighed = (
-            isinstance(data, dict)
-            and "weight" in data
-            and not self._names("mass")
-            and bool(self._names("weight") or self._names("gravity"))
-        )
+        given = isinstance(data, dict) and "weight" in data
+        self.weighed = not self._names("mass") and bool(self._names("weight") or (given and self._names("gravity")))
         if self.weighed:
             self.weight = Variation(self.system, "weight").start
             self.gravity = Variation(self.system, "gravity").start if "gravity" in data else STANDARD_GRAVITY
@@ -1238,10 +1248,11 @@ def spec_of(
     seed: int = 0,
     file: str = "<input>",
     system: str | None = None,
-    partition_size: int = PARTITION,
+    partition_size: int | None = None,
 ) -> StudySpec:
     """A study of the system named ``system`` (else the first) of ``text``: the file's
-    tolerances and ``vary`` (name → distribution, as ``--vary`` writes it)."""
+    tolerances and ``vary`` (name → distribution, as ``--vary`` writes it); partitions of
+    :func:`size_for` unless given."""
     from .loader import load
 
     systems = load(text, file)
@@ -1252,7 +1263,8 @@ def spec_of(
     varied = varied_of(chosen, [(name, read_distribution(d)) for name, d in pairs])
     if not 1 <= samples <= MAX_SAMPLES:
         raise InputError(f"a study has from 1 to {MAX_SAMPLES:,} samples, not {samples:,}")
-    return StudySpec(text, file, chosen.source, varied, samples, seed, partition_size)
+    size = partition_size or size_for(text, file, chosen.source, varied)
+    return StudySpec(text, file, chosen.source, varied, samples, seed, size)
 
 
 # --- output --------------------------------------------------------------------------

@@ -25,6 +25,7 @@ from springnet.design import Variation, frequency_of, ratio_of, solve_any
 from springnet.errors import InputError
 from springnet.study import (
     PARTITION,
+    PARTITION_ALONE,
     StudyError,
     draws,
     fsum,
@@ -147,12 +148,26 @@ def test_dampers_weight_gravity_and_a_rotor_are_evaluated_bit_for_bit() -> None:
     check_every_sample(damped, {"c1": "normal(60, 20%)", "c2": "triangular(10, 40, 90)"}, system="overdamped")
     weighed = "weight: 100 lbf\ngravity: 9.7\nsprings: [[ground, mass, 1000]]\n"
     check_every_sample(weighed, {"weight": "normal(100 lbf, 3%)", "gravity": "uniform(9.7, 9.9)"})
+    check_every_sample(weighed, {"gravity": "uniform(9.7, 9.9)"})
+    check_every_sample("mass: 10\nsprings: [[ground, mass, 1000]]\n", {"weight": "normal(98, 3%)"})
+    check_every_sample("mass: 10\ngravity: 9.7\nsprings: [[ground, mass, 1000]]\n", {"weight": "normal(98, 3%)"})
     rotor = (
         "kind: torsional\ninertia: {disc: {mass: 2, radius: 0.1}}\nsprings: [[ground, mass, 50], [mass, ground, 30]]\n"
     )
     check_every_sample(rotor, {"inertia": "normal(0.01, 2%)", "k2": "normal(30, 5%)"})
     pendulum = "kind: pendulum\nlength: 1\n"
     check_every_sample(pendulum, {"length": "normal(1, 1%)", "gravity": "normal(9.81, 0.1%)"})
+
+
+def test_samples_far_apart_are_solved_alone_as_solve_solves_them() -> None:
+    # σ(ln k) = 100: samples from 1e-130 to 1e130, where the plain formulas do not serve.
+    wide = {"k1": "lognormal(1000, 10000%)", "k3": "lognormal(1000, 5000%)", "mass": "lognormal(1, 3000%)"}
+    check_every_sample(BRIDGE, wide, samples=200)
+    check_every_sample(FIG, wide, samples=200)
+    damped = (ROOT / "examples" / "damped.yaml").read_text()
+    check_every_sample(
+        damped, {"c1": "lognormal(8, 10000%)", "k1": "lognormal(400, 10000%)"}, system="underdamped", samples=200
+    )
 
 
 def test_what_has_no_vectorised_path_is_built_again_a_sample_at_a_time() -> None:
@@ -273,10 +288,12 @@ def test_the_order_partitions_come_back_in_changes_no_bit() -> None:
     assert all(np.array_equal(ahead.values[q], behind.values[q]) for q in ahead.values)
 
 
-def test_the_default_partition_is_fixed() -> None:
-    assert PARTITION == 16384
+def test_the_partition_size_is_fixed_by_the_system_and_its_parameters() -> None:
+    assert (PARTITION, PARTITION_ALONE) == (16384, 256)
     spec = spec_of(FIG, {"k1": "normal(1000, 5%)"}, samples=40_000, seed=1)
-    assert spec.partitions == 3 and spec.size_of(2) == 40_000 - 2 * 16384
+    assert spec.partition_size == PARTITION and spec.partitions == 3 and spec.size_of(2) == 40_000 - 2 * 16384
+    two = (ROOT / "examples" / "two-storey.yaml").read_text()
+    assert spec_of(two, {"masses.floor1": "5%"}, samples=1000).partition_size == PARTITION_ALONE
 
 
 # --- limits --------------------------------------------------------------------------------

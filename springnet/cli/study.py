@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+import time
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import AbstractContextManager, nullcontext
 from typing import Annotated, Any
@@ -14,7 +16,7 @@ from .app import EXIT_FAILED, EXIT_OK, app
 from .files import PerSystem, drawing, need_extra, picture, picture_path
 from .inputs import read_whole, sources_of
 from .options import Files, Format, Strict, with_units
-from .report import bad_value, progress_of, reader_gone, usage, write_records
+from .report import PROGRESS_AFTER, bad_value, reader_gone, usage, write_records
 from .studies import _about
 
 #: Samples when --samples is not given.
@@ -60,9 +62,37 @@ def _percentiles(text: str) -> list[float]:
     return list(dict.fromkeys(out))
 
 
-def _progress(total: int, label: str) -> Callable[[Iterable[Any]], Iterable[Any]]:
-    """A bar of the partitions done, on stderr when it is a terminal."""
-    return lambda parts: progress_of(parts, total, label)
+def _progress(spec: Any, label: str) -> Callable[[Iterable[Any]], Iterator[Any]]:
+    """A bar of the samples solved, on stderr when it is a terminal, once the study has
+    lasted :data:`PROGRESS_AFTER` (a quick one never flickers)."""
+
+    def shown(parts: Iterable[Any]) -> Iterator[Any]:
+        if not sys.stderr.isatty():
+            yield from parts
+            return
+        from rich.console import Console
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+        began = time.monotonic()
+        done = 0
+        bar: Any = None
+        task: Any = None
+        try:
+            for part in parts:
+                done += spec.size_of(part.index)
+                if bar is None and time.monotonic() - began > PROGRESS_AFTER:
+                    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+                    bar = Progress(*columns, console=Console(stderr=True), transient=True)
+                    bar.start()
+                    task = bar.add_task(label, total=spec.samples)
+                if bar is not None:
+                    bar.update(task, completed=done)
+                yield part
+        finally:
+            if bar is not None:
+                bar.stop()
+
+    return shown
 
 
 def mapper_for(scheduler: str) -> tuple[AbstractContextManager[Any], Callable[[Any], Any]]:
@@ -95,7 +125,7 @@ def study(
         ),
     ] = None,
     samples: Annotated[
-        int, typer.Option("--samples", "-n", min=1, max=100_000_000, help="How many samples.")
+        int, typer.Option("--samples", "-n", min=1, max=10_000_000, help="How many samples (at most 10^7).")
     ] = DEFAULT_SAMPLES,
     seed: Annotated[
         int | None,
@@ -190,13 +220,14 @@ def study(
             for text, name, r in chosen:
                 try:
                     varied = studies.varied_of(r.system, written)
-                    spec = studies.StudySpec(text, name, r.source, varied, samples, seed)
+                    size = studies.size_for(text, name, r.source, varied)
+                    spec = studies.StudySpec(text, name, r.source, varied, samples, seed, size)
                     summary = studies.run(
                         spec,
                         mapper=mapper,
                         percentiles=points,
                         limits=wanted,
-                        progress=_progress(spec.partitions, f"{r.name}: study"),
+                        progress=_progress(spec, f"{r.name}: samples"),
                     )
                 except SpringnetError as exc:
                     said = SpringnetError(f"{exc.field}: {exc.message}" if exc.field else exc.message)
@@ -221,8 +252,6 @@ def study(
 
 
 def _write(summaries: list[Any], fmt: Format, units: Any, points: list[float]) -> None:
-    import sys
-
     from .. import study as studies
     from ..render import JSON_WRITERS
 
