@@ -118,8 +118,17 @@ class Written:
         return _checked(Distribution(self.kind, tuple(values), self.text))
 
 
+def _plain_si(unit: str, dimension: str) -> bool:
+    """Whether ``unit`` is the SI unit of ``dimension`` as written (``Hz``, ``N/m``, ``kg``):
+    its number is the value, and pint (a third of a second to load) is not needed."""
+    from .units import DIMENSIONS, unit_label
+
+    si = DIMENSIONS[dimension].si if dimension in DIMENSIONS else None
+    return si is not None and unit.replace(" ", "") in (si, unit_label(si))
+
+
 def _in_si(number: float, unit: str, dimension: str, text: str) -> float:
-    if not unit:
+    if not unit or _plain_si(unit, dimension):
         return number
     from .units import UnitError, to_si
 
@@ -269,12 +278,16 @@ class WrittenLimit:
         except ValueError:
             if dimension is None:
                 raise InputError(f"{self.text}: {self.quantity} is a plain number, got {self.value!r}") from None
-            from .units import UnitError, to_si
+            match = _ARG.fullmatch(self.value)
+            if match is not None and match.group(2) != "%" and _plain_si(match.group(2), dimension):
+                number = float(match.group(1))
+            else:
+                from .units import UnitError, to_si
 
-            try:
-                number = to_si(self.value, dimension)
-            except UnitError as exc:
-                raise InputError(f"{self.text}: {exc}") from None
+                try:
+                    number = to_si(self.value, dimension)
+                except UnitError as exc:
+                    raise InputError(f"{self.text}: {exc}") from None
         if not math.isfinite(number):
             raise InputError(f"{self.text}: the limit must be a finite number")
         return Limit(self.quantity, self.operator, number, self.text)
@@ -998,8 +1011,8 @@ def gather(spec: StudySpec, parts: Iterable[Part], quantities: Sequence[str]) ->
         name, count = next(iter(invalid.items()))
         d = next(v.distribution for v in spec.varied if v.name == name)
         raise StudyError(
-            f"{name}: {count:,} of {spec.samples:,} samples of {d.text} are not positive, where {name} must be: "
-            "a lognormal, or a narrower spread, keeps every sample positive"
+            f"{name}: {count:,} of {spec.samples:,} samples of {d.text} are not positive finite numbers, as {name} "
+            "must be: a lognormal, or a narrower spread, keeps every sample positive"
         )
     if failed:
         assert first is not None
@@ -1013,9 +1026,10 @@ def _bins(n: int) -> int:
     return max(1, min(BINS, n // 400))
 
 
-def _binned(x: Any, d: Distribution, count: int) -> Any:
+def _binned(x: Any, d: Distribution, count: int, scratch: Any) -> Any:
     """Each sample's bin: ``count`` bins, the first and last the tails beyond the
-    distribution's 1/count and 1 − 1/count quantiles, the rest of one width between."""
+    distribution's 1/count and 1 − 1/count quantiles, the rest of one width between
+    (``scratch``: a float array of x's length, overwritten)."""
     import numpy as np
 
     if count < 3:
@@ -1025,11 +1039,12 @@ def _binned(x: Any, d: Distribution, count: int) -> Any:
     lo, hi = d.quantile(1.0 / count), d.quantile(1.0 - 1.0 / count)
     if not hi > lo:
         return np.zeros(len(x), dtype=np.intp)
-    t = x - lo
+    t = np.subtract(x, lo, out=scratch)
     t *= (count - 2) / (hi - lo)
     np.floor(t, out=t)
     np.clip(t, -1, count - 2, out=t)
-    return t.astype(np.intp) + 1
+    t += 1
+    return t.astype(np.intp)
 
 
 def shares(samples: dict[str, Any], values: dict[str, Any], varied: Sequence[Varied]) -> dict[str, list[Any]]:
@@ -1047,17 +1062,21 @@ def shares(samples: dict[str, Any], values: dict[str, Any], varied: Sequence[Var
             continue
         dy = y - np.mean(y)
         centred[q] = (dy, float(np.dot(dy, dy)))
+    if not varied:
+        return out
+    n = len(samples[varied[0].name])
+    scratch, dx = np.empty(n), np.empty(n)  # (written over for each parameter: no new pages)
     for v in varied:
         x = samples[v.name]
-        n = len(x)
         count = _bins(n)
-        b = _binned(x, v.distribution, count)
+        b = _binned(x, v.distribution, count, scratch)
         nb = np.bincount(b, minlength=count).astype(float)
         used = nb > 0
         with np.errstate(all="ignore"):
             xb = np.where(used, np.bincount(b, x, minlength=count) / nb, 0.0)
-            dx = x - xb[b]
-            sxx = np.bincount(b, dx * dx, minlength=count)
+            np.take(xb, b, out=dx)
+            np.subtract(x, dx, out=dx)
+            sxx = np.bincount(b, np.multiply(dx, dx, out=scratch), minlength=count)
         sloped = sxx > 0.0
         terms = int(used.sum() + sloped.sum())
         for q in values:
@@ -1068,7 +1087,7 @@ def shares(samples: dict[str, Any], values: dict[str, Any], varied: Sequence[Var
             dy, total = given
             with np.errstate(all="ignore"):
                 yb = np.where(used, np.bincount(b, dy, minlength=count) / nb, 0.0)
-                sxy = np.bincount(b, dx * dy, minlength=count)
+                sxy = np.bincount(b, np.multiply(dx, dy, out=scratch), minlength=count)
                 fitted = np.where(sloped, sxy * sxy / sxx, 0.0)
             explained = float(np.dot(nb, yb * yb) + fitted.sum())
             rest = max(total - explained, 0.0) / max(n - terms, 1)
@@ -1175,7 +1194,7 @@ def _spread(x: Any) -> tuple[float, float]:
     return float(np.mean(x)), float(np.std(x, ddof=1))
 
 
-def _check_limits(model: Model, limits: Sequence[Limit]) -> None:
+def _check_limits(model: Model, limits: Sequence[Limit] | Sequence[WrittenLimit]) -> None:
     for limit in limits:
         if limit.quantity not in model.quantities:
             raise InputError(
@@ -1195,8 +1214,8 @@ def run(
     summarised. Raises a :class:`SpringnetError` for a parameter the system does not have,
     a distribution or limit that does not fit it, or samples that cannot be solved."""
     model = prepared(spec)
+    _check_limits(model, limits)  # before any sample is solved
     converted = [limit.si(model.system.kind) for limit in limits]
-    _check_limits(model, converted)  # before any sample is solved
     parts: Iterable[Part] = mapper(spec, list(range(spec.partitions)))
     if progress is not None:
         parts = progress(parts)

@@ -361,7 +361,7 @@ def test_a_spread_reaching_below_zero_fails_the_study_saying_how_often() -> None
     negative = sum(int(np.count_nonzero(draws(spec, i)["k1"] <= 0)) for i in range(spec.partitions))
     assert negative > 0
     assert caught.value.message == (
-        f"k1: {negative:,} of 20,000 samples of normal(1000, 40%) are not positive, where k1 must be: "
+        f"k1: {negative:,} of 20,000 samples of normal(1000, 40%) are not positive finite numbers, as k1 must be: "
         "a lognormal, or a narrower spread, keeps every sample positive"
     )
 
@@ -549,6 +549,11 @@ def test_a_limit_on_a_figure_the_system_lacks_and_a_missing_parameter_fail_that_
     assert (
         done.stderr
         == "examples/fig-2-8.yaml:4: fig-2-8: --limit damping_ratio>0.1: there is no damping_ratio; a study gives keq, omega, frequency, period\n"
+    )
+    done = study("examples/fig-2-8.yaml", "--vary", "k1=5%", "--limit", "freq>=12 Hz", "-n", "100")
+    assert (
+        done.stderr
+        == "examples/fig-2-8.yaml:4: fig-2-8: --limit freq>=12 Hz: there is no freq; a study gives keq, omega, frequency, period\n"
     )
     done = study("examples/fig-2-8.yaml", "--vary", "k1=5%", "--limit", "frequency>=12 kg", "-n", "100")
     assert done.exit_code == 1 and "frequency>=12 kg: expected a frequency" in done.stderr
