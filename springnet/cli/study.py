@@ -6,10 +6,12 @@ import sys
 import time
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import AbstractContextManager, nullcontext
+from dataclasses import replace
 from typing import Annotated, Any
 
 import typer
 
+from ..cluster import ClusterError
 from ..errors import SpringnetError
 from ..model import Failure, ModalResult, Result
 from .app import EXIT_FAILED, EXIT_OK, app
@@ -229,14 +231,17 @@ def study(
                         limits=wanted,
                         progress=_progress(spec, f"{r.name}: samples"),
                     )
+                except ClusterError:
+                    raise
                 except SpringnetError as exc:
                     said = SpringnetError(f"{exc.field}: {exc.message}" if exc.field else exc.message)
                     said.file, said.line = exc.file, exc.line
                     typer.echo(_about(r, said), err=True)
                     code = EXIT_FAILED
                     continue
-                summaries.append(summary)
-    except SpringnetError as exc:  # the cluster cannot be reached
+                # The samples themselves are kept only for the picture.
+                summaries.append(summary if chart is not None else replace(summary, values={}, drawn={}))
+    except SpringnetError as exc:  # the cluster cannot be reached, or went away
         typer.echo(f"springnet: {exc.message}", err=True)
         raise typer.Exit(EXIT_FAILED) from None
     _write(summaries, fmt, units, points)
