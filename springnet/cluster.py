@@ -66,14 +66,16 @@ def connected(scheduler: str) -> Iterator[Any]:
     """A ``distributed.Client``: of a LocalCluster started for the run (``processes``), or
     of the scheduler at an address or named in a scheduler file. A scheduler that cannot
     be reached is a :class:`ClusterError` (once the timeout has passed, at most
-    :data:`CONNECT_TIMEOUT`); Dask's own log lines below errors are not shown."""
+    :data:`CONNECT_TIMEOUT`); Dask's own log lines are not shown."""
     import logging
 
     from .extras import need
 
     need("dask")
+    # Failures reach the run as exceptions, said in one line; Dask's own log lines (a worker's
+    # heartbeat cut short as the cluster closes, under load) would only be noise on stderr.
     for name in ("distributed", "tornado", "bokeh"):
-        logging.getLogger(name).setLevel(logging.ERROR)
+        logging.getLogger(name).setLevel(logging.CRITICAL)
     from distributed import Client, LocalCluster
 
     if scheduler == "processes":
@@ -84,7 +86,7 @@ def connected(scheduler: str) -> Iterator[Any]:
                 threads_per_worker=1,
                 processes=True,
                 dashboard_address="127.0.0.1:0",  # (None still serves one, on 8787)
-                silence_logs=logging.ERROR,
+                silence_logs=logging.CRITICAL,
             ) as cluster,
             Client(cluster, set_as_default=False) as client,
         ):
