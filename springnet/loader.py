@@ -46,6 +46,7 @@ KINDS: dict[str, tuple[str, ...]] = {
         "initial",
         "excitation",
         "levers",
+        "tolerances",
     ),
     "torsional": (
         "name",
@@ -59,8 +60,9 @@ KINDS: dict[str, tuple[str, ...]] = {
         "force",
         "initial",
         "excitation",
+        "tolerances",
     ),
-    "pendulum": ("name", "kind", "length", "gravity", "initial"),
+    "pendulum": ("name", "kind", "length", "gravity", "initial", "tolerances"),
     "compound": (
         "name",
         "kind",
@@ -71,6 +73,7 @@ KINDS: dict[str, tuple[str, ...]] = {
         "radius_of_gyration",
         "gravity",
         "initial",
+        "tolerances",
     ),
     "energy": (
         "name",
@@ -980,6 +983,8 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
             key=True,
         )
     _check_keys(sub, (), data, KINDS[kind])
+    if "tolerances" in data:
+        _tolerances(sub, data["tolerances"])
     given = data.get("name")
     name = _node(sub, ("name",), given, "a system's name") if given is not None else f"{_stem(sub.file)}#{number}"
     where: dict[str, Any] = {
@@ -1036,6 +1041,22 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
     constraints = _constraints(sub, data, ground, springs, dampers, [at], massive)
     one = (mass, at, ground, springs, dampers, _initial(sub, data, rotational=torsional), gravity)
     return _one_mass(sub, data, name, kind, where, *one, *constraints, static_deflection=deflection)
+
+
+def _tolerances(doc: _Document, value: Any) -> None:
+    """``tolerances: {k1: 5%, mass: "uniform(1.9, 2.1)"}``: each a distribution as a study
+    reads it (checked here, where its line is known; springnet.study resolves the names)."""
+    from .study import read_distribution
+
+    if not isinstance(value, dict) or not value:
+        raise doc.error(("tolerances",), f"tolerances are a mapping of parameters to spreads, got {_shown(value)}")
+    for name, text in value.items():
+        if not isinstance(name, str):
+            raise doc.error(("tolerances",), f"a parameter's name is text, got {_shown(name)}")
+        try:
+            read_distribution(text)
+        except InputError as exc:
+            raise doc.error(("tolerances", name), exc.message) from None
 
 
 def _one_mass(
