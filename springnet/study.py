@@ -23,11 +23,15 @@ the rules leave (a bridge) is eliminated node by node over the arrays, as
 :mod:`springnet.dynamics`. Each sample's figures are those ``solve`` gives the system built
 with its values, bit for bit; a sample where a figure leaves the range the plain formulas
 serve (values hundreds of orders of magnitude apart) is solved alone, as ``solve`` would.
+A system of several masses is condensed and its modes found over the samples by
+:mod:`springnet.study_modes` (its condensation's steps replayed, the eigenproblems a sample
+at a time by the LAPACK calls ``solve`` makes), again bit for bit what ``solve`` gives.
 Parameters that are not a stiffness, a damping coefficient, a mass, a weight, a rotor's
 inertia, or a simple pendulum's length and gravity (a shaft's diameter, a shape's radius,
-a compound pendulum's r), and systems of several masses, are solved a sample at a time:
-the system built again from its input with the sample's values (or, for several masses,
-with its masses and edges replaced), and solved (slower, by 10^3 or more).
+a compound pendulum's r), and what :mod:`springnet.study_modes` does not batch, are solved
+a sample at a time: the system built again from its input with the sample's values (or,
+for several masses, with its masses and edges replaced), and solved (slower, by 10^2 or
+more).
 
 Statistics. The gathered float64 arrays (8 bytes a sample a figure) give the mean, the
 standard deviation (n − 1), NumPy's linear-interpolation percentiles, min and max. A
@@ -573,6 +577,7 @@ class Part:
     invalid: dict[str, int] = field(default_factory=dict)  # parameter → samples not positive
     failed: int = 0
     first_failure: tuple[int, str] | None = None  # (sample number, message)
+    alone: int = 0  # samples solved alone (where the vectorised path does not serve)
 
 
 def _system_of(spec: StudySpec) -> Any:
@@ -659,7 +664,12 @@ class Model:
             ratio = ("damping_ratio",) if first is not None and first.damping_ratio is not None else ()
             modes = tuple(f"mode{i + 1}_frequency" for i in range(self.modes))
             self.quantities = ("omega", "frequency", "period", *ratio, *modes)
-            self.vectorised = False
+            self.batched: Any = None
+            if direct:
+                from .study_modes import plan_of
+
+                self.batched = plan_of(system, self.nominal, self.modes)
+            self.vectorised = self.batched is not None and (not ratio or self.batched.damped)
         else:
             ratio = ("damping_ratio",) if system.dampers else ()
             self.quantities = ("keq", "omega", "frequency", "period", *ratio)
@@ -765,7 +775,7 @@ class Model:
                 values[q][i] = figures[q]
         for q in self.quantities:
             values[q][bad] = np.nan
-        return Part(0, samples, values, invalid, failed, first_failure)
+        return Part(0, samples, values, invalid, failed, first_failure, int(np.count_nonzero(hard)))
 
     def _vectorised(self, samples: dict[str, Any], n: int) -> tuple[dict[str, Any], Any]:
         import numpy as np
@@ -780,6 +790,7 @@ class Model:
         ks: list[Any] = [s.k for s in system.springs]
         cs: list[Any] = [d.k for d in system.dampers]
         m: Any = system.mass
+        masses: dict[str, Any] = dict(system.masses) if self.several else {}
         for name, slot in self.slots.items():
             assert slot is not None
             if slot[0] == "spring":
@@ -788,6 +799,10 @@ class Model:
                 cs[slot[1]] = samples[name]
             elif slot[0] == "mass":
                 m = samples[name]
+            elif slot[0] == "mass at":
+                masses[slot[1]] = samples[name]
+        if self.several:
+            return self._several(ks, cs, list(masses.values()), n, hard), hard
         if self.weighed:
             weight = samples.get(self._first("weight"), self.weight)
             gravity = samples.get(self._first("gravity"), self.gravity)
@@ -805,6 +820,19 @@ class Model:
                 out["damping_ratio"] = np.array(0.5 * c / np.sqrt(keq * m), dtype=float)
         return out, hard
 
+    def _several(self, ks: list[Any], cs: list[Any], ms: list[Any], n: int, hard: Any) -> dict[str, Any]:
+        """Several masses over the samples (:mod:`springnet.study_modes`): the modes'
+        frequencies as ``solve`` finds them, to about 10⁻¹² (``hard`` set where a sample
+        must be solved alone to be that)."""
+        omega, zeta = self.batched.figures(ks, cs, ms, n, hard)
+        first = omega[:, 0]
+        out = {"omega": first, "frequency": first / (2 * math.pi), "period": 2 * math.pi / first}
+        if "damping_ratio" in self.quantities:
+            out["damping_ratio"] = zeta
+        for k in range(self.modes):
+            out[f"mode{k + 1}_frequency"] = omega[:, k] / (2 * math.pi)
+        return out
+
     def _first(self, kind: str) -> str:
         names = self._names(kind)
         return names[0] if names else ""
@@ -817,8 +845,11 @@ class Model:
         system = self.system_at(values)
         if self.several:
             from .pipeline import Options, solve_several
+            from .study_modes import MAX_MASSES
 
-            r: Any = solve_several(system, Options(count=self.modes))
+            # As solve solves it (every mode); a large system's lowest modes only.
+            few = len(system.masses) > MAX_MASSES
+            r: Any = solve_several(system, Options(count=self.modes) if few else None)
         else:
             r = solve_any(system)
         f = frequency_of(r)

@@ -22,7 +22,7 @@ from typer.testing import CliRunner
 from springnet import load
 from springnet.cli import app
 from springnet.design import Variation, frequency_of, ratio_of, solve_any
-from springnet.errors import InputError
+from springnet.errors import InputError, SpringnetError
 from springnet.study import (
     PARTITION,
     PARTITION_ALONE,
@@ -98,16 +98,22 @@ def solved_alone(system, values: dict[str, float]) -> dict[str, float]:  # type:
     return out
 
 
-def check_every_sample(text: str, vary: dict[str, str], samples: int = 120, system: str | None = None) -> None:
-    spec = spec_of(text, vary, samples=samples, seed=3, system=system, partition_size=50)
+def check_every_sample(
+    text: str, vary: dict[str, str], samples: int = 120, system: str | None = None, seed: int = 3
+) -> int:
+    """Every sample's figures are solve's, bit for bit; how many were solved alone."""
+    spec = spec_of(text, vary, samples=samples, seed=seed, system=system, partition_size=50)
     model = prepared(spec)
+    alone = 0
     for index in range(spec.partitions):
         part = partition(spec, index)
         assert part.failed == 0 and not part.invalid
+        alone += part.alone
         for i in range(spec.size_of(index)):
             expected = solved_alone(model.system, {name: float(part.samples[name][i]) for name in part.samples})
             for q in model.quantities:
                 assert part.values[q][i].hex() == float(expected[q]).hex(), (q, i)
+    return alone
 
 
 def test_a_series_parallel_network_is_evaluated_over_arrays_bit_for_bit() -> None:
@@ -179,12 +185,147 @@ def test_what_has_no_vectorised_path_is_built_again_a_sample_at_a_time() -> None
     check_every_sample(rod, {"pivot_to_cm": "uniform(0.3, 0.6)", "mass": "normal(3, 2%)"}, samples=40)
 
 
-def test_several_masses_are_solved_a_sample_at_a_time() -> None:
-    text = (ROOT / "examples" / "two-storey.yaml").read_text()
-    spec = spec_of(text, {"masses.floor2": "normal(1.5 t, 5%)"}, samples=10)
-    assert prepared(spec).evaluation == "per sample"
+# --- several masses over arrays ---------------------------------------------------------------
+
+TWO = (ROOT / "examples" / "two-storey.yaml").read_text()
+
+
+def chain(n: int, more: str = "") -> str:
+    """n masses in a chain from the support, masses and springs unequal."""
+    masses = ", ".join(f"m{i}: {1 + i % 3}" for i in range(n))
+    springs = "".join(
+        f"  - {{name: k{i}, between: [{'ground' if i == 0 else f'm{i - 1}'}, m{i}], k: {1000 * (1 + i % 4)}}}\n"
+        for i in range(n)
+    )
+    return f"name: chain\nmasses: {{{masses}}}\nsprings:\n{springs}{more}"
+
+
+def test_several_masses_are_evaluated_over_arrays_bit_for_bit() -> None:
+    # Two storeys, a damper that is not proportional: the state space, as solve solves it.
+    spec = spec_of(TWO, {"masses.floor2": "normal(1.5 t, 5%)"}, samples=10)
+    assert prepared(spec).evaluation == "vectorised" and spec.partition_size == PARTITION
     assert "mode2_frequency" in prepared(spec).quantities and "damping_ratio" in prepared(spec).quantities
-    check_every_sample(text, {"masses.floor2": "normal(1.5 t, 5%)", "k2": "lognormal(2e6, 10%)"}, samples=30)
+    vary = {"masses.floor2": "normal(1.5 t, 10%)", "masses.floor1": "3%", "k1": "5%", "k2": "lognormal(2e6, 10%)"}
+    assert check_every_sample(TWO, {**vary, "c1": "uniform(1000, 50000)"}, samples=300) == 0
+    # Twelve masses (more modes than are reported); one of them, a node in the middle.
+    assert check_every_sample(chain(12), {"k0": "10%", "masses.m2": "10%", "k3": "lognormal(4000, 50%)"}) == 0
+
+
+@pytest.mark.parametrize(
+    "damping",
+    [
+        "damping: {modal: 0.02}\n",
+        "damping: {rayleigh: {alpha: 0.1, beta: 0.001}}\n",
+        "damping: {rayleigh: {ratio: 0.02, between: [2 Hz, 20 Hz]}}\n",
+        "dampers: [[ground, m0, 5], [m3, m4, 2], [m3, m4, 1], [m4, m5, 0.5]]\n",
+        "dampers: [[ground, m0, 5]]\ndamping: {modal: 0.01}\n",
+    ],
+)
+def test_each_damping_of_several_masses_gives_solves_ratio_bit_for_bit(damping: str) -> None:
+    text = chain(8, damping)
+    vary = {"k0": "10%", "masses.m5": "5%", **({"c1": "20%"} if "dampers" in damping else {})}
+    assert prepared(spec_of(text, vary, samples=10)).evaluation == "vectorised"
+    assert check_every_sample(text, vary, samples=100) == 0
+
+
+def test_proportional_dampers_stay_proportional_when_the_masses_vary() -> None:
+    # c = 0.002·k beside each spring: C = 0.002·K, classical for any masses; not when a k varies.
+    text = chain(10, "dampers:\n") + "".join(
+        f"  - [{'ground' if i == 0 else f'm{i - 1}'}, m{i}, {2 * (1 + i % 4)}]\n" for i in range(10)
+    )
+    assert check_every_sample(text, {"masses.m0": "10%", "masses.m4": "10%", "masses.m9": "20%"}) == 0
+    assert check_every_sample(text, {"k3": "10%", "masses.m4": "10%"}) <= 5  # near proportion: alone
+
+
+def test_massless_nodes_are_condensed_over_arrays_as_condense_condenses_them() -> None:
+    # Series joins and a parallel merge at massless nodes, a dead end, a part with no mass.
+    series = (
+        "masses: {a: 1, b: 2}\nsprings: [[ground, x, 1000], [x, a, 500], [a, y, 300], [y, b, 700], [a, b, 100],"
+        " [b, z, 5], [z, w, 3], [p, q, 7]]\n"
+    )
+    assert check_every_sample(series, {"k1": "20%", "k3": "10%", "k5": "10%", "k8": "5%"}) == 0
+    # A core the rules leave: a Schur complement, with each of its sums in condense's order.
+    core = (
+        "masses: {a: 1, b: 2, c: 1.5}\nsprings: [[ground, x, 1000], [x, a, 500], [x, b, 700], [x, y, 300],"
+        " [y, c, 900], [y, a, 400], [b, c, 200], [y, ground, 100], [x, c, 50], [y, b, 60]]\n"
+        "dampers: [[ground, a, 3], [b, c, 2]]\n"
+    )
+    vary = {"k1": "20%", "k4": "lognormal(300, 50%)", "masses.c": "5%", "c2": "10%"}
+    assert prepared(spec_of(core, vary, samples=10)).batched.core == 2
+    assert check_every_sample(core, vary) == 0
+
+
+def test_a_massless_node_with_springs_to_eight_masses_is_condensed_bit_for_bit() -> None:
+    # 16 entries in its row of the matrix: scipy still sums them in order.
+    hub = "masses: {" + ", ".join(f"m{i}: {1 + i}" for i in range(8)) + "}\nsprings:\n"
+    hub += "".join(f"  - [x, m{i}, {200 + 7 * i}]\n  - [m{i}, ground, {50 + i}]\n" for i in range(8))
+    vary = {f"k{2 * i + 1}": "lognormal(200, 40%)" for i in range(8)}
+    assert prepared(spec_of(hub, vary, samples=10)).evaluation == "vectorised"
+    assert check_every_sample(hub, vary, samples=60) == 0
+
+
+@st.composite
+def several(draw: st.DrawFn) -> tuple[str, dict[str, str]]:
+    """A network of 2 to 6 masses and up to 3 massless nodes, each mass held to the support
+    by a chain; springs a decade or two apart, dampers and a modal ratio now and then; a
+    few of its springs, dampers and masses varied."""
+    n = draw(st.integers(2, 6))
+    free = draw(st.integers(0, 3))
+    nodes = [f"m{i}" for i in range(n)] + [f"x{i}" for i in range(free)] + ["ground"]
+    stiffness = st.floats(1.0, 1e5)
+    edges = [("ground" if i == 0 else f"m{i - 1}", f"m{i}", draw(stiffness)) for i in range(n)]
+    for i in range(free):
+        for _ in range(draw(st.integers(2, 4))):
+            edges.append((f"x{i}", draw(st.sampled_from(nodes)), draw(stiffness)))
+    for _ in range(draw(st.integers(0, 4))):
+        edges.append((draw(st.sampled_from(nodes)), draw(st.sampled_from(nodes)), draw(stiffness)))
+    masses = ", ".join(f"m{i}: {draw(st.floats(0.1, 100.0))!r}" for i in range(n))
+    text = f"masses: {{{masses}}}\nsprings:\n" + "".join(f"  - [{a}, {b}, {k!r}]\n" for a, b, k in edges)
+    ends = [f"m{i}" for i in range(n)] + ["ground"]
+    dampers = [(draw(st.sampled_from(ends)), f"m{draw(st.integers(0, n - 1))}") for _ in range(draw(st.integers(0, 3)))]
+    if dampers:
+        text += "dampers:\n" + "".join(f"  - [{a}, {b}, {draw(st.floats(0.01, 50.0))!r}]\n" for a, b in dampers)
+    if draw(st.booleans()):
+        text += f"damping: {{modal: {draw(st.floats(0.0, 0.2))!r}}}\n"
+    names = [f"k{i + 1}" for i in range(len(edges))] + [f"c{i + 1}" for i in range(len(dampers))]
+    names += [f"masses.m{i}" for i in range(n)]
+    chosen = draw(st.lists(st.sampled_from(names), min_size=1, max_size=4, unique=True))
+    return text, {
+        name: f"lognormal({1 if name.startswith('m') else 1000}, {draw(st.integers(1, 60))}%)" for name in chosen
+    }
+
+
+@settings(max_examples=40, deadline=None)
+@given(several(), st.integers(0, 2**32))
+def test_random_networks_of_several_masses_are_solves_bit_for_bit(case: tuple[str, dict[str, str]], seed: int) -> None:
+    text, vary = case
+    try:
+        solve_any(load(text)[0])
+    except SpringnetError:  # (a mass held by nothing but itself, a damper at a massless node)
+        return
+    check_every_sample(text, vary, samples=20, seed=seed)
+
+
+def test_samples_where_modes_takes_another_path_are_solved_alone() -> None:
+    # Stiff and soft: λ₁/λₙ below 10⁻⁶ in some samples (modes' GTH–Jacobi path), values
+    # beyond 2^±300 in others; an overdamped mode (real eigenvalues, paired up by modes).
+    wide = {"k0": "lognormal(1000, 600%)", "k2": "lognormal(1000, 600%)", "masses.m3": "lognormal(3, 10000%)"}
+    assert check_every_sample(chain(4), wide, samples=200) > 10
+    overdamped = "masses: {a: 1, b: 1}\nsprings: [[ground, a, 100], [a, b, 100]]\ndampers: [[ground, a, 30]]\n"
+    assert 20 < check_every_sample(overdamped, {"c1": "uniform(10, 40)"}) < 100
+
+
+def test_what_several_masses_cannot_batch_is_solved_a_sample_at_a_time() -> None:
+    free = "masses: {a: 1, b: 2}\nsprings: [[a, b, 1000]]\n"  # a rigid-body mode
+    rigid = "masses: {a: 1, b: 2}\nsprings: [[ground, x, 1000], [x, a, rigid], [a, b, 500]]\n"
+    # A massless node with springs to nine masses (more than scipy sorts in order in a row).
+    hub = "masses: {" + ", ".join(f"m{i}: {1 + i}" for i in range(9)) + "}\nsprings:\n  - [x, ground, 100]\n"
+    hub += "".join(f"  - [x, m{i}, {200 + i}]\n  - [m{i}, ground, {50 + i}]\n" for i in range(9))
+    for text, vary in ((free, {"k1": "5%"}), (rigid, {"k3": "5%"}), (hub, {"k1": "5%"}), (chain(51), {"k0": "5%"})):
+        model = prepared(spec_of(text, vary, samples=10))
+        assert model.evaluation == "per sample", text
+    for text, vary in ((free, {"k1": "5%"}), (rigid, {"k3": "5%"}), (hub, {"k1": "5%"})):
+        assert check_every_sample(text, vary, samples=20) == 20
 
 
 # --- the issue's checks -----------------------------------------------------------------
@@ -292,8 +433,8 @@ def test_the_partition_size_is_fixed_by_the_system_and_its_parameters() -> None:
     assert (PARTITION, PARTITION_ALONE) == (16384, 256)
     spec = spec_of(FIG, {"k1": "normal(1000, 5%)"}, samples=40_000, seed=1)
     assert spec.partition_size == PARTITION and spec.partitions == 3 and spec.size_of(2) == 40_000 - 2 * 16384
-    two = (ROOT / "examples" / "two-storey.yaml").read_text()
-    assert spec_of(two, {"masses.floor1": "5%"}, samples=1000).partition_size == PARTITION_ALONE
+    rod = "kind: compound\nmass: 3\npivot_to_cm: 0.5\ninertia_cm: 0.25\n"
+    assert spec_of(rod, {"pivot_to_cm": "5%"}, samples=1000).partition_size == PARTITION_ALONE
 
 
 # --- limits --------------------------------------------------------------------------------
