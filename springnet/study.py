@@ -26,12 +26,15 @@ serve (values hundreds of orders of magnitude apart) is solved alone, as ``solve
 A system of several masses is condensed and its modes found over the samples by
 :mod:`springnet.study_modes` (its condensation's steps replayed, the eigenproblems a sample
 at a time by the LAPACK calls ``solve`` makes), again bit for bit what ``solve`` gives.
-Parameters that are not a stiffness, a damping coefficient, a mass, a weight, a rotor's
-inertia, or a simple pendulum's length and gravity (a shaft's diameter, a shape's radius,
-a compound pendulum's r), and what :mod:`springnet.study_modes` does not batch, are solved
-a sample at a time: the system built again from its input with the sample's values (or,
-for several masses, with its masses and edges replaced), and solved (slower, by 10^2 or
-more).
+A part's fields (a coil's G, d, D and n, a bar's E, A and length, a beam's E, I, section,
+length and load point, a shaft's G, d, d_inner and length) and a spring's angle give each
+sample's k by the formulas of :mod:`springnet.parts` over arrays, in their order of
+operations (:class:`_Derived`): the loader's k, bit for bit; a sample the loader would
+refuse (a wire as thick as its coil) is built alone, and fails with its message.
+Parameters with no vectorised path (a shape's radius, a compound pendulum's r), and what
+:mod:`springnet.study_modes` does not batch, are solved a sample at a time: the system
+built again from its input with the sample's values (or, for several masses, with its
+masses and edges replaced), and solved (slower, by 10^2 or more).
 
 Statistics. The gathered float64 arrays (8 bytes a sample a figure) give the mean, the
 standard deviation (n − 1), NumPy's linear-interpolation percentiles, min and max. A
@@ -51,6 +54,9 @@ from functools import lru_cache
 from typing import Any, cast
 
 from .errors import InputError, SpringnetError, UnsolvableError
+from .parts import PARTS, TORSION_PARTS
+
+_PART_KEYS = (*TORSION_PARTS, *PARTS)
 
 #: Samples a partition: the unit of work, and of the random streams. Changing it changes
 #: the samples a seed gives.
@@ -623,8 +629,8 @@ class Model:
 
     ``slots`` says how each parameter reaches the model (``("spring", i)``, ``("damper",
     i)``, ``("mass",)``, ``("weight",)``, ``("gravity",)``, ``("length",)``, ``("mass at",
-    node)``); a parameter with none (a shaft's d, a shape's radius, a compound pendulum's r)
-    makes every sample a rebuild from the input.
+    node)``, ``("part", i, field)``, ``("angle", i)``); a parameter with none (a shape's
+    radius, a compound pendulum's r) makes every sample a rebuild from the input.
     """
 
     def __init__(self, system: Any, varied: tuple[Varied, ...]) -> None:
@@ -641,7 +647,10 @@ class Model:
         for v in varied:
             variation = Variation(system, v.name)
             p = variation.parameter
-            where = tuple(p.path[:2]) if p.edge is not None or p.path[0] in ("springs", "dampers") else p.path
+            # A spring's k takes the place of its part (coil, bar, …), not of its angle or mass.
+            where = (*p.path[:2], "part") if p.edge is not None else tuple(p.path)
+            if p.edge is None and len(where) > 3 and where[0] == "springs" and where[2] in _PART_KEYS:
+                where = (*where[:2], "part", *where[2:])
             for other_where, other in seen.items():
                 if where[: len(other_where)] == other_where or other_where[: len(where)] == where:
                     raise _about(system, f"{v.name} and {other} are the same part of the system: vary one of them")
@@ -654,6 +663,9 @@ class Model:
         self.nominal: Any = cast(Any, solve_any(_stripped(system)))
         self.slots = {v.name: self._slot(self.variations[v.name]) for v in varied}
         direct = all(slot is not None for slot in self.slots.values())
+        self.derived: dict[int, _Derived] = self._derived() if direct else {}
+        # A part's field or an angle is the input's: a sample solved alone is built again from it.
+        self.rebuilt = not direct or any(slot[0] in ("part", "angle") for slot in self.slots.values() if slot)
         self.several = isinstance(system, MultiMass)
         if isinstance(system, Pendulum):
             self.quantities: tuple[str, ...] = ("omega", "frequency", "period")
@@ -680,7 +692,7 @@ class Model:
         self.weighed = False
         if direct and not self.several and isinstance(system, System):
             self._weighed()
-        self.evaluation = "vectorised" if self.vectorised else "rebuilt per sample" if not direct else "per sample"
+        self.evaluation = "vectorised" if self.vectorised else "rebuilt per sample" if self.rebuilt else "per sample"
 
     # How each parameter reaches the model.
     def _slot(self, variation: Any) -> tuple[Any, ...] | None:
@@ -695,6 +707,16 @@ class Model:
             edges = system.springs if p.edge == "springs" else system.dampers
             index = next((i for i, e in enumerate(edges) if e.name == name), None)
             return None if index is None else ("spring" if p.edge == "springs" else "damper", index)
+        if p.edge is None and p.path[0] == "springs" and len(p.path) >= 3 and not isinstance(system, Pendulum):
+            name = _edge_names(data["springs"], "k")[int(p.path[1])]
+            index = next((i for i, e in enumerate(system.springs) if e.name == name), None)
+            if index is None:
+                return None
+            if p.path[2:] == ("angle",):
+                return ("angle", index)
+            if len(p.path) >= 4 and p.path[2] in _PART_KEYS and p.dimension and p.path[-1] in DERIVED:
+                return ("part", index, str(p.path[-1]))
+            return None
         if isinstance(system, Pendulum):
             if system.kind == "pendulum" and p.name in ("length", "gravity"):
                 return (p.name,)
@@ -708,6 +730,51 @@ class Model:
         if p.name in ("weight", "gravity") and system.kind == "translational":
             return (p.name,)
         return None
+
+    def _derived(self) -> dict[int, _Derived]:
+        """Each spring whose k is worked out from samples: a part's fields or its angle
+        varied, or a k varied that lies at an angle to the motion."""
+        from .design import _edge_names, _value_at
+        from .parts import Part
+
+        system = self.system
+        out: dict[int, _Derived] = {}
+        for name, slot in self.slots.items():
+            assert slot is not None
+            if slot[0] not in ("spring", "part", "angle"):
+                continue
+            spring = system.springs[slot[1]]
+            part = next((x for x in getattr(system, "parts", ()) if x.spring == spring.name), None)
+            if slot[0] == "spring" and (part is None or part.angle is None):
+                continue
+            if slot[1] not in out:
+                assert part is not None
+                data = self.variations[name].data()
+                i = _edge_names(data["springs"], "k").index(spring.name)
+                given = part.part == "beam" and _value_at(data, ("springs", i, "beam", "at")) is not None
+                out[slot[1]] = _Derived(cast(Part, part), at_given=given)
+        return out
+
+    def _springs(self, samples: dict[str, Any], n: int, hard: Any) -> list[Any]:
+        """Each spring's k along the motion: its value, its samples, or worked out from
+        its part's and angle's samples as the loader works it out (``hard`` set where the
+        loader would refuse the sample: it is then built again alone, and says why)."""
+        ks: list[Any] = [s.k for s in self.system.springs]
+        given: dict[int, dict[str, Any]] = {i: {} for i in self.derived}
+        for name, slot in self.slots.items():
+            assert slot is not None
+            if slot[0] == "spring":
+                if slot[1] in given:
+                    given[slot[1]]["k"] = samples[name]
+                else:
+                    ks[slot[1]] = samples[name]
+            elif slot[0] == "part":
+                given[slot[1]][slot[2]] = samples[name]
+            elif slot[0] == "angle":
+                given[slot[1]]["angle"] = samples[name]
+        for i, fields in given.items():
+            ks[i] = self.derived[i].along(fields, n, hard)
+        return ks
 
     # The vectorised system of one mass.
     def _one_mass(self) -> None:
@@ -750,7 +817,10 @@ class Model:
         invalid = {}
         bad = np.zeros(n, dtype=bool)
         for name, values in samples.items():
-            wrong = ~((values > 0.0) & (values < math.inf))
+            if self.variations[name].parameter.dimension == "angle":  # either way from the axis
+                wrong = ~np.isfinite(values)
+            else:
+                wrong = ~((values > 0.0) & (values < math.inf))
             if wrong.any():
                 invalid[name] = int(wrong.sum())
                 bad |= wrong
@@ -787,15 +857,13 @@ class Model:
             length = samples.get(self._first("length"), system.length)
             omega, period, frequency = _natural(g, length, n, hard)
             return {"omega": omega, "frequency": frequency, "period": period}, hard
-        ks: list[Any] = [s.k for s in system.springs]
+        ks = self._springs(samples, n, hard)
         cs: list[Any] = [d.k for d in system.dampers]
         m: Any = system.mass
         masses: dict[str, Any] = dict(system.masses) if self.several else {}
         for name, slot in self.slots.items():
             assert slot is not None
-            if slot[0] == "spring":
-                ks[slot[1]] = samples[name]
-            elif slot[0] == "damper":
+            if slot[0] == "damper":
                 cs[slot[1]] = samples[name]
             elif slot[0] == "mass":
                 m = samples[name]
@@ -873,7 +941,7 @@ class Model:
     def system_at(self, values: dict[str, float]) -> Any:
         """The system with each varied parameter at its value (SI): the model's values
         replaced where each reaches it directly, else built again from the input."""
-        if not self.direct:
+        if self.rebuilt:
             first = self.variations[self.varied[0].name]
             data = first.data()
             for name, value in values.items():
@@ -906,6 +974,122 @@ class Model:
         if not 0.0 < mass < math.inf:
             raise UnsolvableError(f"the mass W/g is beyond the range of floating-point numbers ({mass!r})")
         return replace(system, springs=tuple(springs), dampers=tuple(dampers), mass=mass)
+
+
+#: The fields of a part that a study works out k from over arrays (:class:`_Derived`).
+DERIVED = ("G", "E", "d", "D", "n", "A", "length", "I", "at", "b", "h", "d_inner")
+
+
+def _ratio(up: Sequence[Any], down: Sequence[Any] = ()) -> Any:
+    """:func:`springnet.parts._ratio` over arrays: ∏up/∏down as mantissas and exponents,
+    in its order of operations, so bit for bit its value for each sample."""
+    import numpy as np
+
+    mantissa: Any = 1.0
+    exponent: Any = 0
+    for x in up:
+        m, e = np.frexp(x)
+        mantissa, exponent = mantissa * m, exponent + e
+    for x in down:
+        m, e = np.frexp(x)
+        mantissa, exponent = mantissa / m, exponent - e
+    m, e = np.frexp(mantissa)
+    with np.errstate(over="ignore", under="ignore"):  # (inf beyond the floats, as parts gives)
+        return np.ldexp(m, exponent + e)
+
+
+class _Derived:
+    """A spring whose k a study works out from samples: its part's fields (a coil, bar,
+    beam or shaft, by the formulas of :mod:`springnet.parts` in their order of operations)
+    and its angle to the motion (k·cos²θ), over arrays, bit for bit as the loader works
+    them out for each sample."""
+
+    def __init__(self, part: Any, at_given: bool) -> None:
+        self.kind: str | None = part.part
+        self.fields: dict[str, Any] = dict(part.fields)
+        self.k = part.k
+        self.angle = part.angle
+        self.at_given = at_given  # a beam's load point given (else its default, from the length)
+
+    def along(self, given: dict[str, Any], n: int, hard: Any) -> Any:
+        """k along the motion from the fields ``given`` (samples; ``k`` for the k itself,
+        ``angle``) and the others' values; ``hard`` set where the loader refuses a sample."""
+        import numpy as np
+
+        with np.errstate(all="ignore"):
+            if "k" in given or self.kind is None or given.keys() <= {"angle"}:
+                k = given.get("k", self.k)
+            else:
+                k = self._part({**self.fields, **given}, n, hard)
+            hard |= _outside_floats(k, n)
+            angle = given.get("angle", self.angle)
+            if angle is None:
+                return k
+            if isinstance(angle, np.ndarray):  # math.cos, sample by sample: the loader's digits
+                hard |= ~(np.abs(angle) < math.pi / 2)
+                c: Any = np.fromiter((math.cos(x) for x in angle.tolist()), dtype=float, count=len(angle))
+            else:
+                c = math.cos(angle)
+            out = k * c * c
+            hard |= _outside_floats(out, n)
+        return out
+
+    def _part(self, f: dict[str, Any], n: int, hard: Any) -> Any:
+        import numpy as np
+
+        kind = self.kind
+        if kind == "coil":
+            G, d, D, count = f["G"], f["d"], f["D"], f["n"]
+            hard |= np.broadcast_to(np.asarray(d) >= D, n)
+            return _ratio((G, d, d, d, d), (8.0, D, D, D, count))
+        if kind == "bar":
+            return _ratio((f["E"], f["A"]), (f["length"],))
+        if kind == "shaft":
+            G, d, length = f["G"], f["d"], f["length"]
+            inner = f.get("d_inner", 0.0)
+            if "d_inner" in f:
+                hard |= np.broadcast_to(np.asarray(inner) >= d, n)
+            polar = math.pi * (d * d * d * d - inner * inner * inner * inner) / 32.0
+            return G * polar / length
+        # A beam: its second moment of area (given, or its section's), and where the load is.
+        section = f.get("section")
+        if section == "rectangle":
+            h = f["h"]
+            inertia = _ratio((f["b"], h, h, h), (12.0,))
+        elif section == "circle":
+            d = f["d"]
+            inertia = _ratio((math.pi, d, d, d, d), (64.0,))
+        elif section == "tube":
+            d, inner = f["d"], f["d_inner"]
+            hard |= np.broadcast_to(np.asarray(inner) >= d, n)
+            q = inner / d
+            inertia = _ratio((math.pi, d, d, d, d, 1.0 - q * q * q * q), (64.0,))
+        else:
+            inertia = f["I"]
+        hard |= _outside_floats(inertia, n)
+        E, L, support = f["E"], f["length"], f["support"]
+        if self.at_given:
+            a = f["at"]
+            too_far = np.asarray(a) > L if support == "cantilever" else np.asarray(a) >= L
+            hard |= np.broadcast_to(too_far, n)
+        else:
+            a = L if support == "cantilever" else L / 2.0
+        b = L - a
+        if support == "cantilever":
+            return _ratio((3.0, E, inertia), (a, a, a))
+        if support == "simply-supported":
+            return _ratio((3.0, E, inertia, L), (a, a, b, b))
+        if support == "fixed-fixed":
+            return _ratio((3.0, E, inertia, L, L, L), (a, a, a, b, b, b))
+        return _ratio((12.0, E, inertia, L, L, L), (a, a, a, b, b, 3.0 * L + b))
+
+
+def _outside_floats(value: Any, n: int) -> Any:
+    """Where ``value`` is not a positive finite number (the loader's range for a k)."""
+    import numpy as np
+
+    v = np.asarray(value)
+    return np.broadcast_to(~((v > 0.0) & (v < math.inf)), n)
 
 
 def _natural(k: Any, m: Any, n: int, hard: Any) -> tuple[Any, Any, Any]:

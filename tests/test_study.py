@@ -19,14 +19,17 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
-from springnet import load
+from springnet import load, parts
 from springnet.cli import app
 from springnet.design import Variation, frequency_of, ratio_of, solve_any
 from springnet.errors import InputError, SpringnetError
+from springnet.parts import SUPPORTS, Part
 from springnet.study import (
     PARTITION,
     PARTITION_ALONE,
     StudyError,
+    _Derived,
+    _ratio,
     draws,
     fsum,
     partition,
@@ -177,12 +180,127 @@ def test_samples_far_apart_are_solved_alone_as_solve_solves_them() -> None:
 
 
 def test_what_has_no_vectorised_path_is_built_again_a_sample_at_a_time() -> None:
-    shaft = "kind: torsional\ninertia: 0.01\nsprings:\n  - {name: s, between: [ground, mass], shaft: {G: 80e9, d: 0.01, length: 0.5}}\n"
-    spec = spec_of(shaft, {"s.shaft.d": "normal(10 mm, 1%)"}, samples=10)
-    assert prepared(spec).evaluation == "rebuilt per sample"
-    check_every_sample(shaft, {"s.shaft.d": "normal(10 mm, 1%)", "inertia": "normal(0.01, 1%)"}, samples=40)
     rod = "kind: compound\nmass: 3\npivot_to_cm: 0.5\ninertia_cm: 0.25\n"
+    spec = spec_of(rod, {"pivot_to_cm": "uniform(0.3, 0.6)"}, samples=10)
+    assert prepared(spec).evaluation == "rebuilt per sample"
     check_every_sample(rod, {"pivot_to_cm": "uniform(0.3, 0.6)", "mass": "normal(3, 2%)"}, samples=40)
+    disc = "kind: torsional\ninertia: {disc: {mass: 2, radius: 0.1}}\nsprings: [[ground, mass, 50]]\n"
+    assert prepared(spec_of(disc, {"inertia.disc.radius": "5%"}, samples=10)).evaluation == "rebuilt per sample"
+    check_every_sample(disc, {"inertia.disc.radius": "5%", "k1": "5%"}, samples=40)
+
+
+# --- parts: k worked out from their fields over arrays ------------------------------------------
+
+positive = st.floats(min_value=1e-300, max_value=1e300)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(positive, min_size=6, max_size=6), st.sampled_from(SUPPORTS), st.floats(0.01, 0.99))
+def test_the_parts_formulas_over_arrays_are_the_loaders_bit_for_bit(xs: list[float], support: str, t: float) -> None:
+    a, b, c, d, e, f = (np.array([x, x * 1.5, x / 3]) for x in xs)
+    exact = _ratio((a, b, b, b, b), (8.0, c, c, c, d))  # a coil
+    assert [x.hex() for x in exact] == [parts.coil(*map(float, z)).hex() for z in zip(a, b, c, d, strict=True)]
+    derived = _Derived(
+        Part("k", "beam", (("support", support), ("E", xs[0]), ("I", xs[1]), ("length", 1.0)), 1.0), True
+    )
+    hard = np.zeros(3, dtype=bool)
+    k = derived.along({"E": a, "I": b, "length": c, "at": c * t}, 3, hard)
+    expected = [parts.beam(*map(float, z), support, float(z[2]) * t) for z in zip(a, b, c, strict=True)]
+    assert [x.hex() for x in k] == [x.hex() for x in expected]
+    tube = _Derived(
+        Part(
+            "k",
+            "beam",
+            (
+                ("support", "cantilever"),
+                ("E", 1.0),
+                ("section", "tube"),
+                ("d", 1.0),
+                ("d_inner", 0.5),
+                ("length", 1.0),
+                ("at", 1.0),
+            ),
+            1.0,
+        ),
+        False,
+    )
+    k = tube.along({"d": e, "d_inner": e * t, "length": f}, 3, hard)
+    expected = [
+        parts.beam(1.0, parts.tube(float(x), float(x) * t), float(y), "cantilever") for x, y in zip(e, f, strict=True)
+    ]
+    assert [x.hex() for x in k] == [x.hex() for x in expected]
+    shaft = _Derived(Part("k", "shaft", (("G", 1.0), ("d", 1.0), ("length", 1.0)), 1.0), False)
+    small = np.array([1e-3, 0.02, 0.5])  # (the shaft's formula is plain: d⁴ within the floats)
+    k = shaft.along({"G": small * 8e10, "d": small, "length": small * 10}, 3, hard)
+    assert [x.hex() for x in k] == [parts.shaft(x * 8e10, x, x * 10).hex() for x in small.tolist()]
+
+
+COIL = """name: sprung
+mass: 2
+springs:
+  - {name: c, between: [ground, mass], coil: {G: 79.3 GPa, d: 2 mm, D: 16 mm, n: 8}, angle: 20 deg}
+  - {name: b, between: [ground, mass], bar: {E: 200 GPa, A: 1 mm^2, length: 2 m}}
+  - {name: r, between: [ground, mass], beam: {E: 200 GPa, section: {rectangle: {b: 20 mm, h: 3 mm}}, length: 300 mm,
+     support: fixed-pinned}}
+  - {name: t, between: [ground, mass], beam: {E: 70 GPa, section: {tube: {d: 10 mm, d_inner: 8 mm}}, length: 1 m,
+     support: simply-supported, at: 400 mm}}
+  - {name: p, between: [ground, mass], k: 3000, angle: 0.3}
+"""
+
+
+def test_a_parts_fields_are_varied_over_arrays_bit_for_bit() -> None:
+    vary = {
+        "c.coil.G": "normal(79.3 GPa, 3%)",
+        "c.coil.d": "normal(2 mm, 2%)",
+        "c.coil.D": "uniform(15.5 mm, 16.5 mm)",
+        "c.coil.n": "triangular(7.8, 8, 8.2)",
+        "b.bar.E": "5%",
+        "b.bar.A": "2%",
+        "b.bar.length": "1%",
+        "r.beam.E": "5%",
+        "r.beam.section.rectangle.h": "normal(3 mm, 5%)",
+        "r.beam.section.rectangle.b": "1%",
+        "r.beam.length": "1%",
+        "t.beam.section.tube.d_inner": "uniform(7 mm, 9 mm)",
+        "t.beam.at": "normal(400 mm, 2%)",
+        "p": "10%",  # a k at an angle
+    }
+    assert prepared(spec_of(COIL, vary, samples=10)).evaluation == "vectorised"
+    assert check_every_sample(COIL, vary, samples=100) == 0
+    assert check_every_sample(COIL, {"c.angle": "normal(0, 30 deg)", "p.angle": "uniform(-1, 1)"}, samples=60) == 0
+    shaft = (
+        "kind: torsional\ninertia: 0.01\nsprings:\n"
+        "  - {name: s, between: [ground, mass], shaft: {G: 80e9, d: 0.01, d_inner: 4 mm, length: 0.5}}\n"
+    )
+    vary = {"s.shaft.d": "normal(10 mm, 1%)", "s.shaft.G": "2%", "s.shaft.length": "1%", "inertia": "normal(0.01, 1%)"}
+    assert prepared(spec_of(shaft, vary, samples=10)).evaluation == "vectorised"
+    assert check_every_sample(shaft, {**vary, "s.shaft.d_inner": "uniform(3 mm, 5 mm)"}, samples=60) == 0
+    # Several masses: a coil between two of them.
+    two = TWO.replace(
+        "[floor1, floor2, 2.0e6]", "{between: [floor1, floor2], coil: {G: 79.3e9, d: 0.04, D: 0.1, n: 4}}"
+    )
+    assert check_every_sample(two, {"k2.coil.d": "normal(0.04, 2%)", "k2.coil.n": "uniform(3.5, 4.5)"}, samples=60) == 0
+
+
+def test_a_sample_the_loader_refuses_is_built_alone_and_says_why() -> None:
+    # A wire as thick as its coil, a load beyond the beam's span: the loader's own messages.
+    thick = spec_of(COIL, {"c.coil.d": "uniform(2 mm, 20 mm)"}, samples=200, seed=1)
+    with pytest.raises(
+        StudyError, match=r"of 200 samples cannot be solved; the first \(sample \d+\): the wire diameter"
+    ):
+        run(thick)
+    far = spec_of(COIL, {"t.beam.at": "uniform(0.5 m, 1.5 m)"}, samples=200, seed=1)
+    with pytest.raises(StudyError, match=r"at must be between the supports"):
+        run(far)
+    assert 0 < partition(far, 0).failed < 200 and partition(far, 0).alone == partition(far, 0).failed
+
+
+def test_two_fields_of_one_part_vary_together_but_not_with_its_k() -> None:
+    spec = spec_of(COIL, {"c.coil.d": "2%", "c.coil.D": "2%", "c.angle": "5%"}, samples=10)
+    assert prepared(spec).evaluation == "vectorised"
+    with pytest.raises(InputError, match="c.coil.d and c are the same part of the system: vary one of them"):
+        spec_of(COIL, {"c": "5%", "c.coil.d": "2%"}, samples=10)
+    assert check_every_sample(COIL, {"c": "5%", "c.angle": "normal(20 deg, 5 deg)"}, samples=40) == 0
 
 
 # --- several masses over arrays ---------------------------------------------------------------
