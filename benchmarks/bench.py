@@ -348,6 +348,18 @@ def main() -> None:
             ],
             "≤ 2 s",
         ),
+        (
+            "study two-storey.yaml: 10^5 samples of both masses, both springs and the damper, JSON",
+            [
+                str(SCRIPT),
+                "study",
+                str(ROOT / "examples" / "two-storey.yaml"),
+                *("--vary", "masses.floor2=normal(1.5 t, 10%)", "--vary", "masses.floor1=3%"),
+                *("--vary", "k1=5%", "--vary", "k2=5%", "--vary", "c1=10%"),
+                *("--samples", "100000", "--seed", "3", "-f", "json"),
+            ],
+            "≤ 10 s",
+        ),
     ]
     heavy = []
     floors: dict[str, float] = {}

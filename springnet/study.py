@@ -91,7 +91,10 @@ KINDS: dict[str, tuple[tuple[str, ...], int | None]] = {
     "uniform": (("low", "high"), None),
     "triangular": (("low", "mode", "high"), None),
 }
-FORMS = "normal(mean, sd or %), lognormal(median, %), uniform(low, high), triangular(low, mode, high), or a bare % "
+FORMS = (
+    "normal(mean, sd or %), lognormal(median, %), uniform(low, high) or triangular(low, mode, high) (a unit "
+    "with each number, or one after the brackets), or a bare % such as 5%"
+)
 
 
 @dataclass(frozen=True)
@@ -142,8 +145,9 @@ def _in_si(number: float, unit: str, dimension: str, text: str) -> float:
         return number
     from .units import UnitError, to_si
 
+    written = repr(number).removesuffix(".0")  # (as written: 1000 kg, not 1000.0 kg)
     try:
-        return to_si(f"{number!r} {unit}", dimension)
+        return to_si(f"{written} {unit}", dimension)
     except UnitError as exc:
         raise InputError(f"{text}: {exc}") from None
 
@@ -162,7 +166,7 @@ def read_distribution(text: Any) -> Written:
     if call is None or call.group(1) not in KINDS:
         name = call.group(1) if call is not None else None
         unknown = f"unknown distribution {name!r}; " if name is not None else ""
-        raise InputError(f"{unknown}a distribution is {FORMS}(with units), got {shown!r}")
+        raise InputError(f"{unknown}a distribution is {FORMS}; got {shown!r}")
     kind, inner, after = call.group(1), call.group(2), call.group(3)
     names, _ = KINDS[kind]
     parts = inner.split(",")
@@ -197,7 +201,8 @@ class Distribution:
         if self.kind == "normal":
             return a[0] + a[1] * rng.standard_normal(n)
         if self.kind == "lognormal":
-            return a[0] * np.exp(a[1] * rng.standard_normal(n))
+            with np.errstate(over="ignore", under="ignore"):  # (beyond the floats: said as not positive)
+                return a[0] * np.exp(a[1] * rng.standard_normal(n))
         if self.kind == "uniform":
             return a[0] + (a[1] - a[0]) * rng.random(n)
         if a[0] == a[2]:
@@ -287,7 +292,8 @@ class WrittenLimit:
             number = float(self.value)
         except ValueError:
             if dimension is None:
-                raise InputError(f"{self.text}: {self.quantity} is a plain number, got {self.value!r}") from None
+                plain = f"{self.quantity} is a plain number, got {self.value!r}"
+                raise InputError(f"--limit {self.text}: {plain}") from None
             match = _ARG.fullmatch(self.value)
             if match is not None and match.group(2) != "%" and _plain_si(match.group(2), dimension):
                 number = float(match.group(1))
@@ -297,9 +303,9 @@ class WrittenLimit:
                 try:
                     number = to_si(self.value, dimension)
                 except UnitError as exc:
-                    raise InputError(f"{self.text}: {exc}") from None
+                    raise InputError(f"--limit {self.text}: {exc}") from None
         if not math.isfinite(number):
-            raise InputError(f"{self.text}: the limit must be a finite number")
+            raise InputError(f"--limit {self.text}: the limit must be a finite number")
         return Limit(self.quantity, self.operator, number, self.text)
 
 
@@ -1463,10 +1469,13 @@ def varied_of(system: Any, written: Sequence[tuple[str, Written]]) -> tuple[Vari
         chosen[name] = (w, False)
     out = []
     for name, (w, in_file) in chosen.items():
+        variation = None
         try:
             variation = Variation(system, name)
             out.append(Varied(name, w.si(variation.parameter.dimension, variation.start)))
         except SpringnetError as exc:
+            if not in_file and variation is not None:  # (the distribution: say which --vary)
+                raise InputError(f"--vary {name}: {exc.message}") from None
             if not in_file:
                 raise
             line = system.locate(("tolerances", name)) if system.locate is not None else None
@@ -1505,7 +1514,8 @@ def spec_of(
 
 
 def _key(percent: float) -> str:
-    return f"{percent:g}"
+    """A percentile's name: ``5``, ``2.5``, ``99.99`` (its shortest digits)."""
+    return repr(float(percent)).removesuffix(".0")
 
 
 def to_dict(summary: Summary, units: Any = None) -> dict[str, Any]:
@@ -1526,6 +1536,7 @@ def to_dict(summary: Summary, units: Any = None) -> dict[str, Any]:
     out: dict[str, Any] = {
         "name": summary.name,
         "source": summary.source,
+        **({"kind": summary.kind} if summary.kind != "translational" else {}),  # (as solve's JSON)
         "samples": summary.samples,
         "seed": summary.seed,
         "partition_size": summary.partition_size,

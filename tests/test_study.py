@@ -592,7 +592,9 @@ def test_distributions_read_with_units_and_percentages() -> None:
     [
         (
             "gauss(1, 2)",
-            "unknown distribution 'gauss'; a distribution is normal(mean, sd or %), lognormal(median, %), uniform(low, high), triangular(low, mode, high), or a bare % (with units), got 'gauss(1, 2)'",
+            "unknown distribution 'gauss'; a distribution is normal(mean, sd or %), lognormal(median, %), "
+            "uniform(low, high) or triangular(low, mode, high) (a unit with each number, or one after the brackets), "
+            "or a bare % such as 5%; got 'gauss(1, 2)'",
         ),
         ("normal(1000)", "normal(mean, sd) takes 2 arguments, got 1: 'normal(1000)'"),
         ("normal(1000, x)", "normal(1000, x): the sd must be a number (with a unit, or %), got 'x'"),
@@ -604,7 +606,8 @@ def test_distributions_read_with_units_and_percentages() -> None:
             "lognormal(1000, 50): a lognormal's spread is a percentage, the standard deviation of the logarithm: lognormal(1000, 5%) has σ(ln k) = 0.05",
         ),
         ("uniform(1%, 2)", "uniform(1%, 2): the low cannot be a percentage"),
-        ("normal(1 kg, 5%)", "normal(1 kg, 5%): expected a stiffness (force/length), got mass ('1.0 kg')"),
+        ("normal(1 kg, 5%)", "normal(1 kg, 5%): expected a stiffness (force/length), got mass ('1 kg')"),
+        ("normal(2.5 kg, 5%)", "normal(2.5 kg, 5%): expected a stiffness (force/length), got mass ('2.5 kg')"),
     ],
 )
 def test_a_distribution_that_cannot_be_read_says_why(text: str, message: str) -> None:
@@ -708,6 +711,62 @@ def test_the_command_writes_json_csv_and_a_table() -> None:
     assert table.exit_code == 0 and "frequency" in table.stdout and "share_mass" in table.stdout
 
 
+def test_a_fresh_seed_is_said_where_the_output_does_not_say_it() -> None:
+    common = ["examples/fig-2-8.yaml", "--vary", "k1=5%", "-n", "100"]
+    for fmt in ("table", "csv"):
+        done = study(*common, "-f", fmt)
+        seed = done.stderr.split()[3]
+        assert done.exit_code == 0
+        assert done.stderr == f"springnet: note: seed {seed} (--seed {seed} draws these samples again)\n"
+        again = study(*common, "-f", fmt, "--seed", seed)
+        assert again.stdout == done.stdout and again.stderr == ""
+    done = study(*common, "-f", "json")
+    assert done.stderr == "" and json.loads(done.stdout)[0]["seed"] >= 0
+
+
+def test_a_torsional_studys_json_says_its_kind_and_percentiles_keep_their_digits() -> None:
+    done = study(
+        "examples/torsional.yaml",
+        "--vary",
+        "shaft.shaft.d=1%",
+        "--system",
+        "disc-on-shaft",
+        "-n",
+        "500",
+        "--seed",
+        "1",
+        "-f",
+        "json",
+        "--percentiles",
+        "2.5,50,99.99,12.3456789",
+    )
+    (obj,) = json.loads(done.stdout)
+    assert obj["kind"] == "torsional" and obj["evaluation"] == "vectorised"
+    assert list(obj["quantities"]["keq"]["percentiles"]) == ["2.5", "50", "99.99", "12.3456789"]
+    (fig,) = json.loads(study("examples/fig-2-8.yaml", "--vary", "k1=5%", "-n", "10", "-f", "json").stdout)
+    assert "kind" not in fig  # (translational, as solve's JSON leaves it out)
+    rows = list(
+        csv.DictReader(
+            io.StringIO(
+                study(
+                    "examples/fig-2-8.yaml",
+                    "--vary",
+                    "k1=5%",
+                    "-n",
+                    "10",
+                    "--seed",
+                    "1",
+                    "-f",
+                    "csv",
+                    "--percentiles",
+                    "12.3456789",
+                ).stdout
+            )
+        )
+    )
+    assert "p12.3456789" in rows[0]
+
+
 def test_output_units_apply_to_the_figures_and_the_limits() -> None:
     common = ["examples/fig-2-8.yaml", "--vary", "k1=normal(1000, 5%)", "-n", "5000", "--seed", "7", "-f", "json"]
     (si,) = json.loads(study(*common, "--limit", "frequency>=270 rpm").stdout)
@@ -777,7 +836,7 @@ def test_bad_tolerances_are_errors_at_their_line(tmp_path: Path) -> None:
     path.write_text("mass: 1\nsprings: [[ground, mass, 100]]\ntolerances:\n  k1: normal(1 kg, 5%)\n")
     assert (
         study(str(path), "-n", "10").stderr
-        == f"{path}:4: t#1: tolerances.k1: normal(1 kg, 5%): expected a stiffness (force/length), got mass ('1.0 kg')\n"
+        == f"{path}:4: t#1: tolerances.k1: normal(1 kg, 5%): expected a stiffness (force/length), got mass ('1 kg')\n"
     )
     path.write_text("mass: 1\nsprings: [[ground, mass, 100]]\ntolerances: 5%\n")
     assert (
@@ -794,6 +853,7 @@ def test_bad_tolerances_are_errors_at_their_line(tmp_path: Path) -> None:
         (["--vary", "k1=5%", "--limit", "frequency=12"], "a limit is QUANTITY>=VALUE"),
         (["--vary", "k1=5%", "--percentiles", "5,150"], "a percentile is from 0 to 100, got 150"),
         (["--vary", "k1=5%", "-n", "0"], "0 is not in the range"),
+        (["--vary", "k1=5%", "--vary", "k1=10%"], "Invalid value for '--vary': k1 is given twice: vary it once"),
     ],
 )
 def test_usage_errors(args: list[str], message: str) -> None:
@@ -815,7 +875,22 @@ def test_a_limit_on_a_figure_the_system_lacks_and_a_missing_parameter_fail_that_
         == "examples/fig-2-8.yaml:4: fig-2-8: --limit freq>=12 Hz: there is no freq; a study gives keq, omega, frequency, period\n"
     )
     done = study("examples/fig-2-8.yaml", "--vary", "k1=5%", "--limit", "frequency>=12 kg", "-n", "100")
-    assert done.exit_code == 1 and "frequency>=12 kg: expected a frequency" in done.stderr
+    assert done.exit_code == 1
+    assert (
+        done.stderr
+        == "examples/fig-2-8.yaml:4: fig-2-8: --limit frequency>=12 kg: expected a frequency (cycles/time), got mass ('12 kg')\n"
+    )
+    done = study("examples/fig-2-8.yaml", "--vary", "k1=lognormal(1000, 50)", "-n", "100")
+    assert done.exit_code == 1
+    assert done.stderr == (
+        "examples/fig-2-8.yaml:4: fig-2-8: --vary k1: lognormal(1000, 50): a lognormal's spread "
+        "is a percentage, the standard deviation of the logarithm: lognormal(1000, 5%) has σ(ln k) = 0.05\n"
+    )
+    done = study("examples/fig-2-8.yaml", "--vary", "mass=normal(2 N/m, 5%)", "-n", "100")
+    assert done.stderr == (
+        "examples/fig-2-8.yaml:4: fig-2-8: --vary mass: normal(2 N/m, 5%): expected a mass, "
+        "got force/length (a stiffness) ('2 N/m')\n"
+    )
     done = study("examples/fig-2-8.yaml", "-n", "100")
     assert done.exit_code == 1
     assert (

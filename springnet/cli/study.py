@@ -37,11 +37,13 @@ Scheduler = Annotated[
 def _varied(specs: list[str]) -> list[tuple[str, Any]]:
     from ..study import read_distribution
 
-    out = []
+    out: list[tuple[str, Any]] = []
     for spec in specs:
         name, sign, text = spec.partition("=")
         if not sign or not name.strip():
             usage(f"--vary PARAMETER=DISTRIBUTION, e.g. --vary 'k1=normal(1000, 5%)', got {spec!r}")
+        if any(name.strip() == other for other, _ in out):
+            bad_value("--vary", f"{name.strip()} is given twice: vary it once")
         try:
             out.append((name.strip(), read_distribution(text)))
         except SpringnetError as exc:
@@ -140,14 +142,16 @@ def study(
         ),
     ] = None,
     percentiles: Annotated[
-        str, typer.Option("--percentiles", help="Which percentiles, e.g. 1,5,50,95,99.")
+        str,
+        typer.Option("--percentiles", help="Which percentiles (0 to 100, comma-separated), e.g. 1,5,50,95,99."),
     ] = "5,50,95",
     limits: Annotated[
         list[str] | None,
         typer.Option(
             "--limit",
             help="QUANTITY>=VALUE (or >, <=, <), with a unit: 'frequency>=12 Hz', 'keq<2 kN/m', 'damping_ratio>0.05'; "
-            "the share of samples outside each is reported.",
+            "the share of samples outside each is reported. QUANTITY is one of the figures: keq, omega, frequency, "
+            "period, damping_ratio (with damping), mode1_frequency, mode2_frequency, … (several masses).",
         ),
     ] = None,
     fmt: Annotated[Format, typer.Option("--format", "-f", help="table, csv, json or ndjson.")] = Format.table,
@@ -164,10 +168,12 @@ def study(
 
     Each parameter is drawn from its distribution (`--vary`, or `tolerances:` in the file:
     `{k1: 5%, mass: "uniform(1.9, 2.1)"}`, a bare % being a normal spread about the value
-    written); for each figure the mean, standard deviation, percentiles, min and max, the
-    share of samples outside the `--limit`s, and each parameter's share of its variance.
-    A system of one mass is evaluated over whole arrays of samples (its reduction replayed
-    with them); the same seed gives the same figures on any scheduler.
+    written); for each figure (with several masses, each mode's frequency too) the mean,
+    standard deviation, percentiles, min and max, the share of samples outside the
+    `--limit`s, and each parameter's share of its variance. Systems are evaluated over
+    whole arrays of samples where they can be (springs, dampers, masses, parts' fields:
+    each sample's figures are solve's, bit for bit); the same seed gives the same figures
+    on any scheduler.
 
     Example: springnet study examples/fig-2-8.yaml --vary "k1=normal(1000, 5%)" --vary "mass=uniform(1.9, 2.1)"
 
@@ -185,10 +191,12 @@ def study(
         bad_value("--limit", exc.message)
     if chart is not None:
         picture_path(chart, files)
+    fresh = False
     if seed is None:  # a fresh one, said in the output: small enough for JSON's readers to copy exactly
         import secrets
 
         seed = secrets.randbits(52)
+        fresh = True
     sources = sources_of(files)
     code = EXIT_OK
     chosen: list[tuple[str, str, Result | ModalResult]] = []
@@ -245,6 +253,8 @@ def study(
         typer.echo(f"springnet: {exc.message}", err=True)
         raise typer.Exit(EXIT_FAILED) from None
     _write(summaries, fmt, units, points)
+    if fresh and summaries and fmt in (Format.table, Format.csv):  # (the JSON says it)
+        typer.echo(f"springnet: note: seed {seed} (--seed {seed} draws these samples again)", err=True)
     if chart is not None:
         names = PerSystem(chart)
         from ..draw import plot_study
