@@ -235,12 +235,17 @@ def damping_from_ratio(restoring: float, inertia: float, ratio: float) -> Dampin
 
 
 def _held(part: _Part, what: str, beyond: list[str]) -> float | None:
-    """``part`` as a float, or ``None`` (``what`` added to ``beyond``) past the floats."""
+    """``part`` as a float, or ``None`` past the floats, or below the normal floats, where
+    it would lose its digits (why added to ``beyond``: ``what is beyond the range …``)."""
     try:
-        return _finite(part, what)
+        value = _finite(part, what)
     except UnsolvableError:
-        beyond.append(what)
+        beyond.append(f"{what} is beyond the range of floating-point numbers")
         return None
+    if part[0] != 0.0 and abs(value) < _TINY:
+        beyond.append(f"{what} is below the range of floating-point numbers that keep their precision")
+        return None
+    return value
 
 
 def kinematics(motion: Motion, restoring: float) -> tuple[Motion, tuple[str, ...]]:

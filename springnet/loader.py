@@ -10,6 +10,7 @@ from __future__ import annotations
 import difflib
 import math
 import re
+import sys
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from typing import Any
@@ -539,8 +540,13 @@ def _spring(
     along, angle = value, None
     if isinstance(item, dict) and "angle" in item:
         angle = _angle(doc, (*path, "angle"), item["angle"], value)
+        cosine = None
+        if isinstance(item["angle"], str):  # in deg near 90°: cos θ from 90° − θ, exact
+            from .units import cosine as cos_of
+
+            cosine = cos_of(item["angle"], angle)
         along = _in_range(
-            doc, (*path, "angle"), formulas.along(value, angle), "the stiffness along the motion, k·cos²θ"
+            doc, (*path, "angle"), formulas.along(value, angle, cosine), "the stiffness along the motion, k·cos²θ"
         )
     if pending is not None and (part is not None or angle is not None):
         which, given_fields = part if part is not None else (None, ())
@@ -671,12 +677,22 @@ def _beam(doc: _Document, path: Path, value: Any, fields: Fields) -> float:
     at = formulas.default_at(support, length)
     if "at" in value:
         at = _field(doc, path, value, "at", "at (the load's distance from the left support)")
+        # The same length in two units ('7 in' and '177.8 mm') differs in its last digits:
+        # within a relative _AT_SUPPORT of the length, at is at the tip, or the right support.
+        near = abs(length - at) <= _AT_SUPPORT * length
         if support == "cantilever" and at > length:
-            raise doc.error((*path, "at"), f"at must be on the beam: 0 < at ≤ length = {length!r}")
-        if support != "cantilever" and at >= length:
-            raise doc.error((*path, "at"), f"at must be between the supports: 0 < at < length = {length!r}")
+            if not near:
+                raise doc.error((*path, "at"), f"at must be on the beam: 0 < at ≤ length = {length!r}")
+            at = length
+        if support != "cantilever" and (at >= length or near):
+            where = f"; at = {at!r} is at the right support (within a relative {_AT_SUPPORT:g})" if at < length else ""
+            raise doc.error((*path, "at"), f"at must be between the supports: 0 < at < length = {length!r}{where}")
     fields += [("support", support), ("E", e), ("I", inertia), *section, ("length", length), ("at", at)]
     return _in_range(doc, path, formulas.beam(e, inertia, length, support, at), "the beam's stiffness")
+
+
+#: A beam's load this close to its length, relatively, is at its end (see _beam).
+_AT_SUPPORT = 1e-9
 
 
 def _section(doc: _Document, path: Path, value: Any, fields: Fields) -> float:
@@ -733,9 +749,19 @@ def _angle(doc: _Document, path: Path, value: Any, k: float) -> float:
 
 
 def _in_range(doc: _Document, path: Path, value: float, what: str) -> float:
-    if 0.0 < value < math.inf:
+    """A figure derived from the input: a normal float, which keeps its digits."""
+    if _NORMAL <= value < math.inf:
         return value
+    if 0.0 < value < _NORMAL:
+        raise doc.error(
+            path,
+            f"{what} is below the range of floating-point numbers that keep their precision "
+            f"({value:.2g}, under 2.2e-308)",
+        )
     raise doc.error(path, f"{what} is beyond the range of floating-point numbers ({value!r})")
+
+
+_NORMAL = sys.float_info.min  # 2.2e-308: below it a float loses digits
 
 
 def _finite(doc: _Document, path: Path, value: Any, what: str, dimension: str | None = None) -> float:
@@ -1120,7 +1146,13 @@ def _static_deflection(
             path, "give 'springs' or 'static_deflection', not both: k = m·g/δ stands for the springs", key=True
         )
     delta = _positive(sub, path, data["static_deflection"], "the static deflection", dimension="length")
-    k = _in_range(sub, path, mass * gravity / delta, "the stiffness m·g/δ")
+    weight = data.get("weight")
+    if weight is not None:  # k = W/δ as given, not (W/g)·g/δ rounded twice
+        given = weight["value"] if isinstance(weight, dict) else weight
+        up: tuple[float, ...] = (_positive(sub, ("weight",), given, "weight", dimension="force"),)
+    else:
+        up = (mass, gravity)
+    k = _in_range(sub, path, formulas.quotient(up, (delta,)), "the stiffness m·g/δ")
     return (Spring("k1", at, ground[0], k),), delta
 
 
@@ -1416,7 +1448,7 @@ def _damping_given(sub: _Document, value: Any, *, one: bool) -> DampingGiven:
             raise sub.error(
                 where, f"a logarithmic decrement δ = ln(x_n/x_(n+1)) of a decaying motion is positive, got {delta!r}"
             )
-        return DampingGiven(_decrement_ratio(sub, where, delta, one), (("log_decrement", delta),))
+        return DampingGiven(_decrement_ratio(sub, where, delta), (("log_decrement", delta),))
     ratio = _finite(sub, where, value[form], "an amplitude ratio")
     if not 0.0 < ratio < 1.0:
         hint = f" (did you mean {1.0 / ratio:.6g}, the later over the earlier?)" if ratio > 1.0 else ""
@@ -1433,14 +1465,18 @@ def _damping_given(sub: _Document, value: Any, *, one: bool) -> DampingGiven:
         raise sub.error(
             (*path, "cycles"), "the logarithmic decrement ln(1/amplitude_ratio)/cycles is beyond the floats"
         )
-    return DampingGiven(_decrement_ratio(sub, where, delta, one), (("amplitude_ratio", ratio), ("cycles", cycles)))
+    return DampingGiven(_decrement_ratio(sub, where, delta), (("amplitude_ratio", ratio), ("cycles", cycles)))
 
 
-def _decrement_ratio(sub: _Document, path: Path, delta: float, one: bool) -> float:
+def _decrement_ratio(sub: _Document, path: Path, delta: float) -> float:
     """ζ = δ/√(4π² + δ²), the inverse of δ = 2πζ/√(1 − ζ²): below 1 for every δ."""
     z = delta / math.hypot(2.0 * math.pi, delta)
-    if one and z == 0.0:
-        raise sub.error(path, f"a logarithmic decrement of {delta!r} is a damping ratio below the floats: no damping")
+    if z < _NORMAL:  # one mass or several: a decay given is no ζ of 0, nor one without its digits
+        raise sub.error(
+            path,
+            f"a logarithmic decrement of {delta!r} is a damping ratio ζ = δ/√(4π² + δ²) below the range of "
+            f"floating-point numbers that keep their precision ({z:.2g}, under 2.2e-308)",
+        )
     return z
 
 

@@ -4,7 +4,8 @@ Pure functions of floats (SI), free of input and messages; the loader checks the
 and says what is wrong. A result beyond the floats is ``inf`` (or ``0.0`` below them),
 never an exception. For coils, bars, beams and sections that happens only when the result
 itself is out of range: their factors are multiplied as mantissas and exponents, so d⁴
-overflowing on the way does not matter. (The shaft keeps the loader's formula as it was.)
+overflowing on the way does not matter. A tube's and a hollow shaft's d⁴ − d_inner⁴ is
+formed from d − d_inner, exact for a thin wall.
 
 - coil (helical, axial load): k = G·d⁴ / (8·D³·n), d the wire, D the mean coil diameter,
   n the active coils.
@@ -76,6 +77,12 @@ def _ratio(up: tuple[float, ...], down: tuple[float, ...] = ()) -> float:
         return math.inf
 
 
+def quotient(up: tuple[float, ...], down: tuple[float, ...] = ()) -> float:
+    """∏up / ∏down of positive finite numbers, rounded once at the end (``inf`` or ``0.0``
+    past the floats): m·g/δ, say, where m·g alone may overflow."""
+    return _ratio(up, down)
+
+
 def coil(G: float, d: float, D: float, n: float) -> float:
     """k = G·d⁴ / (8·D³·n) (N/m)."""
     return _ratio((G, d, d, d, d), (8.0, D, D, D, n))
@@ -118,21 +125,27 @@ def circle(d: float) -> float:
     return _ratio((math.pi, d, d, d, d), (64.0,))
 
 
+def _annulus(d: float, d_inner: float) -> tuple[float, ...]:
+    """The factors of d⁴ − d_inner⁴ = (d − d_inner)·d·(1 + q)·d²·(1 + q²), q = d_inner/d:
+    d − d_inner is exact for a thin wall, where 1 − q⁴ would cancel its digits away."""
+    q = d_inner / d
+    return (d - d_inner, d, 1.0 + q, d, d, 1.0 + q * q)
+
+
 def tube(d: float, d_inner: float) -> float:
     """I = π(d⁴ − d_inner⁴)/64 (m⁴), d_inner < d."""
-    q = d_inner / d
-    return _ratio((math.pi, d, d, d, d, 1.0 - q * q * q * q), (64.0,))
+    return _ratio((math.pi, *_annulus(d, d_inner)), (64.0,))
 
 
 def shaft(G: float, d: float, length: float, d_inner: float = 0.0) -> float:
     """κ = G·Jp / L with Jp = π(d⁴ − d_inner⁴)/32 (N·m/rad)."""
-    polar = math.pi * (d * d * d * d - d_inner * d_inner * d_inner * d_inner) / 32.0  # ** would raise on overflow
-    return G * polar / length
+    return _ratio((G, math.pi, *_annulus(d, d_inner)), (32.0, length))
 
 
-def along(k: float, angle: float) -> float:
-    """k·cos²θ: a spring at θ to the motion, as a spring along it."""
-    c = math.cos(angle)
+def along(k: float, angle: float, cosine: float | None = None) -> float:
+    """k·cos²θ: a spring at θ to the motion, as a spring along it (``cosine``: cos θ, where
+    known better than from θ in rad)."""
+    c = math.cos(angle) if cosine is None else cosine
     return k * c * c
 
 

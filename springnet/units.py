@@ -248,6 +248,30 @@ def quantity_in_si(text: str) -> tuple[float, dict[str, float]]:
     return magnitude, {k: float(v) for k, v in quantity.dimensionality.items()}
 
 
+#: A quarter turn in each unit of angle that is a whole fraction of a turn.
+_QUARTER = {"degree": 90.0, "arcminute": 5400.0, "arcsecond": 324000.0, "turn": 0.25, "rev": 0.25}
+
+
+def cosine(text: str, angle: float) -> float:
+    """cos θ of the angle written ``text`` (``angle``, the same in rad): near 90° from the
+    complement formed in the unit written (90 − 89.9999999 in deg is exact), where
+    cos(θ in rad, rounded) would keep none of its digits."""
+    from decimal import Decimal
+
+    quantity = _parse(text, "an angle")
+    units = list(quantity.unit_items())
+    number = _NUMBER.match(_clean(text))
+    if number and len(units) == 1 and units[0][1] == 1 and units[0][0] in _QUARTER:
+        quarter = _QUARTER[units[0][0]]
+        x = abs(Decimal(number[1]))  # as written: 89.99999999 is no float
+        if Decimal(quarter) / 2 <= x <= Decimal(quarter):
+            return math.sin(float(Decimal(quarter) - x) * (math.pi / 2) / quarter)
+    return math.cos(angle)
+
+
+_NUMBER = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)")
+
+
 # An acceleration in g: a number, then g alone.
 _IN_G = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*g\s*\Z")
 STANDARD_GRAVITY = 9.80665
