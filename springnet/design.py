@@ -36,6 +36,8 @@ Path = tuple[str | int, ...]
 
 #: The keys of a spring that give its k as a part.
 _PART_KEYS = (*TORSION_PARTS, *PARTS)
+#: The numbers of ``damping:`` (each plain, as the loader reads them).
+_DAMPING_NUMBERS = ("ratio", "modal", "log_decrement", "amplitude_ratio", "cycles", "alpha", "beta")
 
 
 @dataclass(frozen=True)
@@ -184,6 +186,8 @@ def resolve(system: System | Pendulum | MultiMass, data: Any, name: str) -> Para
             dimension = PART_DIMENSIONS.get(str(last), "")
         elif parts[0] == "levers" and len(parts) == 4 and parts[2] == "arms":  # levers[0].arms.A: a length
             dimension = "length"
+        elif parts[0] == "damping":  # ζ, δ, a ratio, cycles, α, β: plain numbers; a band's ends are frequencies
+            dimension = "frequency" if "between" in parts else "number" if last in _DAMPING_NUMBERS else ""
         else:
             dimension = FIELD_DIMENSIONS.get(str(last), "")
         if dimension:
@@ -571,11 +575,12 @@ def design(
     if f0 is None:
         raise UnsolvableError("it cannot be solved as it is, so it cannot be designed from", file=system.file)
     seen = [(u0, f0)]
+    edges: set[float] = set()  # the last values that can be solved before those that cannot
     if p.monotonic and quantity != "isolation":  # T rises and falls through a resonance
         if f0 != goal:
-            _expand(measure, u0, f0, goal, seen)
+            _expand(measure, u0, f0, goal, seen, edges)
     else:
-        _scan(measure, u0, seen)
+        _scan(measure, u0, seen, edges)
         _refine_extremes(measure, seen)
     seen.sort()
     exact = [u for u, f in seen if f == goal]
@@ -583,7 +588,7 @@ def design(
     brackets = [(ua, ub) for (ua, fa), (ub, fb) in zip(seen, seen[1:], strict=False) if (fa < goal) != (fb < goal)]
     roots = sorted(set(exact) | {_root(brentq, measure, goal, a, b) for a, b in brackets})
     if not roots:
-        raise UnsolvableError(_out_of_reach(seen, target, quantity, p, units), file=system.file)
+        raise UnsolvableError(_out_of_reach(seen, target, quantity, p, units, edges), file=system.file)
     out = []
     for u in roots:
         achieved = measure(u)
@@ -628,35 +633,89 @@ def _isolation_of_several(r: ModalResult, running: float | None) -> float | None
 
 
 def _expand(
-    measure: Callable[[float], float | None], u0: float, f0: float, goal: float, seen: list[tuple[float, float]]
+    measure: Callable[[float], float | None],
+    u0: float,
+    f0: float,
+    goal: float,
+    seen: list[tuple[float, float]],
+    edges: set[float],
 ) -> None:
     """From ``u0`` outward an octave at a time each way, until the target is passed or the
-    system can no longer be solved (the ends of the float range) on both sides."""
+    system can no longer be solved on both sides: there, the edge of what can be solved
+    is closed in on (an angle below 90°, a beam's load short of its support)."""
     open_sides = {1.0, -1.0}
+    last = {1.0: u0, -1.0: u0}
     for octave in range(1, SEARCH_OCTAVES):
         for side in sorted(open_sides):
             u = u0 + side * octave * math.log(2)
             f = measure(u) if abs(u) < 708 else None  # normal floats only: e^±708 ≈ 1e±307
             if f is None or not math.isfinite(f):
                 open_sides.discard(side)
+                crossed = lambda f: f == goal or (f < goal) != (f0 < goal)  # noqa: E731
+                if octave <= EDGE_OCTAVES and _edge(measure, last[side], u, seen, edges, crossed):
+                    return
                 continue
             seen.append((u, f))
+            last[side] = u
             if f == goal or (f < goal) != (f0 < goal):
                 return
         if not open_sides:
             return
 
 
-def _scan(measure: Callable[[float], float | None], u0: float, seen: list[tuple[float, float]]) -> None:
-    """The whole range at ``SCAN_PER_OCTAVE`` points an octave (cheap systems only)."""
+#: Bisections toward the edge of the values that can be solved: an octave closed in on to
+#: the last digits of the parameter. Only an edge within EDGE_OCTAVES of the value given
+#: is closed in on (a bound of the input's own: 90°, a coil's D, a beam's length); far
+#: beyond, the system fails where its figures leave the floats, and that end is said so.
+EDGE_STEPS = 64
+EDGE_OCTAVES = 64
+
+
+def _edge(
+    measure: Callable[[float], float | None],
+    good: float,
+    bad: float,
+    seen: list[tuple[float, float]],
+    edges: set[float],
+    done: Callable[[float], bool] | None = None,
+) -> bool:
+    """Bisect from ``good`` (solved) toward ``bad`` (not), adding each point solved to
+    ``seen`` and the last to ``edges``; ``True`` as soon as ``done`` holds of one."""
+    for _ in range(EDGE_STEPS):
+        mid = 0.5 * (good + bad)
+        if math.exp(mid) in (math.exp(good), math.exp(bad)):
+            break
+        f = measure(mid)
+        if f is None or not math.isfinite(f):
+            bad = mid
+            continue
+        seen.append((mid, f))
+        good = mid
+        if done is not None and done(f):
+            return True
+    edges.add(good)
+    return False
+
+
+def _scan(
+    measure: Callable[[float], float | None], u0: float, seen: list[tuple[float, float]], edges: set[float]
+) -> None:
+    """The whole range at ``SCAN_PER_OCTAVE`` points an octave (cheap systems only), and
+    each edge between values that can be solved and values that cannot, closed in on."""
     step = math.log(2) / SCAN_PER_OCTAVE
+    solved = {0: True}
     for i in range(-SCAN_OCTAVES * SCAN_PER_OCTAVE, SCAN_OCTAVES * SCAN_PER_OCTAVE + 1):
         if i == 0:
             continue
         u = u0 + i * step
         f = measure(u)
-        if f is not None and math.isfinite(f):
-            seen.append((u, f))
+        solved[i] = f is not None and math.isfinite(f)
+        if solved[i]:
+            seen.append((u, f))  # type: ignore[arg-type]
+    for i in range(-SCAN_OCTAVES * SCAN_PER_OCTAVE, SCAN_OCTAVES * SCAN_PER_OCTAVE):
+        if solved[i] != solved[i + 1] and min(abs(i), abs(i + 1)) <= EDGE_OCTAVES * SCAN_PER_OCTAVE:
+            good, bad = (i, i + 1) if solved[i] else (i + 1, i)
+            _edge(measure, u0 + good * step, u0 + bad * step, seen, edges)
 
 
 def _refine_extremes(measure: Callable[[float], float | None], seen: list[tuple[float, float]]) -> None:
@@ -691,28 +750,46 @@ def _root(brentq: Any, measure: Callable[[float], float | None], goal: float, a:
     )
 
 
-def _out_of_reach(seen: list[tuple[float, float]], target: float, quantity: str, p: Parameter, units: Any) -> str:
-    """Why no value reaches the target: the range it can reach, and where its ends are."""
+def _out_of_reach(
+    seen: list[tuple[float, float]],
+    target: float,
+    quantity: str,
+    p: Parameter,
+    units: Any,
+    edges: set[float] = frozenset(),  # type: ignore[assignment]
+) -> str:
+    """Why no value reaches the target: the range it can reach, and where its ends are
+    (``edges``: the values beyond which the system cannot be solved)."""
     from .units import quantity_text
 
     dimension = {"frequency": "frequency", "period": "time"}.get(quantity)
 
     def shown(f: float) -> str:
         value = 1.0 / f if quantity == "period" else f
+        if quantity == "isolation":
+            return f"{100.0 * value:.6g}% isolation"
         return quantity_text(value, dimension, units) if dimension else f"{value:.6g}"
 
     def at(u: float) -> str:
         return f"{p.name} = {quantity_text(math.exp(u), p.dimension, units)}"
 
-    symbol = {"frequency": "f", "period": "T", "damping_ratio": "ζ"}[quantity]
+    symbol = {"frequency": "f", "period": "T", "damping_ratio": "ζ", "isolation": "it"}[quantity]
     head = f"the target {shown(1.0 / target if quantity == 'period' else target)} cannot be reached by varying {p.name}"
     values = [f for _, f in seen]
     low, high = min(values), max(values)
+    if quantity == "isolation":  # 1 − T: no end tends anywhere in particular, the best (or least) is what counts
+        i = values.index(high if target > high else low)
+        where = f"at {at(seen[i][0])}"
+        if seen[i][0] not in edges and i in (0, len(seen) - 1):
+            where = f"as {p.name} → {'0' if i == 0 else '∞'}"
+        return f"{head}: it gives {'at most' if target > high else 'at least'} {shown(values[i])}, {where}"
     if high - low <= 1e-9 * high:  # (rounding at subnormal values moves f in its last digits)
         return f"{head}: {symbol} does not depend on {p.name} ({shown(values[0])})"
     goal = 1.0 / target if quantity == "period" else target
     inner = values.index(high if goal > high else low)
-    if 0 < inner < len(seen) - 1:  # an extreme inside the range
+    # (Not where the end's value is the extreme's, to its rounding: an edge closed in on.)
+    at_end = any(abs(values[e] - values[inner]) <= 1e-9 * abs(values[inner]) for e in (0, -1))
+    if 0 < inner < len(seen) - 1 and not at_end:  # an extreme inside the range
         is_max = (values[inner] == high) != (quantity == "period")
         bound = "at most" if is_max else "at least"
         return f"{head}: {symbol} is {bound} {shown(values[inner])}, at {at(seen[inner][0])}"
@@ -721,6 +798,9 @@ def _out_of_reach(seen: list[tuple[float, float]], target: float, quantity: str,
 
     def end(i: int, j: int, toward: str) -> str:
         f, g = values[i], values[j]
+        if seen[i][0] in edges:  # the system cannot be solved beyond it (an angle of 90°, say)
+            edge = "smallest" if toward == "0" else "largest"
+            return f"is {shown(f)} at the {edge} {p.name} that can be solved ({at(seen[i][0])})"
         if f > 1e9 * middle:  # f, 1/T or ζ: a period then tends to 0
             return f"{'tends to 0' if quantity == 'period' else 'grows without bound'} as {p.name} → {toward}"
         if f < 1e-9 * middle:
