@@ -842,15 +842,18 @@ def rayleigh_coefficients(ratio: float, omega1: float, omega2: float) -> tuple[f
     return alpha, beta
 
 
-def _sdof(q0: Array, p0: Array, c: Array, w: Array, tau: Array) -> tuple[Array, Array]:
-    """q and q̇ of q̈ + c q̇ + w² q = 0 at times tau (rows), one column per mode; exact closed forms."""
+def _sdof(q0: Array, p0: Array, c: Array, w: Array, tau: Array) -> tuple[Array, Array, Array]:
+    """q, q̇ and q̈ of q̈ + c q̇ + w² q = 0 at times tau (rows), one column per mode; exact closed forms."""
     with np.errstate(over="ignore", invalid="ignore"):  # the caller checks that the result is finite
         return _sdof_closed(q0, p0, 0.5 * c, w, tau[:, None])
 
 
-def _sdof_closed(q0: Array, p0: Array, a: Array, w: Array, t: Array) -> tuple[Array, Array]:
+def _sdof_closed(q0: Array, p0: Array, a: Array, w: Array, t: Array) -> tuple[Array, Array, Array]:
     eC = np.empty((t.size, w.size))
     eS = np.empty_like(eC)
+    fast = np.zeros_like(eC)  # overdamped: (q̇0 − s1·q0)·e^(s2 t), so that q̈ = s1·q̇ + s2·fast
+    s2_of = np.zeros(w.size)
+    s1_of = np.zeros(w.size)
     under = a <= w  # includes critical damping (ω_d = 0: cos → 1, sin(ω_d t)/ω_d → t)
     if np.any(under):
         u = np.flatnonzero(under)
@@ -869,9 +872,61 @@ def _sdof_closed(q0: Array, p0: Array, a: Array, w: Array, t: Array) -> tuple[Ar
         e1, e2 = np.exp(s1 * t), np.exp(s2 * t)
         eC[:, o] = np.where(small, decay * np.cosh(rr * t), 0.5 * (e1 + e2))
         eS[:, o] = np.where(small, decay * np.sinh(rr * t) / rr, (e1 - e2) / (2.0 * rr))
+        fast[:, o] = (p0[o] - s1 * q0[o]) * e2
+        s1_of[o], s2_of[o] = s1, s2
     q = q0 * eC + (p0 + a * q0) * eS
     qd = p0 * eC - (a * p0 + w * w * q0) * eS
-    return q, qd
+    # q̈ = −2a·q̇ − w²·q cancels all its digits away when a ≫ w (a heavily damped mode's
+    # slow creep); overdamped, q̈ = s1·q̇ + s2·(q̇0 − s1·q0)·e^(s2 t) has no such difference.
+    qdd = np.where(a > w, s1_of * qd + s2_of * fast, -2.0 * a * qd - w * w * q)
+    return q, qd, qdd
+
+
+class NotClassical(Exception):
+    """A drive asked of a system whose damping couples its modes (see :func:`free_response`)."""
+
+
+def _driven_modes(F: Array, W: float, d: Array, w: Array, tau: Array) -> tuple[Array, Array, Array]:
+    """q, q' and q'' from rest of each q'' + d q' + w² q = Re(F e^{iWτ}), one column per mode.
+
+    Far from resonance, or heavily damped, a mode is its steady state Re(P e^{iWτ}) (P = F/(w² − W²
+    + i·d·W)) and the free motion that starts from what that leaves at τ = 0. Near resonance and lightly
+    damped the two are huge and nearly opposite (an undamped mode 1e-16 from W, a ζ of 1e-20), so
+    there the motion is Duhamel's integral in closed form, λ = −d/2 ± i·ω_d:
+    q = Re(F·(E₁ − E₂)/(λ₁ − λ₂)), E(λ) = (e^{iWτ} − e^{λτ})/(iW − λ) = e^{λτ}·τ·φ₁((iW − λ)τ),
+    φ₁(z) = (e^z − 1)/z: at W = ω_d exactly it is τ·e^{iWτ}, the secular t·sin ωt."""
+    t = tau[:, None]
+    e = np.exp(1j * W * t)
+    a = 0.5 * d
+    near = (a < w) & (np.abs(w - W) < 0.5 * W)
+    q = np.zeros((tau.size, w.size))
+    qd, qdd = np.zeros_like(q), np.zeros_like(q)
+    far = np.flatnonzero(~near)
+    if far.size:
+        P = F[far] / ((w[far] - W) * (w[far] + W) + 1j * d[far] * W)
+        steady = P * e
+        start, rate = np.asarray(-P.real, dtype=np.float64), np.asarray(-(1j * W * P).real, dtype=np.float64)
+        fq, fqd, fqdd = _sdof_closed(start, rate, a[far], w[far], t)
+        q[:, far] = steady.real + fq
+        qd[:, far] = (1j * W * steady).real + fqd
+        qdd[:, far] = (-W * W * steady).real + fqdd
+    close = np.flatnonzero(near)
+    if close.size:
+        beta, wn = a[close], w[close]
+        wd = np.sqrt((wn - beta) * (wn + beta))
+        l1, l2 = -beta + 1j * wd, -beta - 1j * wd
+        z1, z2 = 1j * W - l1, 1j * W - l2  # z1 = β + i(W − ω_d): small at resonance
+        zt = z1 * t
+        small = np.abs(zt) < 1.0
+        phi = np.where(zt == 0, 1.0, np.expm1(zt) / np.where(zt == 0, 1.0, zt))
+        E1 = np.where(small, np.exp(l1 * t) * t * phi, (e - np.exp(l1 * t)) / z1)
+        E2 = (e - np.exp(l2 * t)) / z2
+        span = 2j * wd  # λ₁ − λ₂
+        Fc = F[close]
+        q[:, close] = (Fc * (E1 - E2) / span).real
+        qd[:, close] = (Fc * (l1 * E1 - l2 * E2) / span).real
+        qdd[:, close] = (Fc * (e + (l1 * l1 * E1 - l2 * l2 * E2) / span)).real
+    return q, qd, qdd
 
 
 def _state_response(omega: Array, Chat: Array, q0: Array, p0: Array, tau: Array) -> tuple[Array, Array]:
@@ -917,6 +972,7 @@ def free_response(
     modal_ratio: float | None = None,
     rayleigh: tuple[float, float] | None = None,
     ground: ArrayLike | None = None,
+    drive: tuple[ArrayLike, float] | None = None,
 ) -> tuple[Array, Array, Array]:
     """Displacements, velocities and accelerations, each (len(t), n), of M ẍ + C ẋ + K x = 0 from x0, v0.
 
@@ -924,6 +980,10 @@ def free_response(
     form (underdamped, critical, overdamped, rigid-body). Otherwise the state-space eigenvectors, or the
     matrix exponential when they are nearly defective. Accelerations are −M⁻¹(C v + K x), formed mode by
     mode. Every mode is computed densely: n ≤ FREE_RESPONSE_MAX.
+
+    ``drive`` = (F, ω): the motion under the force Re(F e^{iωt}) besides (F complex, a value per
+    mass), each mode's forced part from rest in a closed form that holds at resonance too (see
+    :func:`_driven_modes`); classical damping only, else :class:`NotClassical`.
     """
     p = _prepare(K, masses, C, ground)
     n = p.n
@@ -957,9 +1017,18 @@ def free_response(
     with np.errstate(over="ignore", invalid="ignore"):  # a response beyond the floats is refused below
         if classical:
             damp = c + extra
-            q, qd = _sdof(q0, p0, damp, omega, tau)
-            qdd = -damp * qd - lam * q
+            q, qd, qdd = _sdof(q0, p0, damp, omega, tau)
+            if drive is not None:
+                force = np.asarray(drive[0], dtype=complex)
+                if force.shape != (n,):
+                    raise ValueError(f"the drive must have one value per mass ({n})")
+                # M ẍ + C ẋ + K x = f in the scaled units: q'' + d q' + λ q = T²·Vᵀ(f·√m_s/m).
+                modal = (V.T @ (force * (p.sq / p.masses))) * (T * T)
+                parts = _driven_modes(modal, float(drive[1]) * T, damp, omega, tau)
+                q, qd, qdd = q + parts[0], qd + parts[1], qdd + parts[2]
         else:
+            if drive is not None:
+                raise NotClassical("the damping is not classical: the modes do not decouple")
             assert B is not None
             if n > STATE_SPACE_MAX:  # a dense eig of the 2n state matrix: 2 s at 600 masses, 55 s at 2000
                 raise UnsolvableError(

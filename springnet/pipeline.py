@@ -35,6 +35,7 @@ from .model import (
     Spring,
     System,
 )
+from .parts import quotient
 from .reduce import GROUND, node_map, reduce_system
 from .units import si_label, stiffness_of
 
@@ -192,7 +193,11 @@ def solve_system(system: System | Pendulum | EnergySystem, options: Options | No
             )
         )
     if system.gravity is not None:
-        delta = system.mass * system.gravity / reduction.keq
+        delta = (  # the deflection given, or m·g/keq with no overflow on the way
+            system.static_deflection
+            if system.static_deflection is not None
+            else quotient((system.mass, system.gravity), (reduction.keq,))
+        )
         extra["static_deflection"] = delta
         if inertia == system.mass:
             notes.append(Note("under gravity the mass settles {0} lower; ω = √(g/δ)", ((delta, "length"),)))
@@ -208,7 +213,7 @@ def solve_system(system: System | Pendulum | EnergySystem, options: Options | No
     motion = None
     if system.initial is not None:
         motion, beyond = kinematics(free_motion(oscillation.omega, *system.initial, damped), reduction.keq)
-        notes += [f"{what} is beyond the range of floating-point numbers: left out" for what in beyond]
+        notes += [f"{why}: left out" for why in beyond]
     loads = formula = None
     if options.loads or options.sensitivity:
         from .loads import static_loads
@@ -425,7 +430,7 @@ def _pendulum(p: Pendulum) -> Result:
         motion, beyond = pendulum_kinematics(
             free_motion(oscillation.omega, *p.initial), oscillation.omega, *p.initial, restoring
         )
-        notes += [f"{what} is beyond the range of floating-point numbers: left out" for what in beyond]
+        notes += [f"{why}: left out" for why in beyond]
     _representable(p, extra)
     return Result(system=p, reduction=None, oscillation=oscillation, motion=motion, extra=extra, notes=tuple(notes))
 
@@ -661,7 +666,7 @@ def _forced_motion(result: Result | ModalResult, excitation: Any, duration: floa
     import numpy as np
 
     from . import forced
-    from .modes import FREE_RESPONSE_MAX
+    from .modes import FREE_RESPONSE_MAX, NotClassical
 
     system = result.system
     nodes, _ = _drive_nodes(result)
@@ -695,23 +700,27 @@ def _forced_motion(result: Result | ModalResult, excitation: Any, duration: floa
     t = np.linspace(0.0, span, points)
     # The free part: the dampers' C, with the damping model (if any) as free_response takes it.
     C = result.condensation.damping if isinstance(result, ModalResult) else net.damping
+    if X is None and (model or (C is not None and np.any(C.toarray() if hasattr(C, "toarray") else C))):
+        raise UnsolvableError(
+            "driven at the frequency of a mode that its dampers do not reach: the motion grows "
+            "without bound; add damping to that mode, or drive it at another frequency",
+            file=system.file,
+            line=system.line,
+        )
+    if excitation.kind == "base":  # the force the moving supports exert, as the steady state has it
+        Y = _support_displacement(excitation, excitation.frequency)
+        f = (net.ground_stiffness + 1j * omega * net.ground_damping) * Y
+    else:
+        f = np.zeros(len(nodes), dtype=complex)
+        f[nodes.index(excitation.at) if excitation.at in nodes else 0] = excitation.amplitude
+    try:  # each mode in closed form (at or near resonance too): no huge, opposite steady and free parts
+        x, v, a = _driven_free(net, C, model, rigid, f, omega, x0, v0, t)
+    except NotClassical:  # the state space: the steady state plus the free motion it leaves
+        assert X is not None
+        x, v, a = _steady_plus_free(net, C, model, rigid, X, omega, x0, v0, t)
     if X is None:  # undamped, at a natural frequency: the resonant mode's amplitude grows as t
-        if model or (C is not None and np.any(C.toarray() if hasattr(C, "toarray") else C)):
-            raise UnsolvableError(
-                "driven at the frequency of a mode that its dampers do not reach: the motion grows "
-                "without bound; add damping to that mode, or drive it at another frequency",
-                file=system.file,
-                line=system.line,
-            )
-        if excitation.kind == "base":
-            f = net.ground_stiffness * _support_displacement(excitation, excitation.frequency)
-        else:
-            f = np.zeros(len(nodes), dtype=complex)
-            f[nodes.index(excitation.at) if excitation.at in nodes else 0] = excitation.amplitude
-        x, v, a = _resonant_motion(net, nodes, rigid, f, omega, x0, v0, t)
         how = f"linear, undamped and driven at a natural frequency ({excitation.frequency:.6g} Hz): grows as t"
     else:
-        x, v, a = _steady_plus_free(net, C, model, rigid, X, omega, x0, v0, t)
         how = f"linear, steady state at {excitation.frequency:.6g} Hz plus the free motion"
     if not (np.all(np.isfinite(x)) and np.all(np.isfinite(v)) and np.all(np.isfinite(a))):
         raise UnsolvableError(
@@ -748,40 +757,29 @@ def _steady_plus_free(
         return xh + turn.real, vh + (1j * omega * turn).real, ah - omega * omega * turn.real
 
 
-def _resonant_motion(
-    net: Any, nodes: tuple[str, ...], rigid: int, f: Any, omega: float, x0: Any, v0: Any, t: Any
+def _driven_free(
+    net: Any, C: Any, model: dict[str, Any], rigid: int, f: Any, omega: float, x0: Any, v0: Any, t: Any
 ) -> tuple[Any, Any, Any]:
-    """x, v, a of the undamped M ẍ + K x = Re(f e^{iωt}) with ω at a natural frequency, mode by
-    mode (φᵀMφ = 1): q̈ + ωⱼ² q = Re(pⱼ e^{iωt}), pⱼ = φⱼᵀf. A mode at ω (to 1e-8) takes the
-    secular particular solution Re(pⱼ t e^{iωt} / 2iω); the others Re(pⱼ e^{iωt} / (ωⱼ² − ω²));
-    each then starts from what its particular solution leaves of x0, v0."""
+    """x, v, a (each (len(t), n)) of M ẍ + C ẋ + K x = Re(f e^{iωt}) from x0, v0, mode by mode
+    in closed form (:func:`springnet.modes.free_response` with its drive); ``NotClassical``
+    when the damping couples the modes."""
     import numpy as np
 
-    from .modes import natural_modes
+    from .modes import free_response
 
-    M = np.asarray(net.masses, dtype=float)
-    every = natural_modes(net.stiffness, M, nodes=nodes, normalize="mass", rigid=rigid, ground=net.ground_stiffness)
-    Phi = np.array([mode.shape for mode in every.modes]).T  # n × n, φᵀMφ = 1
-    w = np.array([mode.omega for mode in every.modes])
-    p = Phi.T @ f
-    q0, dq0 = Phi.T @ (M * x0), Phi.T @ (M * v0)
-    e = np.exp(1j * omega * t)[:, None]
-    T = np.asarray(t, dtype=float)[:, None]
-    at = np.abs(w * w - omega * omega) <= 1e-8 * omega * omega
-    P = np.where(at, 0.0, p / np.where(at, 1.0, w * w - omega * omega))
-    R = np.where(at, p / (2j * omega), 0.0)
-    qp = (P * e + R * T * e).real
-    dqp = (1j * omega * P * e + R * (1 + 1j * omega * T) * e).real
-    ddqp = (-omega * omega * P * e + R * (2j * omega - omega * omega * T) * e).real
-    A = q0 - P.real  # what the particular solutions leave at t = 0
-    B = dq0 - (1j * omega * P + R).real
-    still = w == 0.0
-    safe = np.where(still, 1.0, w)
-    cos, sin = np.cos(T * w), np.sin(T * w)
-    qh = A * cos + np.where(still, B * T, B * sin / safe)
-    dqh = -A * w * sin + B * cos
-    ddqh = -w * w * (A * cos + np.where(still, 0.0, B * sin / safe))
-    return (qp + qh) @ Phi.T, (dqp + dqh) @ Phi.T, (ddqp + ddqh) @ Phi.T
+    with np.errstate(all="ignore"):
+        return free_response(
+            net.stiffness,
+            net.masses,
+            C,
+            x0,
+            v0,
+            t,
+            rigid=rigid,
+            ground=net.ground_stiffness,
+            drive=(f, omega),
+            **model,
+        )
 
 
 def response(result: Result | ModalResult, duration: float | None = None, points: int = 500) -> Trajectory:
