@@ -278,15 +278,30 @@ def peaks(omegas: Array, magnitude: Any, evaluate: Any = None) -> list[Peak]:
     for i in range(1, len(mags) - 1):
         if not (mags[i] > mags[i - 1] and mags[i] >= mags[i + 1]):
             continue
+        j = i + 1
+        while j < len(mags) and mags[j] == mags[i]:  # a plateau (two frequencies an ulp apart) ...
+            j += 1
+        if j < len(mags) and mags[j] > mags[i]:  # ... that rises again is no peak
+            continue
         w, top = float(omegas[i]), float(mags[i])
         if evaluate is not None:
-            w, top = _golden(evaluate, float(omegas[i - 1]), float(omegas[i + 1]))
+            sharp = _golden(evaluate, float(omegas[i - 1]), float(omegas[min(j, len(mags) - 1)]))
+            if sharp[1] >= top:  # (a peak narrower than the search's tolerance: the sample stands)
+                w, top = sharp
         half = top / math.sqrt(2.0)
         lo = _crossing(evaluate, omegas, mags, i, half, -1) if evaluate is not None else None
         hi = _crossing(evaluate, omegas, mags, i, half, +1) if evaluate is not None else None
         zeta = (hi - lo) / (2.0 * w) if lo is not None and hi is not None else None
+        if zeta is not None and zeta < RESOLVED_RATIO:  # a width the floats about ω cannot measure
+            zeta = None
         found.append(Peak(w / (2 * math.pi), top, zeta, 1.0 / (2.0 * zeta) if zeta else None))
     return found
+
+
+#: The least ζ the half-power points measure: narrower, |H| near the peak is the difference
+#: k − ω²m of two floats that agree to their last digits (a ζ of 1e-13 came out 1.03e-13,
+#: 1e-16 as 4.8e-14); such a peak has no ζ or Q, as an undamped one has none.
+RESOLVED_RATIO = 1e-10
 
 
 def _golden(f: Any, a: float, b: float) -> tuple[float, float]:

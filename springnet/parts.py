@@ -69,6 +69,8 @@ def _ratio(up: tuple[float, ...], down: tuple[float, ...] = ()) -> float:
         mantissa, exponent = mantissa * m, exponent + e
     for x in down:
         m, e = math.frexp(x)
+        if m == 0.0:  # a factor rounded to 0 (half a length of 5e-324): the quotient is past the floats
+            return math.inf
         mantissa, exponent = mantissa / m, exponent - e
     m, e = math.frexp(mantissa)  # a few factors in [0.5, 1): far from the floats' ends
     try:

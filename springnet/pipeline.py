@@ -1032,9 +1032,9 @@ def steady_state(result: Result | ModalResult, frequency: float) -> dict[str, An
     out["transmitted_torque" if result.system.kind == "torsional" else "transmitted_force"] = abs(steady.transmitted)
     if T is not None:
         at = nodes.index(excitation.at or nodes[0])
-        static = excitation.amplitude / net.ground_stiffness.sum() if len(nodes) == 1 else None
-        if static is not None:
-            out["amplification"] = float(abs(X[at]) / static)
+        if len(nodes) == 1 and abs(X[at]) > 0:  # X·k/F, with no F/k past the floats on the way
+            k = float(net.ground_stiffness.sum())
+            out["amplification"] = quotient((float(abs(X[at])), k), (excitation.amplitude,))
         out["transmissibility"] = T
         out["isolation"] = 1.0 - T
     else:

@@ -339,3 +339,54 @@ def test_a_heavily_damped_mode_of_several_masses_accelerates_as_one_mass() -> No
     for i, t in enumerate(trajectory.t):
         exact = c1 * s1 * s1 * math.exp(s1 * t) + c2 * s2 * s2 * math.exp(s2 * t)
         assert trajectory.a[i][0] == pytest.approx(exact, rel=1e-9, abs=0)
+
+
+# The steady state's amplification X·k/F was 0.0 where F/k alone overflowed.
+
+
+def test_the_amplification_needs_no_static_deflection_in_the_floats() -> None:
+    out = solve_json(
+        "mass: 1\nsprings: [[ground, mass, 1e-20]]\nexcitation: {force: {amplitude: 1e300}, frequency: 5}\n"
+    )
+    w = 2 * math.pi * 5
+    assert out["steady_state"]["amplification"] == pytest.approx(1e-20 / (w * w - 1e-20), rel=1e-14, abs=0)
+
+
+# A beam of a subnormal length: its mid-span rounds to 0, and the stiffness divided by it
+# (an internal error that ended the whole batch).
+
+
+def test_a_beam_whose_mid_span_rounds_to_zero_is_beyond_the_floats() -> None:
+    text = "mass: 1\nsprings:\n  - {between: [ground, mass], beam: {E: 2e11, I: 1e-9, length: 5e-324, support: simply-supported}}\n"
+    done = runner.invoke(app, ["solve", "-", "-f", "json"], input=text + "---\nmass: 1\nsprings: [[ground, mass, 4]]\n")
+    assert done.exit_code == 1
+    first, second = json.loads(done.stdout)
+    assert first["error"] == (
+        "<stdin>:3: springs[0].beam: the beam's stiffness is beyond the range of floating-point numbers (inf)"
+    )
+    assert second["omega"] == 2.0
+
+
+# frf: a half-power ζ narrower than the floats about ωₙ resolve (a ζ of 1e-16 was measured as
+# 4.8e-14) is no ζ.
+
+
+def frf_peak(zeta: str) -> dict:
+    text = f"mass: 2\nsprings: [[ground, mass, 2000]]\ndamping: {{ratio: {zeta}}}\n"
+    done = runner.invoke(app, ["frf", "-", "--from", "1", "--to", "10", "--points", "5", "-f", "json"], input=text)
+    assert done.exit_code == 0, done.stderr
+    (peak,) = json.loads(done.stdout)[0]["peaks"]["mass"]
+    return peak
+
+
+@pytest.mark.parametrize("zeta", ["1e-13", "1e-16", "1e-300"])
+def test_a_peak_too_narrow_for_the_floats_has_no_damping_ratio(zeta: str) -> None:
+    """One peak (two samples an ulp apart made a second, spurious one), as high as 1/(2ζk), the
+    sample at ωₙ (the search about it had found 7.5e9 m/N for 2.5e12 at ζ = 1e-16)."""
+    peak = frf_peak(zeta)
+    assert (peak["damping_ratio"], peak["quality_factor"]) == (None, None)
+    assert peak["magnitude"] == pytest.approx(1 / (2 * float(zeta) * 2000), rel=1e-6)
+
+
+def test_a_narrow_peak_the_floats_resolve_keeps_its_damping_ratio() -> None:
+    assert frf_peak("1e-8")["damping_ratio"] == pytest.approx(1e-8, rel=1e-5)
