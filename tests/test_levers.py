@@ -423,7 +423,7 @@ BASE = "mass: 2\nground: [ground, O]\nsprings:\n  - [A, ground, 1000]\n  - [B, g
         ),
         (
             "kind: torsional\ninertia: 1\nsprings: [[mass, ground, 1]]\nlevers: [{pivot: ground, arms: {mass: 1}}]\n",
-            "f.yaml:4: levers: unknown key; expected one of name, kind, inertia, inertias, ground, springs, dampers, damping, force, initial, excitation",
+            "f.yaml:4: levers: unknown key; expected one of name, kind, inertia, inertias, ground, springs, dampers, damping, force, initial, excitation, tolerances",
         ),
         (
             "masses: {A: 1, m2: 2}\nground: [ground, O]\nsprings:\n  - [B, ground, 1]\n  - [A, m2, 1]\ndampers: [[C, ground, 1]]\nlevers:\n  - {pivot: O, arms: {A: 0.3, D: 0.2}}\n  - {pivot: O, arms: {B: 0.3, C: 0.2}}\n",
