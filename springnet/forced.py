@@ -27,8 +27,13 @@ from .errors import UnsolvableError
 Array = NDArray[np.float64]
 Complex = NDArray[np.complex128]
 
-#: Systems up to this many masses are solved densely a frequency; larger ones by sparse LU.
+#: Systems up to this many masses are solved densely a frequency; larger ones as a band matrix
+#: (LAPACK's banded LU, partial pivoting) when their nodes, renumbered by reverse Cuthill–McKee,
+#: give a bandwidth of at most :data:`BAND_MAX`, else by sparse LU. Measured a frequency: a chain
+#: of 1000 masses (bandwidth 1) 0.09 ms banded, 0.6 ms sparse; a 30 × 30 grid of masses
+#: (bandwidth 30) 1.1 ms and 2.3 ms; a 60 × 60 grid (60) 17 ms and 9 ms.
 DENSE_MAX = 200
+BAND_MAX = 40
 
 
 class Resonance(UnsolvableError):
@@ -84,16 +89,21 @@ def network(
 
 def dynamic_stiffness(net: Network, omega: float) -> Any:
     """Z(ω) = K − ω²M + iωC: dense below :data:`DENSE_MAX` masses, else sparse (CSC)."""
+    return _dense(net, omega) if net.size <= DENSE_MAX else _sparse(net, omega)
+
+
+def _dense(net: Network, omega: float) -> Complex:
     import scipy.sparse as sp
 
-    n = net.size
-    if n <= DENSE_MAX:
-        K = net.stiffness.toarray() if sp.issparse(net.stiffness) else np.asarray(net.stiffness, dtype=float)
-        Z = K.astype(complex) - (omega * omega) * np.diag(net.masses)
-        if net.damping is not None:
-            C = net.damping.toarray() if sp.issparse(net.damping) else np.asarray(net.damping, dtype=float)
-            Z = Z + 1j * omega * C
-        return Z
+    K = net.stiffness.toarray() if sp.issparse(net.stiffness) else np.asarray(net.stiffness, dtype=float)
+    Z = K.astype(complex) - (omega * omega) * np.diag(net.masses)
+    if net.damping is not None:
+        C = net.damping.toarray() if sp.issparse(net.damping) else np.asarray(net.damping, dtype=float)
+        Z = Z + 1j * omega * C
+    return Z
+
+
+def _sparse(net: Network, omega: float) -> Any:
     pattern = _pattern(net)
     Z = pattern.template.copy()
     Z.data = pattern.k - (omega * omega) * pattern.m + (1j * omega) * pattern.c
@@ -101,6 +111,85 @@ def dynamic_stiffness(net: Network, omega: float) -> Any:
 
 
 _PATTERNS: dict[int, tuple[Network, _Pattern]] = {}
+
+
+@dataclass(frozen=True, slots=True)
+class _Band:
+    """K, M and C in LAPACK's band storage (with the ``kl`` rows the LU fills), the nodes
+    renumbered by ``order``: Z(ω) in band form is one sum of three arrays."""
+
+    order: Any  # the renumbering: banded row i is node order[i]
+    kl: int
+    ku: int
+    k: Array
+    m: Array
+    c: Array
+
+
+_BANDS: dict[int, tuple[Network, _Band | None]] = {}
+
+
+def _band(net: Network) -> _Band | None:
+    """``net``'s matrices as a band (made once a network), or ``None`` when its bandwidth,
+    renumbered by reverse Cuthill–McKee, is above :data:`BAND_MAX`."""
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+    kept = _BANDS.get(id(net))
+    if kept is not None and kept[0] is net:
+        return kept[1]
+    n = net.size
+    K = sp.csr_matrix(net.stiffness, dtype=float)
+    C = sp.csr_matrix(net.damping, dtype=float) if net.damping is not None else sp.csr_matrix((n, n))
+    order = np.asarray(reverse_cuthill_mckee((abs(K) + abs(C) + sp.eye(n)).tocsr(), symmetric_mode=True))
+    place = np.empty(n, dtype=np.intp)
+    place[order] = np.arange(n)  # node i is banded row place[i]
+
+    def entries(matrix: Any) -> tuple[Array, Array, Array]:
+        coo = sp.coo_matrix(matrix)
+        return place[coo.row], place[coo.col], coo.data
+
+    parts = [entries(K), entries(C)]
+    lower = max([int(np.max(r - c, initial=0)) for r, c, _ in parts])
+    upper = max([int(np.max(c - r, initial=0)) for r, c, _ in parts])
+    band: _Band | None = None
+    if max(lower, upper) <= BAND_MAX:
+        rows = 2 * lower + upper + 1
+
+        def stored(r: Array, c: Array, data: Array) -> Array:
+            ab = np.zeros((rows, n))
+            np.add.at(ab, (lower + upper + r - c, c), data)
+            return ab
+
+        masses = np.zeros((rows, n))
+        masses[lower + upper, :] = net.masses[order]
+        band = _Band(order, lower, upper, stored(*parts[0]), masses, stored(*parts[1]))
+    _BANDS.clear()  # one network at a time, as for the sparse pattern
+    _BANDS[id(net)] = (net, band)
+    return band
+
+
+def method(net: Network) -> str:
+    """How the steady state of ``net`` is solved: ``"dense"`` (up to :data:`DENSE_MAX`
+    masses), ``"banded"`` (a small bandwidth) or ``"sparse"``."""
+    if net.size <= DENSE_MAX:
+        return "dense"
+    return "banded" if _band(net) is not None else "sparse"
+
+
+def displacement(net: Network, omega: float, rhs: ArrayLike, how: str | None = None) -> Complex:
+    """Z(ω)⁻¹·rhs, solved as :func:`method` says (or as ``how`` says: each way gives the
+    same numbers to rounding); :class:`Resonance` where Z is singular."""
+    b = np.asarray(rhs, dtype=complex)
+    how = how or method(net)
+    if how == "banded":
+        band = _band(net)
+        if band is None:
+            raise ValueError("this network's bandwidth is too large to be solved as a band")
+        return _solve_band(band, omega, b)
+    if how == "dense":
+        return _solve(_dense(net, omega), b, omega)
+    return _solve(_sparse(net, omega), b, omega)
 
 
 def _pattern(net: Network) -> _Pattern:
@@ -161,6 +250,34 @@ def _solve(Z: Any, rhs: Complex, omega: float) -> Complex:
     return np.asarray(x, dtype=complex)
 
 
+def _solve_band(band: _Band, omega: float, rhs: Complex) -> Complex:
+    """Z⁻¹·rhs by LAPACK's banded LU (zgbsv), or :class:`Resonance` when Z is singular."""
+    from scipy.linalg import lapack
+
+    tridiagonal = band.kl == band.ku == 1  # a chain: zgtsv, two and a half times quicker than zgbsv
+    rows = slice(1, None) if tridiagonal else slice(None)
+    ab = np.empty(band.k[rows].shape, dtype=complex, order="C" if tridiagonal else "F")
+    ab.real = band.k[rows] - (omega * omega) * band.m[rows]
+    ab.imag = omega * band.c[rows]
+    if not np.all(np.isfinite(ab)):  # ω²m past the floats: not a resonance
+        raise _beyond(omega)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        if tridiagonal:
+            *_, x, info = lapack.zgtsv(ab[2, :-1], ab[1], ab[0, 1:], rhs[band.order], 1, 1, 1, 1)
+        else:
+            _, _, x, info = lapack.zgbsv(band.kl, band.ku, ab, rhs[band.order], overwrite_ab=1, overwrite_b=1)
+    if info > 0:  # a zero pivot: singular, as sparse LU says it
+        raise _resonance(omega)
+    if info < 0:  # pragma: no cover - the arguments are made above
+        raise ValueError(f"zgbsv: argument {-info} is wrong")
+    if not np.all(np.isfinite(x)):
+        raise _beyond(omega)
+    out = np.empty(len(x), dtype=complex)
+    out[band.order] = x
+    return out
+
+
 def _beyond(omega: float) -> UnsolvableError:
     return UnsolvableError(
         f"at {omega / (2 * math.pi):.6g} Hz the response is beyond the range of floating-point numbers"
@@ -184,19 +301,19 @@ class Steady:
     transmitted: complex
 
 
-def under_force(net: Network, omega: float, force: ArrayLike) -> Steady:
-    """The steady state under the harmonic forces ``force`` (a complex amplitude per node)."""
-    F = np.asarray(force, dtype=complex)
-    X = _solve(dynamic_stiffness(net, omega), F, omega)
+def under_force(net: Network, omega: float, force: ArrayLike, how: str | None = None) -> Steady:
+    """The steady state under the harmonic forces ``force`` (a complex amplitude per node);
+    ``how``: as :func:`displacement` solves it."""
+    X = displacement(net, omega, force, how)
     transmitted = complex(np.sum((net.ground_stiffness + 1j * omega * net.ground_damping) * X))
     return Steady(omega, X, transmitted)
 
 
-def under_base_motion(net: Network, omega: float, amplitude: complex = 1.0) -> Steady:
+def under_base_motion(net: Network, omega: float, amplitude: complex = 1.0, how: str | None = None) -> Steady:
     """The steady state when every support moves as ``amplitude``·e^{iωt} (a displacement):
     the masses' absolute motion, and the force the supports exert on the network."""
     drive = (net.ground_stiffness + 1j * omega * net.ground_damping) * amplitude
-    X = _solve(dynamic_stiffness(net, omega), drive.astype(complex), omega)
+    X = displacement(net, omega, drive, how)
     transmitted = complex(np.sum((net.ground_stiffness + 1j * omega * net.ground_damping) * (X - amplitude)))
     return Steady(omega, X, transmitted)
 
@@ -261,21 +378,163 @@ def refined(grid: Array, natural: Sequence[float], ratios: Sequence[float | None
     return np.unique(both)
 
 
-def peaks(omegas: Array, magnitude: Any, evaluate: Any = None) -> list[Peak]:
+def poles(net: Network) -> Complex:
+    """The poles of the steady response in the ω plane, where Z(ω) = K − ω²M + iωC is
+    singular: ω = −iλ for each finite eigenvalue λ of the free motion M ẍ + C ẋ + K x = 0
+    (in the state space, 2n of them). A mode of natural frequency ωₙ and damping ratio ζ
+    gives ±ωₙ√(1 − ζ²) + iζωₙ: its peak is as wide as the pole is far from the real axis."""
+    import scipy.linalg as la
+
+    n = net.size
+    K, C = _dense_real(net)
+    eye, zero = np.eye(n), np.zeros((n, n))
+    A = np.block([[zero, eye], [-K, -C]])
+    B = np.block([[eye, zero], [zero, np.diag(net.masses)]])
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore")
+        lam = la.eigvals(A, B, check_finite=False)
+    lam = lam[np.isfinite(lam)]
+    return np.asarray(-1j * lam, dtype=complex)
+
+
+def zeros(
+    net: Network, drive: ArrayLike, output: ArrayLike, drive_rate: ArrayLike = 0.0, output_rate: ArrayLike = 0.0
+) -> Complex:
+    """The zeros of the response c(ω)ᵀ Z(ω)⁻¹ b(ω) in the ω plane, b = ``drive`` + iω
+    ``drive_rate`` and c = ``output`` + iω ``output_rate`` (vectors over the nodes): where
+    the bordered matrix [[Z(ω), b(ω)], [c(ω)ᵀ, 0]] is singular, the finite eigenvalues of
+    its quadratic pencil. Near one close to the real axis the curve dips (an antiresonance)."""
+    import scipy.linalg as la
+
+    n = net.size
+    K, C = _dense_real(net)
+    vector = [np.broadcast_to(np.asarray(v, dtype=float), (n,)) for v in (drive, drive_rate, output, output_rate)]
+    P0 = np.zeros((n + 1, n + 1), dtype=complex)
+    P1 = np.zeros((n + 1, n + 1), dtype=complex)
+    P0[:n, :n], P0[:n, n], P0[n, :n] = K, vector[0], vector[2]
+    P1[:n, :n], P1[:n, n], P1[n, :n] = 1j * C, 1j * vector[1], 1j * vector[3]
+    P2 = np.zeros((n + 1, n + 1))
+    P2[:n, :n] = -np.diag(net.masses)
+    eye, zero = np.eye(n + 1), np.zeros((n + 1, n + 1))
+    A = np.block([[zero, eye], [-P0, -P1]])
+    B = np.block([[eye, zero], [zero, P2]])
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore")
+        try:
+            found = la.eigvals(A, B, check_finite=False)
+        except (la.LinAlgError, ValueError):  # pragma: no cover - QZ does not fail on finite input
+            return np.zeros(0, dtype=complex)
+    return np.asarray(found[np.isfinite(found)], dtype=complex)
+
+
+def _dense_real(net: Network) -> tuple[Array, Array]:
+    """K and C (zeros when undamped) as dense arrays."""
+    import scipy.sparse as sp
+
+    n = net.size
+    K = net.stiffness.toarray() if sp.issparse(net.stiffness) else np.asarray(net.stiffness, dtype=float)
+    if net.damping is None:
+        return K, np.zeros((n, n))
+    C = net.damping.toarray() if sp.issparse(net.damping) else np.asarray(net.damping, dtype=float)
+    return K, C
+
+
+#: A search for peaks samples |H| no further apart than this share of the distance to the
+#: nearest pole (or to ω = 0): the curve cannot turn within such a step. Measured on random
+#: damped networks against a dense sampling: a quarter finds every local maximum.
+RESOLUTION = 0.25
+
+
+def resolved(low: float, high: float, singular: ArrayLike, resolution: float = RESOLUTION) -> Array:
+    """Frequencies from ``low`` to ``high`` (rad/s) where each step is at most ``resolution``
+    times the distance to the nearest of the ``singular`` points (complex ω, the poles) and
+    to 0: about each pole x + iy, x ± y·u for u = 0, ±r, ±2r … ±1 and then growing by 1 + r
+    a step, out to ±x (nearer 0 than that, the steps by 1 + r/2 from ``low`` rule); poles
+    closer to the axis than 10⁻⁹x (undamped) are sampled from there, not at x itself. And
+    10⁻⁹ inside each end: a peak between an end and the next sample is seen rising from it."""
+    r = resolution
+    points = [np.geomspace(low, high, max(2, math.ceil(math.log(high / low) / math.log1p(r / 2)) + 1))]
+    points.append(np.array([low * (1 + 1e-9), high * (1 - 1e-9)]))
+    near = np.arange(0.0, 1.0 + r / 2, r)
+    for p in np.asarray(singular, dtype=complex):
+        x, y = float(p.real), abs(float(p.imag))
+        if not (x > 0 and math.isfinite(x) and math.isfinite(y)) or x < low / 2 or x > 2 * high:
+            continue  # on the imaginary axis (overdamped), or far outside: 0's steps sample it
+        floor = 1e-9 * x
+        u = near if y >= floor else near[1:]
+        y = max(y, floor)
+        far = np.geomspace(1.0, x / y, max(2, math.ceil(math.log(x / y) / math.log1p(r)) + 1)) if x > y else []
+        u = np.concatenate([u, far])
+        points += [x - y * u, x + y * u]
+    grid = np.concatenate(points)
+    return np.unique(grid[(grid >= low) & (grid <= high)])
+
+
+def sweep(net: Network, omegas: ArrayLike, force: ArrayLike | None = None) -> tuple[Complex, Complex, Any]:
+    """(X at each of ``omegas``, a row each; the force on the supports at each; which were
+    solved) under the harmonic forces ``force``, or under a unit motion of the supports when
+    ``force`` is ``None``: what :func:`under_force` and :func:`under_base_motion` give a
+    frequency, many frequencies in one solve when the system is small. A frequency with no
+    steady state (or one past the floats) is left unsolved (zeros)."""
+    w = np.asarray(omegas, dtype=float)
+    n, m = net.size, len(w)
+    drive = (net.ground_stiffness[None, :] + 1j * w[:, None] * net.ground_damping[None, :]).astype(complex)
+    rhs = drive if force is None else np.broadcast_to(np.asarray(force, dtype=complex), (m, n))
+    X = np.zeros((m, n), dtype=complex)
+    ok = np.zeros(m, dtype=bool)
+    if n <= DENSE_MAX:
+        K, C = _dense_real(net)
+        chunk = max(1, (1 << 20) // (n * n))
+        for s in range(0, m, chunk):
+            part = w[s : s + chunk, None, None]
+            Z = K[None] - part**2 * np.diag(net.masses)[None] + 1j * part * C[None]
+            try:
+                with np.errstate(all="ignore"):
+                    x = np.linalg.solve(Z, rhs[s : s + chunk, :, None])[:, :, 0]
+            except np.linalg.LinAlgError:  # one of them singular: each alone, below
+                continue
+            good = np.all(np.isfinite(x), axis=1) & np.all(np.isfinite(Z.reshape(len(x), -1)), axis=1)
+            X[s : s + chunk][good] = x[good]
+            ok[s : s + chunk] = good
+    for i in np.flatnonzero(~ok):
+        try:
+            X[i] = displacement(net, float(w[i]), rhs[i])
+            ok[i] = True
+        except UnsolvableError:  # a resonance, or past the floats
+            pass
+    transmitted = np.sum(drive * X, axis=1)
+    if force is None:  # the springs and dampers to the supports stretch by X − 1
+        transmitted = transmitted - np.sum(drive, axis=1)
+    return X, np.where(ok, transmitted, 0), ok
+
+
+def peaks(omegas: Array, magnitude: Any, evaluate: Any = None, rounding: Any = None) -> list[Peak]:
     """The peaks of ``magnitude`` sampled at ``omegas`` (rad/s, ascending): each interior
     local maximum, sharpened by golden-section search on ``evaluate`` (ω → |H|) when given,
-    with its half-power band found by bisection on ``evaluate``."""
+    with its half-power band found by bisection on ``evaluate`` (``None`` where the curve
+    rises to another peak, or leaves the band, before it falls to half the power). A top
+    no higher than ``rounding`` (ω → the rounding of |H| there), when given, is no peak."""
     mags = np.asarray(magnitude, dtype=float)
     found: list[Peak] = []
-    for i in range(1, len(mags) - 1):
-        if not (mags[i] > mags[i - 1] and mags[i] >= mags[i + 1]):
-            continue
+    # A run of equal samples is one: a top when the samples either side of it are lower.
+    first = np.flatnonzero(np.concatenate([[True], mags[1:] != mags[:-1]]))
+    runs = mags[first]
+    tops = np.flatnonzero((runs[1:-1] > runs[:-2]) & (runs[1:-1] > runs[2:])) + 1
+    for k in tops.tolist():
+        i, after = int(first[k]), int(first[k + 1])
         w, top = float(omegas[i]), float(mags[i])
         if evaluate is not None:
-            w, top = _golden(evaluate, float(omegas[i - 1]), float(omegas[i + 1]))
+            sharp, height = _golden(evaluate, float(omegas[i - 1]), float(omegas[after]))
+            if height >= top:
+                w, top = sharp, height
+        if rounding is not None and top <= rounding(w):  # a wobble of the last digits, far down a tail
+            continue
+        if evaluate is None:
+            found.append(Peak(w / (2 * math.pi), top, None, None))
+            continue
         half = top / math.sqrt(2.0)
-        lo = _crossing(evaluate, omegas, mags, i, half, -1) if evaluate is not None else None
-        hi = _crossing(evaluate, omegas, mags, i, half, +1) if evaluate is not None else None
+        lo = _crossing(evaluate, omegas, mags, i, half, -1)
+        hi = _crossing(evaluate, omegas, mags, i, half, +1)
         zeta = (hi - lo) / (2.0 * w) if lo is not None and hi is not None else None
         found.append(Peak(w / (2 * math.pi), top, zeta, 1.0 / (2.0 * zeta) if zeta else None))
     return found
@@ -304,6 +563,8 @@ def _crossing(f: Any, omegas: Array, mags: Array, i: int, level: float, way: int
     """Where |H| falls to ``level`` on the ``way`` side (−1 below, +1 above) of peak ``i``."""
     j = i
     while 0 <= j + way < len(mags) and mags[j + way] > level:
+        if mags[j + way] > mags[j]:  # rising again: another peak before the half power
+            return None
         j += way
     if not 0 <= j + way < len(mags):
         return None

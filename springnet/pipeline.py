@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -729,6 +729,15 @@ def _support_displacement(excitation: Any, frequency: float) -> complex:
     return Y
 
 
+def _unit_force(nodes: tuple[str, ...], excitation: Any) -> Any:
+    """1 N at the node the excitation names (else at the first mass)."""
+    import numpy as np
+
+    F = np.zeros(len(nodes), dtype=complex)
+    F[nodes.index(excitation.at) if excitation is not None and excitation.at in nodes else 0] = 1.0
+    return F
+
+
 def _driven(net: Any, nodes: tuple[str, ...], excitation: Any, frequency: float, *, unit: bool = False) -> Any:
     """(the steady state at ``frequency`` Hz under the system's drive, the supports' complex
     displacement Y, or ``None`` under a force). ``unit``: per unit of the drive (1 N at its
@@ -793,6 +802,31 @@ def steady_state(result: Result | ModalResult, frequency: float) -> dict[str, An
     return out
 
 
+class _Peaks(Mapping[str, list[Any]]):
+    """Each node's resonance peaks, found when first asked for (a CSV of the curve never
+    asks: the search solves the system again about each peak)."""
+
+    def __init__(self, nodes: tuple[str, ...], find: Callable[[str], list[Any]]) -> None:
+        self._nodes, self._find = nodes, find
+        self._found: dict[str, list[Any]] = {}
+
+    def __getitem__(self, node: str) -> list[Any]:
+        if node not in self._found:
+            if node not in self._nodes:
+                raise KeyError(node)
+            self._found[node] = self._find(node)
+        return self._found[node]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._nodes)
+
+    def __len__(self) -> int:
+        return len(self._nodes)
+
+    def __reduce__(self) -> tuple[Any, ...]:  # pickled (to or from a worker) as the peaks found
+        return (dict, (dict(self.items()),))
+
+
 @dataclass(frozen=True)
 class FrequencyResponse:
     """A system's complex response over a band: ``values[i, j]`` at ``frequency[i]`` (Hz)
@@ -806,7 +840,7 @@ class FrequencyResponse:
     nodes: tuple[str, ...]
     frequency: Any
     values: Any
-    peaks: dict[str, list[Any]]
+    peaks: Mapping[str, list[Any]]
     skipped: tuple[float, ...] = ()
     beyond: tuple[float, ...] = ()  # frequencies whose response floats cannot hold: left out
 
@@ -930,23 +964,74 @@ def frequency_response(
     if values.size and not np.all(np.isfinite(values)):
         raise UnsolvableError("the response is beyond the range of floating-point numbers in this band")
     chosen = tuple(shown[j] for j in pick)
-    found: dict[str, list[Any]] = {}
-    for column, node in enumerate(chosen):
-        index = pick[column]
+    sharpened = len(chosen) <= SHARPENED_NODES and net.size <= SHARPENED_SIZE
 
-        def magnitude(w: float, index: int = index) -> float:
-            try:
-                return float(abs(at_omega(w)[index]))
-            except forced.Resonance:
-                return math.inf
-            except UnsolvableError:
-                return 0.0
+    def magnitude(w: float, index: int) -> float:
+        try:
+            return float(abs(at_omega(w)[index]))
+        except forced.Resonance:
+            return math.inf
+        except UnsolvableError:
+            return 0.0
 
-        sharpen = magnitude if len(chosen) <= SHARPENED_NODES and net.size <= SHARPENED_SIZE else None
-        peaks = forced.peaks(omegas, np.abs(values[:, column]), sharpen) if len(omegas) >= 3 else []
+    def rounding(w: float) -> float:
+        """What the solve's rounding leaves of the response at ``w``: 10⁻¹³ of the largest
+        motion (or, of the supports' force, of the largest spring or damper force to them)."""
+        try:
+            steady, _ = _driven(net, nodes, excitation, w / (2.0 * math.pi), unit=True)
+        except UnsolvableError:
+            return 0.0
+        X = np.abs(steady.displacement)
+        if quantity == "transmissibility" and not base:
+            return 1e-13 * float(np.sum(np.abs(net.ground_stiffness + 1j * w * net.ground_damping) * X))
+        return 1e-13 * float(np.max(np.abs(_derived(X, w, quantity))))
+
+    searched: list[tuple[Any, Any]] = []
+
+    def samples() -> tuple[Any, Any]:
+        """The band's samples with, for a damped system, those of a search resolved about
+        each pole (:func:`springnet.forced.resolved`), so that no peak lies between two."""
+        if not searched:
+            if undamped or len(omegas) < 2:  # |H| is unbounded at each pole: the grid has points by them
+                searched.append((omegas, values))
+            else:
+                F = _unit_force(nodes, excitation)
+                drive = (net.ground_stiffness, net.ground_damping) if base else (F.real, 0.0)
+                singular = [forced.poles(net)]
+                for j in pick:  # and where each curve dips (its zeros): it may turn about them too
+                    output = np.zeros(net.size)
+                    if shown == ("supports",):
+                        output, rate = net.ground_stiffness, net.ground_damping
+                    else:
+                        output[j], rate = 1.0, 0.0
+                    singular.append(forced.zeros(net, drive[0], output, drive[1], rate))
+                fine = forced.resolved(float(omegas[0]), float(omegas[-1]), np.concatenate(singular))
+                X, transmitted, ok = forced.sweep(net, fine, None if base else F)
+                if quantity == "transmissibility":
+                    more = X if base else transmitted[:, None]
+                else:
+                    more = _derived(X, fine[:, None], quantity)
+                w = np.concatenate([omegas, fine[ok]])
+                v = np.concatenate([values, more[ok][:, pick]])
+                order = np.argsort(w, kind="stable")  # the band's own samples first where both have one
+                w, v = w[order], v[order]
+                apart = np.concatenate([[True], np.diff(w) > 1e-12 * w[1:]])  # not two a rounding apart
+                searched.append((w[apart], v[apart]))
+        return searched[0]
+
+    def find(node: str) -> list[Any]:
+        column = chosen.index(node)
+        if len(omegas) < 3:
+            return []
+        if sharpened:
+            w, v = samples()
+            peaks = forced.peaks(w, np.abs(v[:, column]), lambda x: magnitude(x, pick[column]), rounding)
+        else:
+            peaks = forced.peaks(omegas, np.abs(values[:, column]))
         if undamped:  # a peak of an undamped system is a resonance: no width, no ζ to measure
             peaks = [forced.Peak(p.frequency, p.magnitude, None, None) for p in peaks]
-        found[node] = peaks
+        return peaks
+
     return FrequencyResponse(
         name=result.name,
         source=result.source,
@@ -955,7 +1040,7 @@ def frequency_response(
         nodes=chosen,
         frequency=omegas / (2 * math.pi),
         values=values,
-        peaks=found,
+        peaks=_Peaks(chosen, find),
         skipped=tuple(sorted(set(skipped))),
         beyond=tuple(beyond),
     )

@@ -1291,6 +1291,8 @@ def _frf_rows(item: Any) -> CSVRecord:
             for j, node in enumerate(item.nodes)
             for f, m, p, x, y in columns(j)
         )
+    if _quick_floats() and not any(ord(c) < 32 for t in texts for c in t):
+        return Lines(_frf_lines(item))
 
     def chunks() -> Iterator[str]:
         head = f"{item.name},{item.source},"
@@ -1299,6 +1301,129 @@ def _frf_rows(item: Any) -> CSVRecord:
             yield "".join([f"{head}{f!r},{node},{m!r},{p!r},{x!r},{y!r}\n" for f, m, p, x, y in columns(j)])
 
     return Lines(chunks())
+
+
+#: Rows of a frequency response formatted at once (several nodes' when each has few), and
+#: made ready (magnitude, phase …) at once.
+_FRF_TEXT = 8192
+_FRF_TABLE = 1 << 16
+
+
+def _frf_lines(item: Any) -> Iterator[str]:
+    """The CSV lines of a frequency response, a node (or a few) at a time: the bytes that
+    ``repr`` and the csv module write (:func:`_float_texts`), some 15 times quicker."""
+    import numpy as np
+
+    values = item.values
+    count, nodes = values.shape
+    if count == 0:
+        return
+    head = f"{item.name},{item.source},"
+    newline = b"\n" + head.encode()
+    per_text = max(1, _FRF_TEXT // count)
+    per_table = per_text * max(1, _FRF_TABLE // (count * per_text))
+    yield head
+    for first in range(0, nodes, per_table):
+        block = np.ascontiguousarray(values[:, first : first + per_table].T)  # (nodes, frequencies)
+        table = np.empty((block.shape[0], count, 5))
+        table[:, :, 0] = item.frequency
+        table[:, :, 1] = np.abs(block)
+        table[:, :, 2] = np.angle(block)
+        table[:, :, 3] = block.real
+        table[:, :, 4] = block.imag
+        for start in range(0, block.shape[0], per_text):
+            if first + start:
+                yield "\n" + head
+            buf, ends = _float_texts(table[start : start + per_text].ravel())
+            seps = ends[:-1]
+            buf[seps[0::5]] = 1  # after a frequency: the node's name goes there
+            buf[seps[4::5]] = 2  # after a row: a new line and the next row's name and source
+            for g in range(min(per_text, block.shape[0] - start)):
+                # From the mark before the node's first row (the "[" for the first) to its last number.
+                text = buf[int(ends[5 * count * g - 1]) if g else 1 : int(ends[5 * count * (g + 1) - 1])].tobytes()
+                node = b"," + item.nodes[first + start + g].encode() + b","
+                text = text.replace(b"\0", b"").replace(b"\3", b"-0")
+                yield text.replace(b"\1", node).replace(b"\2", newline).decode()
+    yield "\n"
+
+
+def _float_texts(values: Any) -> tuple[Any, Any]:
+    """(the bytes that orjson writes of ``values``, finite floats, as ``[v,v,…]`` (and a
+    few zeros after), edited to what ``repr`` writes of each: ``\\0`` marks a byte to drop,
+    ``\\3`` one to write as ``-0``; the end of each number, the ``,`` or ``]`` after it).
+
+    orjson writes the shortest digits that read back as the same float, as ``repr`` does,
+    and in the same form but for decimal exponents −5 to −9: ``0.00001234`` and ``1.5e-7``
+    where ``repr`` writes ``1.234e-05`` and ``1.5e-07``. Those are rewritten here in place,
+    a vector operation for all of them; :func:`_quick_floats` checks the rule on this orjson.
+    (It writes ``null`` for a NaN or an infinity: none is given.)"""
+    import numpy as np
+
+    raw = orjson.dumps(values, option=orjson.OPT_SERIALIZE_NUMPY)
+    buf = np.zeros(len(raw) + 8, dtype=np.uint8)  # room to look past the last number
+    buf[: len(raw)] = np.frombuffer(raw, dtype=np.uint8)
+    ends = np.flatnonzero(buf == 44)
+    ends = np.append(ends, len(raw) - 1)
+    magnitude = np.abs(values)
+    which = np.flatnonzero((magnitude < 1e-4) & (magnitude >= 1e-11))  # those orjson may write otherwise
+    end = ends[which]
+    start = np.where(which > 0, ends[which - 1] + 1, 1)
+    # 1.5e-7 → 1.5e-07: the "-" before a lone exponent digit becomes "-0".
+    lone = end[(end - start >= 4) & (buf[end - 3] == 101)]
+    buf[lone - 2] = 3
+    # 0.00001234 → 1.234e-05 (and 0.00001 → 1e-05), within its own bytes (it is shorter).
+    at = start + (buf[start] == 45)  # past a minus sign
+    five = (end - at >= 7) & (buf[at + 1] == 46)
+    five &= (buf[at] == 48) & (buf[at + 2] == 48) & (buf[at + 3] == 48) & (buf[at + 4] == 48) & (buf[at + 5] == 48)
+    at, end = at[five], end[five]
+    if at.size:
+        digits = end - at - 6
+        mantissa = digits + (digits > 1)  # "d.ddd", or "d"
+        length = mantissa + 4  # and "e-05"
+        token, offset = _spans(length)
+        base, m = at[token], mantissa[token]
+        new = buf[np.where(offset == 0, base + 6, base + 5 + offset)]  # d₁, then d₂… from where they are
+        new[(offset == 1) & (m > 1)] = 46
+        tail = offset - m
+        new[tail >= 0] = np.frombuffer(b"e-05", dtype=np.uint8)[tail[tail >= 0]]
+        buf[base + offset] = new
+        token, offset = _spans(end - at - length)  # what is left of the old bytes
+        buf[(at + length)[token] + offset] = 0
+    return buf, ends
+
+
+def _spans(counts: Any) -> tuple[Any, Any]:
+    """(i, k) for k in range(counts[i]), for each i in turn, as two arrays."""
+    import numpy as np
+
+    index = np.repeat(np.arange(len(counts)), counts)
+    return index, np.arange(index.size) - np.repeat(np.cumsum(counts) - counts, counts)
+
+
+_QUICK: list[bool] = []
+
+
+def _quick_floats() -> bool:
+    """Whether :func:`_float_texts` writes what ``repr`` writes, on this orjson: checked once,
+    on numbers of every decimal exponent and both signs (else the lines are made by ``repr``)."""
+    if not _QUICK:
+        import numpy as np
+
+        exponents = np.arange(-323, 309, dtype=float)
+        probe = np.concatenate(
+            [
+                10.0**exponents,
+                1.2345678901234567 * 10.0 ** exponents[:-1],
+                9.999999999999998 * 10.0 ** exponents[:-1],
+                3.0 * 10.0 ** exponents[:-1],
+                [0.0, -0.0, 5e-324, 1.7976931348623157e308, 2.2250738585072014e-308, 0.1, 1 / 3, 100.0],
+            ]
+        )
+        probe = np.concatenate([probe, -probe])
+        buf, ends = _float_texts(probe)
+        text = buf[1 : ends[-1]].tobytes().replace(b"\0", b"").replace(b"\3", b"-0").decode()
+        _QUICK.append(text == ",".join(map(repr, probe.tolist())))
+    return _QUICK[0]
 
 
 def _draw_frf(items: list[Any], out: IO[str], terminal: bool) -> None:

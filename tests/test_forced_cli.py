@@ -312,3 +312,66 @@ def test_bad_isolation_targets_are_usage_errors(target: str, message: str) -> No
     )
     assert done.exit_code == 2
     assert " ".join(line.strip("│ ") for line in done.stderr.splitlines()[3:-1]) == message
+
+
+def _response(count: int, nodes: int, seed: int) -> object:
+    """A made-up response: numbers of every size (and many of 10⁻⁵ to 10⁻⁹, which orjson
+    writes otherwise than repr), some zero."""
+    from springnet.pipeline import FrequencyResponse
+
+    rng = np.random.default_rng(seed)
+    size = 10.0 ** rng.uniform(-12, 4, (count, nodes))
+    values = (rng.standard_normal((count, nodes)) + 1j * rng.standard_normal((count, nodes))) * size
+    values[rng.random((count, nodes)) < 0.05] = 0
+    values.real[rng.random((count, nodes)) < 0.05] = -0.0
+    hz = np.sort(10 ** rng.uniform(-7, 7, count))
+    names = tuple(f"n{i}é" for i in range(nodes))
+    return FrequencyResponse("chain", "f.yaml#1", "receptance", "force", names, hz, values, {})
+
+
+def _csv_module(item: object) -> str:
+    """What the csv module writes of a response, a row a frequency of each node."""
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(["name", "source", "frequency", "node", "magnitude", "phase", "real", "imag"])
+    for j, node in enumerate(item.nodes):
+        h = item.values[:, j]
+        for f, m, p, x, y in zip(item.frequency, np.abs(h), np.angle(h), h.real, h.imag, strict=True):
+            writer.writerow([item.name, item.source, float(f), node, float(m), float(p), float(x), float(y)])
+    return out.getvalue()
+
+
+@pytest.mark.parametrize(("count", "nodes"), [(1, 1), (7, 3000), (5000, 3), (20000, 4), (300, 500)])
+def test_the_quick_csv_is_what_the_csv_module_writes(count: int, nodes: int) -> None:
+    """orjson's numbers, edited where its form is not repr's (10⁻⁵ to 10⁻⁹), a node or many
+    at a time: the same bytes."""
+    from springnet import render
+
+    assert render._quick_floats()  # this orjson writes as the rule says: the quick path is the one tested
+    item = _response(count, nodes, count + nodes)
+    out = io.StringIO()
+    assert list(render.write_frf([item], out, "csv")) == [item]
+    assert out.getvalue() == _csv_module(item)
+
+
+def test_without_the_quick_numbers_the_csv_is_the_same(monkeypatch: pytest.MonkeyPatch) -> None:
+    from springnet import render
+
+    item = _response(300, 4, 1)
+    quick = io.StringIO()
+    list(render.write_frf([item], quick, "csv"))
+    monkeypatch.setattr(render, "_QUICK", [False])
+    plain = io.StringIO()
+    list(render.write_frf([item], plain, "csv"))
+    assert quick.getvalue() == plain.getvalue() == _csv_module(item)
+
+
+def test_a_frequency_response_pickles_with_its_peaks() -> None:
+    import pickle
+
+    from springnet.pipeline import frequency_response
+
+    (result,) = solve_text(isolator(0.02), "f.yaml")
+    response = frequency_response(result, 1.0, 10.0, 50)
+    again = pickle.loads(pickle.dumps(response))
+    assert dict(again.peaks) == dict(response.peaks) and len(again.peaks["mass"]) == 1

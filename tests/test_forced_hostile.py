@@ -196,15 +196,23 @@ def test_damped_high_band_not_all_skipped(tmp_path):
     assert result.exit_code == 1 and "beyond the range of floating-point numbers" in result.stderr
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="a 30-mass chain (30 modes in 0.01-12 Hz), --points 10: each mode has its own points (ωₙ, ωₙ(1 ± 2ζ)) but 16 of 30 peaks are found at the free end: where modes crowd within each other's half-power widths a peak is not a local maximum of the samples",
-)
-def test_no_peak_missed_with_few_points(tmp_path):
+def test_crowded_modes_give_the_curve_s_own_peaks(tmp_path):
+    """A 30-mass chain, 30 modes in 0.01–12 Hz, --points 10, at the free end: the curve
+    itself has 16 local maxima, not 30 — above 7 Hz the modes (ζ up to 3%) lie closer
+    than their half-power widths and merge. Each of the curve's maxima, as a dense sampling
+    finds them (tests/frf_oracle.py), is a peak, and no other."""
+    from frf_oracle import dense_maxima, unmatched
+
     n = 30
     text = "name: chain\nmasses: {" + ", ".join(f"m{i}: 1" for i in range(n)) + "}\nsprings:\n"
     text += "  - [ground, m0, 1000]\n" + "".join(f"  - [m{i - 1}, m{i}, 1000]\n" for i in range(1, n))
     text += "dampers:\n  - [ground, m0, 1]\n" + "".join(f"  - [m{i - 1}, m{i}, 1]\n" for i in range(1, n))
     result = _frf(tmp_path, text, "--from", "0.01", "--to", "12", "--points", "10", "--at", f"m{n - 1}")
-    d = json.loads(result.stdout)[0]
-    assert len(d["peaks"][f"m{n - 1}"]) == n
+    assert result.exit_code == 0
+    found = [p["frequency"] for p in json.loads(result.stdout)[0]["peaks"][f"m{n - 1}"]]
+    K = 2000 * np.eye(n) - 1000 * np.eye(n, k=1) - 1000 * np.eye(n, k=-1)
+    K[-1, -1] = 1000  # the free end
+    maxima = dense_maxima(K, np.ones(n), K / 1000, 0.01, 12, n - 1)  # pushed at m0, the first mass
+    assert len(maxima) == 16 and all(m.above_rounding for m in maxima)
+    assert unmatched(found, maxima) == ([], [])
+    assert len(found) == 16
