@@ -100,7 +100,7 @@ def _dense(net: Network, omega: float) -> Complex:
     if net.damping is not None:
         C = net.damping.toarray() if sp.issparse(net.damping) else np.asarray(net.damping, dtype=float)
         Z = Z + 1j * omega * C
-    return Z
+    return np.asarray(Z, dtype=complex)
 
 
 def _sparse(net: Network, omega: float) -> Any:
@@ -145,7 +145,7 @@ def _band(net: Network) -> _Band | None:
     place = np.empty(n, dtype=np.intp)
     place[order] = np.arange(n)  # node i is banded row place[i]
 
-    def entries(matrix: Any) -> tuple[Array, Array, Array]:
+    def entries(matrix: Any) -> tuple[Any, Any, Array]:
         coo = sp.coo_matrix(matrix)
         return place[coo.row], place[coo.col], coo.data
 
@@ -156,7 +156,7 @@ def _band(net: Network) -> _Band | None:
     if max(lower, upper) <= BAND_MAX:
         rows = 2 * lower + upper + 1
 
-        def stored(r: Array, c: Array, data: Array) -> Array:
+        def stored(r: Any, c: Any, data: Array) -> Array:
             ab = np.zeros((rows, n))
             np.add.at(ab, (lower + upper + r - c, c), data)
             return ab
@@ -261,12 +261,10 @@ def _solve_band(band: _Band, omega: float, rhs: Complex) -> Complex:
     ab.imag = omega * band.c[rows]
     if not np.all(np.isfinite(ab)):  # ω²m past the floats: not a resonance
         raise _beyond(omega)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        if tridiagonal:
-            *_, x, info = lapack.zgtsv(ab[2, :-1], ab[1], ab[0, 1:], rhs[band.order], 1, 1, 1, 1)
-        else:
-            _, _, x, info = lapack.zgbsv(band.kl, band.ku, ab, rhs[band.order], overwrite_ab=1, overwrite_b=1)
+    if tridiagonal:
+        *_, x, info = lapack.zgtsv(ab[2, :-1], ab[1], ab[0, 1:], rhs[band.order], 1, 1, 1, 1)
+    else:
+        _, _, x, info = lapack.zgbsv(band.kl, band.ku, ab, rhs[band.order], overwrite_ab=1, overwrite_b=1)
     if info > 0:  # a zero pivot: singular, as sparse LU says it
         raise _resonance(omega)
     if info < 0:  # pragma: no cover - the arguments are made above
@@ -463,7 +461,7 @@ def resolved(low: float, high: float, singular: ArrayLike, resolution: float = R
         floor = 1e-9 * x
         u = near if y >= floor else near[1:]
         y = max(y, floor)
-        far = np.geomspace(1.0, x / y, max(2, math.ceil(math.log(x / y) / math.log1p(r)) + 1)) if x > y else []
+        far: Any = np.geomspace(1.0, x / y, max(2, math.ceil(math.log(x / y) / math.log1p(r)) + 1)) if x > y else []
         u = np.concatenate([u, far])
         points += [x - y * u, x + y * u]
     grid = np.concatenate(points)

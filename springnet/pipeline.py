@@ -757,7 +757,7 @@ def _driven(net: Any, nodes: tuple[str, ...], excitation: Any, frequency: float,
     return forced.under_force(net, omega, F), None
 
 
-def _derived(X: Any, omega: float, quantity: str) -> Any:
+def _derived(X: Any, omega: Any, quantity: str) -> Any:
     if quantity == "mobility":
         return 1j * omega * X
     if quantity == "accelerance":
@@ -884,9 +884,11 @@ class FrequencyResponse:
         return out
 
 
-#: Peaks are sharpened by search (golden section, bisection for the half-power points) on at
-#: most this many nodes of systems of at most this many masses (each search solves the
-#: system some 200 times); beyond, they are read from the grid, without a half-power ζ.
+#: Peaks are searched for on at most this many nodes of systems of at most this many masses:
+#: on samples resolved about each pole and zero of the curve (some 70 each, in one batched
+#: solve), so that every local maximum of |H| is found, then sharpened (golden section, and
+#: bisection for the half-power points: some 200 solves a peak). Beyond, they are read from
+#: the grid (each mode has points of its own), without a half-power ζ.
 SHARPENED_NODES = 8
 SHARPENED_SIZE = 50
 
@@ -942,13 +944,14 @@ def frequency_response(
         pick = [shown.index(at)]
     else:
         pick = list(range(len(shown)))
+    taken = slice(None) if len(pick) == len(shown) else np.array(pick)  # indexing by a list converts it each time
     kept: list[float] = []
     rows: list[Any] = []
     skipped: list[float] = list(skipped_at)
     beyond: list[float] = []
     for w in grid:
         try:
-            rows.append(at_omega(float(w))[pick])
+            rows.append(at_omega(float(w))[taken])
             kept.append(w)
         except forced.Resonance:
             skipped.append(float(w) / (2 * math.pi))
@@ -1005,7 +1008,7 @@ def frequency_response(
                     else:
                         output[j], rate = 1.0, 0.0
                     singular.append(forced.zeros(net, drive[0], output, drive[1], rate))
-                fine = forced.resolved(float(omegas[0]), float(omegas[-1]), np.concatenate(singular))
+                fine = forced.resolved(float(grid[0]), float(grid[-1]), np.concatenate(singular))  # all the band
                 X, transmitted, ok = forced.sweep(net, fine, None if base else F)
                 if quantity == "transmissibility":
                     more = X if base else transmitted[:, None]
