@@ -438,18 +438,20 @@ def _dense_real(net: Network) -> tuple[Array, Array]:
 
 
 #: A search for peaks samples |H| no further apart than this share of the distance to the
-#: nearest pole (or to ω = 0): the curve cannot turn within such a step. Measured on random
-#: damped networks against a dense sampling: a quarter finds every local maximum.
+#: nearest pole or zero of the curve (or to ω = 0): the curve cannot turn twice within such a
+#: step. Checked on random damped networks against a dense sampling (tests/frf_oracle.py): a
+#: quarter finds every local maximum.
 RESOLUTION = 0.25
 
 
 def resolved(low: float, high: float, singular: ArrayLike, resolution: float = RESOLUTION) -> Array:
     """Frequencies from ``low`` to ``high`` (rad/s) where each step is at most ``resolution``
-    times the distance to the nearest of the ``singular`` points (complex ω, the poles) and
-    to 0: about each pole x + iy, x ± y·u for u = 0, ±r, ±2r … ±1 and then growing by 1 + r
-    a step, out to ±x (nearer 0 than that, the steps by 1 + r/2 from ``low`` rule); poles
-    closer to the axis than 10⁻⁹x (undamped) are sampled from there, not at x itself. And
-    10⁻⁹ inside each end: a peak between an end and the next sample is seen rising from it."""
+    times the distance to the nearest of the ``singular`` points (complex ω: the curve's
+    poles and zeros) and to 0. About each x + iy: x ± y·u for u = 0, ±r, ±2r … ±1, then
+    growing by 1 + r a step out to ±x (beyond, nearer 0 or past 2x, the steps by 1 + r/2
+    from ``low`` are short enough); one closer to the axis than 10⁻⁹x (undamped) is sampled
+    from there, not at x itself. And 10⁻⁹ inside each end, so that a peak between an end and
+    the next sample is seen rising from it."""
     r = resolution
     points = [np.geomspace(low, high, max(2, math.ceil(math.log(high / low) / math.log1p(r / 2)) + 1))]
     points.append(np.array([low * (1 + 1e-9), high * (1 - 1e-9)]))

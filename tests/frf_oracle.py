@@ -35,10 +35,7 @@ def dense_maxima(
     transmissibility: the displacement, or the supports' force)."""
     n = len(masses)
     M = np.diag(masses)
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-K, -C]])
-    B = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), M]])
-    poles = -1j * la.eigvals(A, B)
-    poles = poles[np.isfinite(poles) & (poles.real > 0)]
+    poles = _poles(K, masses, C)
     u = np.concatenate([np.linspace(-8, 8, 1601), np.geomspace(8, 1e5, 300), -np.geomspace(8, 1e5, 300)])
     w_low, w_high = 2 * math.pi * low, 2 * math.pi * high
     parts = [np.geomspace(w_low, w_high, 40_000), w_low * (1 + np.geomspace(1e-9, 1e-3, 300))]
@@ -66,6 +63,25 @@ def dense_maxima(
     i = np.flatnonzero((h[1:-1] > h[:-2]) & (h[1:-1] >= h[2:])) + 1
     hz = w / (2 * math.pi)
     return [Maximum(hz[k], hz[k - 1], hz[k + 1], h[k], bool(h[k] > 1e-9 * scale[k])) for k in i]
+
+
+def _poles(K: np.ndarray, masses: np.ndarray, C: np.ndarray) -> np.ndarray:
+    """The free motion's poles in the ω plane (ω = −iλ, λ the state space's eigenvalues),
+    those right of the imaginary axis."""
+    n = len(masses)
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-K, -C]])
+    B = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), np.diag(masses)]])
+    poles = -1j * la.eigvals(A, B)
+    return poles[np.isfinite(poles) & (poles.real > 0)]
+
+
+def least_damping(K: np.ndarray, masses: np.ndarray, C: np.ndarray, low: float, high: float) -> float:
+    """The least damping ratio of the modes from ``low`` to ``high`` Hz (those of none: 1). A
+    mode of ζ ≈ 10⁻¹⁴ is undamped but for rounding: its peak is a spike as narrow as the
+    floats near its frequency, past what a sampling can find."""
+    p = _poles(K, masses, C)
+    p = p[(p.real >= 2 * math.pi * low) & (p.real <= 2 * math.pi * high)]
+    return float(np.min(p.imag / np.abs(p))) if p.size else 1.0
 
 
 def unmatched(found: list[float], maxima: list[Maximum]) -> tuple[list[Maximum], list[float]]:

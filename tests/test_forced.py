@@ -409,7 +409,7 @@ def test_every_peak_of_the_curve_is_found_and_no_other(
 ) -> None:
     """On random damped networks, each local maximum of |H| that a dense sampling finds
     (tests/frf_oracle.py) is a peak that frf reports, and each peak it reports is one."""
-    from frf_oracle import dense_maxima, unmatched
+    from frf_oracle import dense_maxima, least_damping, unmatched
 
     from springnet.pipeline import frequency_response, solve_text
 
@@ -429,6 +429,7 @@ def test_every_peak_of_the_curve_is_found_and_no_other(
     natural = np.sqrt(np.linalg.eigvalsh(K / np.sqrt(np.outer(c.masses, c.masses)))) / (2 * math.pi)
     low = natural[0] * 10 ** data.draw(st.floats(-1.3, 0.0))
     high = natural[-1] * 10 ** data.draw(st.floats(0.0, 0.5))
+    assume(least_damping(K, np.array(c.masses), C, low, high) > 1e-9)  # each mode in the band damped
     (result,) = solve_text(text, "f.yaml")
     supports = quantity == "transmissibility" and not base
     at = "supports" if supports else output
