@@ -385,7 +385,10 @@ def test_a_peak_too_narrow_for_the_floats_has_no_damping_ratio(zeta: str) -> Non
     sample at ωₙ (the search about it had found 7.5e9 m/N for 2.5e12 at ζ = 1e-16)."""
     peak = frf_peak(zeta)
     assert (peak["damping_ratio"], peak["quality_factor"]) == (None, None)
-    assert peak["magnitude"] == pytest.approx(1 / (2 * float(zeta) * 2000), rel=1e-6)
+    # The top is at the float nearest ωₙ; one ulp of ω (a detuning of 1.1e-16) is already
+    # a sizeable share of so narrow a peak: |H| there is 1/(2ζk)/√(1 + (δ/ζ)²), δ ≤ 1.1e-16.
+    top, ulp = 1 / (2 * float(zeta) * 2000), 1.12e-16
+    assert top / math.hypot(1, ulp / float(zeta)) * (1 - 1e-9) <= peak["magnitude"] <= top * (1 + 1e-9)
 
 
 def test_a_narrow_peak_the_floats_resolve_keeps_its_damping_ratio() -> None:
