@@ -1094,6 +1094,29 @@ class FrequencyResponse:
     peaks: Mapping[str, list[Any]]
     skipped: tuple[float, ...] = ()
     beyond: tuple[float, ...] = ()  # frequencies whose response floats cannot hold: left out
+    #: The output units (see :meth:`in_units`): the phase's factor from rad, and the unit of
+    #: each converted key (the frequencies, the phase); the magnitudes stay SI.
+    phase_scale: float = 1.0
+    units: tuple[tuple[str, str], ...] = ()
+
+    def in_units(self, units: Any) -> FrequencyResponse:
+        """The same response with its frequencies (and the peaks', and the skipped ones) and
+        its phase in ``units`` (an OutputUnits); ``self`` for plain SI."""
+        from dataclasses import replace
+
+        if units is None or units.plain:
+            return self
+        f, p = units.factor("frequency"), units.factor("angle")
+        peaks = {node: [replace(k, frequency=k.frequency * f) for k in found] for node, found in self.peaks.items()}
+        return replace(
+            self,
+            frequency=self.frequency * f,
+            peaks=peaks,
+            skipped=tuple(x * f for x in self.skipped),
+            beyond=tuple(x * f for x in self.beyond),
+            phase_scale=p,
+            units=(("frequency", units.unit("frequency")), ("phase", units.unit("angle"))),
+        )
 
     def to_dict(self) -> dict[str, Any]:
         import numpy as np
@@ -1103,7 +1126,7 @@ class FrequencyResponse:
             column = self.values[:, j]
             response[node] = {
                 "magnitude": np.abs(column),
-                "phase": np.angle(column),
+                "phase": np.angle(column) * self.phase_scale if self.phase_scale != 1.0 else np.angle(column),
                 "real": column.real.copy(),
                 "imag": column.imag.copy(),
             }
@@ -1132,6 +1155,8 @@ class FrequencyResponse:
             out["resonances_skipped"] = list(self.skipped)
         if self.beyond:
             out["beyond_floats_skipped"] = list(self.beyond)
+        if self.units:
+            out["units"] = {**dict(self.units), "peaks.frequency": dict(self.units)["frequency"]}
         return out
 
 

@@ -1371,14 +1371,20 @@ class ProgressCount:
 FRF_COLUMNS = ("name", "source", "frequency", "node", "magnitude", "phase", "real", "imag")
 
 
-def write_frf(items: Iterable[Any], out: IO[str], fmt: str, *, terminal: bool = False) -> Iterator[Any]:
+def write_frf(
+    items: Iterable[Any], out: IO[str], fmt: str, *, terminal: bool = False, units: Any = None
+) -> Iterator[Any]:
     """Frequency responses (or failures, passed on) as CSV (a row a frequency of a node:
-    :data:`FRF_COLUMNS`), JSON or NDJSON (each system's object, with its peaks), or a table
-    of each system's peaks."""
+    :data:`FRF_COLUMNS`, ``frequency[rpm]`` and ``phase[deg]`` in other ``units``), JSON or
+    NDJSON (each system's object, with its peaks), or a table of each system's peaks."""
     if fmt == "table":
-        return write_table(items, out, lambda held: _draw_frf(held, out, terminal))
+        return write_table(items, out, lambda held: _draw_frf(held, out, terminal, units))
     if fmt == "csv":
-        return write_csv(((item, _frf_rows(item)) for item in items), out, FRF_COLUMNS)
+        columns: tuple[str, ...] = FRF_COLUMNS
+        if units is not None and not units.plain:
+            named = {"frequency": units.unit("frequency"), "phase": units.unit("angle")}
+            columns = tuple(f"{c}[{named[c]}]" if c in named else c for c in FRF_COLUMNS)
+        return write_csv(((item, _frf_rows(item)) for item in items), out, columns)
     return JSON_WRITERS[fmt](((item, item.to_dict()) for item in items), out)
 
 
@@ -1391,7 +1397,8 @@ def _frf_rows(item: Any) -> CSVRecord:
 
     def columns(j: int) -> Iterator[tuple[float, float, float, float, float]]:
         h = item.values[:, j]
-        return zip(hz, np.abs(h).tolist(), np.angle(h).tolist(), h.real.tolist(), h.imag.tolist(), strict=True)
+        phase = np.angle(h) * item.phase_scale if item.phase_scale != 1.0 else np.angle(h)
+        return zip(hz, np.abs(h).tolist(), phase.tolist(), h.real.tolist(), h.imag.tolist(), strict=True)
 
     texts = (item.name, item.source, *item.nodes)
     if any(c in t for t in texts for c in ',"\r\n'):  # names the csv module must quote
@@ -1437,7 +1444,7 @@ def _frf_lines(item: Any) -> Iterator[str]:
         table = np.empty((block.shape[0], count, 5))
         table[:, :, 0] = item.frequency
         table[:, :, 1] = np.abs(block)
-        table[:, :, 2] = np.angle(block)
+        table[:, :, 2] = np.angle(block) * item.phase_scale if item.phase_scale != 1.0 else np.angle(block)
         table[:, :, 3] = block.real
         table[:, :, 4] = block.imag
         for start in range(0, block.shape[0], per_text):
@@ -1535,7 +1542,8 @@ def _quick_floats() -> bool:
     return _QUICK[0]
 
 
-def _draw_frf(items: list[Any], out: IO[str], terminal: bool) -> None:
+def _draw_frf(items: list[Any], out: IO[str], terminal: bool, units: Any = None) -> None:
+    hz = _in("frequency", units)[0]  # the items' frequencies are in it already (FrequencyResponse.in_units)
     sections: list[Section] = []
     for item in items:
         if isinstance(item, Failure):
@@ -1554,7 +1562,8 @@ def _draw_frf(items: list[Any], out: IO[str], terminal: bool) -> None:
         ]
         title = f"{item.name}: {item.quantity} under a {'support motion' if item.excitation == 'base' else 'force'}"
         title += f", {len(item.frequency)} frequencies; its peaks (the curve: --format csv or json)"
-        sections.append((title, ("node", "f (Hz)", "magnitude (SI)", "ζ (half-power)", "Q"), rows))
+        sections.append((title, ("node", f"f ({hz})", "magnitude (SI)", "ζ (half-power)", "Q"), rows))
         if item.skipped:
-            sections.append((f"  undamped: no steady state at {', '.join(_num(f) for f in item.skipped)} Hz", (), []))
+            skipped = ", ".join(_num(f) for f in item.skipped)
+            sections.append((f"  undamped: no steady state at {skipped} {hz}", (), []))
     _print_sections(out, sections, terminal)

@@ -476,3 +476,29 @@ def test_a_frequency_response_pickles_with_its_peaks() -> None:
     response = frequency_response(result, 1.0, 10.0, 50)
     again = pickle.loads(pickle.dumps(response))
     assert dict(again.peaks) == dict(response.peaks) and len(again.peaks["mass"]) == 1
+
+
+def test_frf_takes_the_frequency_and_angle_units() -> None:
+    """--frequency-unit and --angle-unit convert the curve's frequencies, the phase and the
+    peaks' frequencies (rpm = 60·Hz, deg = 180/π·rad); the magnitudes stay SI."""
+    base = ["frf", "examples/two-storey.yaml", "--from", "1", "--to", "30", "--points", "40"]
+    si = runner.invoke(app, [*base, "-f", "json"])
+    done = runner.invoke(app, [*base, "-f", "json", "--frequency-unit", "rpm", "--angle-unit", "deg"])
+    assert si.exit_code == 0 and done.exit_code == 0, done.stderr
+    (plain,), (turned,) = json.loads(si.stdout), json.loads(done.stdout)
+    assert turned["frequency"] == pytest.approx([60 * f for f in plain["frequency"]], rel=1e-15)
+    for node in plain["nodes"]:
+        a, b = plain["response"][node], turned["response"][node]
+        assert b["magnitude"] == a["magnitude"] and b["real"] == a["real"]
+        assert b["phase"] == pytest.approx([math.degrees(p) for p in a["phase"]], rel=1e-15)
+        assert [p["frequency"] for p in turned["peaks"][node]] == pytest.approx(
+            [60 * p["frequency"] for p in plain["peaks"][node]], rel=1e-15
+        )
+    assert turned["units"] == {"frequency": "rpm", "phase": "deg", "peaks.frequency": "rpm"}
+    rows = list(
+        csv.reader(io.StringIO(runner.invoke(app, [*base, "--frequency-unit", "rpm", "--angle-unit", "deg"]).stdout))
+    )
+    assert rows[0] == ["name", "source", "frequency[rpm]", "node", "magnitude", "phase[deg]", "real", "imag"]
+    assert float(rows[1][2]) == pytest.approx(60 * plain["frequency"][0], rel=1e-15)
+    table = runner.invoke(app, [*base, "-f", "table", "--frequency-unit", "rpm"], env={"COLUMNS": "200"}).stdout
+    assert "f (rpm)" in table

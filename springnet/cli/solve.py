@@ -405,6 +405,7 @@ def _hz(value: str, option: str) -> float:
 
 
 @app.command()
+@with_units
 def frf(
     files: Files = None,
     low: Annotated[
@@ -430,6 +431,7 @@ def frf(
     ] = Format.csv,
     output: Output = None,
     strict: Strict = False,
+    units: Any = None,
 ) -> None:
     """The complex frequency response of each system over a band, with its resonance peaks.
 
@@ -437,7 +439,8 @@ def frf(
     else by a unit force at the (first) mass. Every natural frequency in the band gets points
     of its own (at it and either side), so that no resonance falls between two; a peak's
     damping comes from its half-power points (systems of up to 50 masses). Magnitudes are in
-    SI (m/N, m/s/N, m/s²/N; a ratio for transmissibility); the phase in rad.
+    SI (m/N, m/s/N, m/s²/N; a ratio for transmissibility); the frequencies and the phase
+    (rad) follow the unit options (`--frequency-unit rpm`, `--angle-unit deg`).
 
     With `-o bode.png` (or .svg, .pdf) it draws a Bode plot instead: the magnitude on a
     log scale and the phase, each peak marked.
@@ -463,7 +466,7 @@ def frf(
             try:
                 yield frequency_response(
                     outcome, f_low, f_high, points, spacing=spacing.value, quantity=quantity.value, at=at
-                )
+                ).in_units(units)
             except SpringnetError as exc:
                 system = outcome.system
                 exc.file = exc.file or system.file
@@ -489,6 +492,6 @@ def frf(
             picture(output, plot_bode, drawn)
         raise typer.Exit(code)
     with output_to(output, sources) as out:
-        written = write_frf(each_file(sources, responses), out, fmt.value, terminal=is_terminal(out))
+        written = write_frf(each_file(sources, responses), out, fmt.value, terminal=is_terminal(out), units=units)
         code = report_quietly(written)
     raise typer.Exit(code)
