@@ -413,3 +413,92 @@ def test_a_dampers_blind_spot_at_resonance_is_refused_clearly() -> None:
     done = runner.invoke(app, ["response", "-", "--duration", "1"], input=text)
     assert done.exit_code != 0
     assert "<stdin>:1: driven at the frequency of a mode that its dampers do not reach" in done.stderr
+
+
+def _response(count: int, nodes: int, seed: int) -> object:
+    """A made-up response: numbers of every size (and many of 10⁻⁵ to 10⁻⁹, which orjson
+    writes otherwise than repr), some zero."""
+    from springnet.pipeline import FrequencyResponse
+
+    rng = np.random.default_rng(seed)
+    size = 10.0 ** rng.uniform(-12, 4, (count, nodes))
+    values = (rng.standard_normal((count, nodes)) + 1j * rng.standard_normal((count, nodes))) * size
+    values[rng.random((count, nodes)) < 0.05] = 0
+    values.real[rng.random((count, nodes)) < 0.05] = -0.0
+    hz = np.sort(10 ** rng.uniform(-7, 7, count))
+    names = tuple(f"n{i}é" for i in range(nodes))
+    return FrequencyResponse("chain", "f.yaml#1", "receptance", "force", names, hz, values, {})
+
+
+def _csv_module(item: object) -> str:
+    """What the csv module writes of a response, a row a frequency of each node."""
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(["name", "source", "frequency", "node", "magnitude", "phase", "real", "imag"])
+    for j, node in enumerate(item.nodes):
+        h = item.values[:, j]
+        for f, m, p, x, y in zip(item.frequency, np.abs(h), np.angle(h), h.real, h.imag, strict=True):
+            writer.writerow([item.name, item.source, float(f), node, float(m), float(p), float(x), float(y)])
+    return out.getvalue()
+
+
+@pytest.mark.parametrize(("count", "nodes"), [(1, 1), (7, 3000), (5000, 3), (20000, 4), (300, 500)])
+def test_the_quick_csv_is_what_the_csv_module_writes(count: int, nodes: int) -> None:
+    """orjson's numbers, edited where its form is not repr's (10⁻⁵ to 10⁻⁹), a node or many
+    at a time: the same bytes."""
+    from springnet import render
+
+    assert render._quick_floats()  # this orjson writes as the rule says: the quick path is the one tested
+    item = _response(count, nodes, count + nodes)
+    out = io.StringIO()
+    assert list(render.write_frf([item], out, "csv")) == [item]
+    assert out.getvalue() == _csv_module(item)
+
+
+def test_without_the_quick_numbers_the_csv_is_the_same(monkeypatch: pytest.MonkeyPatch) -> None:
+    from springnet import render
+
+    item = _response(300, 4, 1)
+    quick = io.StringIO()
+    list(render.write_frf([item], quick, "csv"))
+    monkeypatch.setattr(render, "_QUICK", [False])
+    plain = io.StringIO()
+    list(render.write_frf([item], plain, "csv"))
+    assert quick.getvalue() == plain.getvalue() == _csv_module(item)
+
+
+def test_a_frequency_response_pickles_with_its_peaks() -> None:
+    import pickle
+
+    from springnet.pipeline import frequency_response
+
+    (result,) = solve_text(isolator(0.02), "f.yaml")
+    response = frequency_response(result, 1.0, 10.0, 50)
+    again = pickle.loads(pickle.dumps(response))
+    assert dict(again.peaks) == dict(response.peaks) and len(again.peaks["mass"]) == 1
+
+
+def test_frf_takes_the_frequency_and_angle_units() -> None:
+    """--frequency-unit and --angle-unit convert the curve's frequencies, the phase and the
+    peaks' frequencies (rpm = 60·Hz, deg = 180/π·rad); the magnitudes stay SI."""
+    base = ["frf", "examples/two-storey.yaml", "--from", "1", "--to", "30", "--points", "40"]
+    si = runner.invoke(app, [*base, "-f", "json"])
+    done = runner.invoke(app, [*base, "-f", "json", "--frequency-unit", "rpm", "--angle-unit", "deg"])
+    assert si.exit_code == 0 and done.exit_code == 0, done.stderr
+    (plain,), (turned,) = json.loads(si.stdout), json.loads(done.stdout)
+    assert turned["frequency"] == pytest.approx([60 * f for f in plain["frequency"]], rel=1e-15)
+    for node in plain["nodes"]:
+        a, b = plain["response"][node], turned["response"][node]
+        assert b["magnitude"] == a["magnitude"] and b["real"] == a["real"]
+        assert b["phase"] == pytest.approx([math.degrees(p) for p in a["phase"]], rel=1e-15)
+        assert [p["frequency"] for p in turned["peaks"][node]] == pytest.approx(
+            [60 * p["frequency"] for p in plain["peaks"][node]], rel=1e-15
+        )
+    assert turned["units"] == {"frequency": "rpm", "phase": "deg", "peaks.frequency": "rpm"}
+    rows = list(
+        csv.reader(io.StringIO(runner.invoke(app, [*base, "--frequency-unit", "rpm", "--angle-unit", "deg"]).stdout))
+    )
+    assert rows[0] == ["name", "source", "frequency[rpm]", "node", "magnitude", "phase[deg]", "real", "imag"]
+    assert float(rows[1][2]) == pytest.approx(60 * plain["frequency"][0], rel=1e-15)
+    table = runner.invoke(app, [*base, "-f", "table", "--frequency-unit", "rpm"], env={"COLUMNS": "200"}).stdout
+    assert "f (rpm)" in table
