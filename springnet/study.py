@@ -53,6 +53,7 @@ from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from typing import Any, cast
 
+from . import parts
 from .errors import InputError, SpringnetError, UnsolvableError
 from .parts import PARTS, TORSION_PARTS
 
@@ -742,6 +743,7 @@ class Model:
         varied, or a k varied that lies at an angle to the motion."""
         from .design import _edge_names, _value_at
         from .parts import Part
+        from .units import cosine as cosine_of
 
         system = self.system
         out: dict[int, _Derived] = {}
@@ -758,7 +760,9 @@ class Model:
                 data = self.variations[name].data()
                 i = _edge_names(data["springs"], "k").index(spring.name)
                 given = part.part == "beam" and _value_at(data, ("springs", i, "beam", "at")) is not None
-                out[slot[1]] = _Derived(cast(Part, part), at_given=given)
+                written = _value_at(data, ("springs", i, "angle"))
+                cosine = cosine_of(written, part.angle) if isinstance(written, str) and part.angle is not None else None
+                out[slot[1]] = _Derived(cast(Part, part), at_given=given, cosine=cosine)
         return out
 
     def _springs(self, samples: dict[str, Any], n: int, hard: Any) -> list[Any]:
@@ -993,15 +997,17 @@ def _ratio(up: Sequence[Any], down: Sequence[Any] = ()) -> Any:
 
     mantissa: Any = 1.0
     exponent: Any = 0
-    for x in up:
-        m, e = np.frexp(x)
-        mantissa, exponent = mantissa * m, exponent + e
-    for x in down:
-        m, e = np.frexp(x)
-        mantissa, exponent = mantissa / m, exponent - e
-    m, e = np.frexp(mantissa)
-    with np.errstate(over="ignore", under="ignore"):  # (inf beyond the floats, as parts gives)
-        return np.ldexp(m, exponent + e)
+    vanished: Any = False  # a factor below rounded to 0: past the floats, as parts says
+    with np.errstate(all="ignore"):
+        for x in up:
+            m, e = np.frexp(x)
+            mantissa, exponent = mantissa * m, exponent + e
+        for x in down:
+            m, e = np.frexp(x)
+            vanished = vanished | (m == 0.0)
+            mantissa, exponent = mantissa / m, exponent - e
+        m, e = np.frexp(mantissa)
+        return np.where(vanished, math.inf, np.ldexp(m, exponent + e))
 
 
 class _Derived:
@@ -1010,12 +1016,13 @@ class _Derived:
     and its angle to the motion (k·cos²θ), over arrays, bit for bit as the loader works
     them out for each sample."""
 
-    def __init__(self, part: Any, at_given: bool) -> None:
+    def __init__(self, part: Any, at_given: bool, cosine: float | None = None) -> None:
         self.kind: str | None = part.part
         self.fields: dict[str, Any] = dict(part.fields)
         self.k = part.k
         self.angle = part.angle
         self.at_given = at_given  # a beam's load point given (else its default, from the length)
+        self.cosine = cosine  # cos θ as the loader takes it from the angle written (else cos θ)
 
     def along(self, given: dict[str, Any], n: int, hard: Any) -> Any:
         """k along the motion from the fields ``given`` (samples; ``k`` for the k itself,
@@ -1035,7 +1042,7 @@ class _Derived:
                 hard |= ~(np.abs(angle) < math.pi / 2)
                 c: Any = np.fromiter((math.cos(x) for x in angle.tolist()), dtype=float, count=len(angle))
             else:
-                c = math.cos(angle)
+                c = math.cos(angle) if self.cosine is None else self.cosine
             out = k * c * c
             hard |= _outside_floats(out, n)
         return out
@@ -1055,8 +1062,7 @@ class _Derived:
             inner = f.get("d_inner", 0.0)
             if "d_inner" in f:
                 hard |= np.broadcast_to(np.asarray(inner) >= d, n)
-            polar = math.pi * (d * d * d * d - inner * inner * inner * inner) / 32.0
-            return G * polar / length
+            return _ratio((G, math.pi, *parts._annulus(d, inner)), (32.0, length))
         # A beam: its second moment of area (given, or its section's), and where the load is.
         section = f.get("section")
         if section == "rectangle":
@@ -1068,8 +1074,7 @@ class _Derived:
         elif section == "tube":
             d, inner = f["d"], f["d_inner"]
             hard |= np.broadcast_to(np.asarray(inner) >= d, n)
-            q = inner / d
-            inertia = _ratio((math.pi, d, d, d, d, 1.0 - q * q * q * q), (64.0,))
+            inertia = _ratio((math.pi, *parts._annulus(d, inner)), (64.0,))
         else:
             inertia = f["I"]
         hard |= _outside_floats(inertia, n)

@@ -229,10 +229,23 @@ def test_the_parts_formulas_over_arrays_are_the_loaders_bit_for_bit(xs: list[flo
         parts.beam(1.0, parts.tube(float(x), float(x) * t), float(y), "cantilever") for x, y in zip(e, f, strict=True)
     ]
     assert [x.hex() for x in k] == [x.hex() for x in expected]
-    shaft = _Derived(Part("k", "shaft", (("G", 1.0), ("d", 1.0), ("length", 1.0)), 1.0), False)
-    small = np.array([1e-3, 0.02, 0.5])  # (the shaft's formula is plain: d⁴ within the floats)
-    k = shaft.along({"G": small * 8e10, "d": small, "length": small * 10}, 3, hard)
-    assert [x.hex() for x in k] == [parts.shaft(x * 8e10, x, x * 10).hex() for x in small.tolist()]
+    shaft = _Derived(Part("k", "shaft", (("G", 1.0), ("d", 1.0), ("d_inner", 0.5), ("length", 1.0)), 1.0), False)
+    k = shaft.along({"G": a, "d": e, "d_inner": e * t, "length": f}, 3, hard)
+    expected = [parts.shaft(float(x), float(y), float(z), float(y) * t) for x, y, z in zip(a, e, f, strict=True)]
+    assert [x.hex() for x in k] == [x.hex() for x in expected]
+
+
+def test_a_factor_below_the_floats_gives_inf_as_the_parts_formulas_do() -> None:
+    # Half of 5e-324 is 0: the load point of a beam that short, and its k past the floats.
+    beam = _Derived(
+        Part("k", "beam", (("support", "simply-supported"), ("E", 1.0), ("I", 1.0), ("length", 1.0)), 1.0), False
+    )
+    hard = np.zeros(2, dtype=bool)
+    k = beam.along({"length": np.array([5e-324, 1.0])}, 2, hard)
+    assert k[0] == parts.beam(1.0, 1.0, 5e-324, "simply-supported") == math.inf and k[1] == parts.beam(
+        1.0, 1.0, 1.0, "simply-supported"
+    )
+    assert hard.tolist() == [True, False]  # (the loader refuses it: built alone, it says why)
 
 
 COIL = """name: sprung
@@ -245,6 +258,7 @@ springs:
   - {name: t, between: [ground, mass], beam: {E: 70 GPa, section: {tube: {d: 10 mm, d_inner: 8 mm}}, length: 1 m,
      support: simply-supported, at: 400 mm}}
   - {name: p, between: [ground, mass], k: 3000, angle: 0.3}
+  - {name: w, between: [ground, mass], k: 5e9, angle: 89.99999 deg}
 """
 
 
@@ -264,6 +278,7 @@ def test_a_parts_fields_are_varied_over_arrays_bit_for_bit() -> None:
         "t.beam.section.tube.d_inner": "uniform(7 mm, 9 mm)",
         "t.beam.at": "normal(400 mm, 2%)",
         "p": "10%",  # a k at an angle
+        "w": "5%",  # at an angle in deg near 90°: cos θ from its complement, as the loader takes it
     }
     assert prepared(spec_of(COIL, vary, samples=10)).evaluation == "vectorised"
     assert check_every_sample(COIL, vary, samples=100) == 0
