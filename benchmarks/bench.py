@@ -3,7 +3,7 @@
     python benchmarks/bench.py            # all cases, best of 5 runs each
     python benchmarks/bench.py --quick    # best of 2
     python benchmarks/bench.py --heavy    # and the 10^6-spring and 10^5-system cases (minutes)
-    python benchmarks/bench.py --only frf # the cases whose label or command says frf
+    python benchmarks/bench.py --only frf # the cases of one command (or whose label has the text)
 
 Writes its generated inputs to benchmarks/data/ (not committed). Each case runs the
 installed ``springnet`` in a fresh process, as a user would, and reports the best wall time
@@ -191,7 +191,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true", help="best of 2 instead of 5")
     parser.add_argument("--heavy", action="store_true", help="also the 10^6-spring grid (a minute or more)")
-    parser.add_argument("--only", metavar="TEXT", help="only the cases whose label or command has TEXT (say, frf)")
+    parser.add_argument("--only", metavar="TEXT", help="only the cases whose label has TEXT, or of that command (frf)")
     args = parser.parse_args()
     repeat = 2 if args.quick else 5
     DATA.mkdir(exist_ok=True)
@@ -285,9 +285,7 @@ def main() -> None:
             ),
         ]
     if args.only is not None:
-        cases, heavy = [
-            [c for c in group if args.only in c[0] or args.only in " ".join(c[1])] for group in (cases, heavy)
-        ]
+        cases, heavy = [[c for c in group if args.only in c[0] or args.only == c[1][1]] for group in (cases, heavy)]
     for label, cmd, target in cases:
         seconds, rss = timed(cmd, repeat)
         rows.append((label, seconds, rss, target))
@@ -299,18 +297,17 @@ def main() -> None:
     print(f"{'case':<{width}}  {'best s':>7}  {'peak MiB':>8}  target")
     for label, seconds, rss, target in rows:
         print(f"{label:<{width}}  {seconds:7.3f}  {rss:8.1f}  {target}")
-    if args.only is not None:
-        if "frf" in args.only:
-            figures = {k: round(v, 3) for k, v in frf_stages(frf_chain).items()}
-            print(f"stages of {frf_chain.name} (in process): {json.dumps(figures)}")
-        return
-    print(f"\nsmall solve / imports: {rows[2][1] / baseline:.2f}× (json), {rows[1][1] / baseline:.2f}× (table)")
-    first, end = first_result(batch)
-    print(f"10^4 systems piped to stdin: first result after {first:.3f} s, last after {end:.3f} s")
-    for path in (big, batch):
-        print(f"stages of {path.name} (in process): {json.dumps({k: round(v, 3) for k, v in stages(path).items()})}")
-    figures = {k: round(v, 3) for k, v in frf_stages(frf_chain).items()}
-    print(f"stages of {frf_chain.name} (in process): {json.dumps(figures)}")
+    if args.only is None:
+        print(f"\nsmall solve / imports: {rows[2][1] / baseline:.2f}× (json), {rows[1][1] / baseline:.2f}× (table)")
+        first, end = first_result(batch)
+        print(f"10^4 systems piped to stdin: first result after {first:.3f} s, last after {end:.3f} s")
+        for path in (big, batch):
+            print(
+                f"stages of {path.name} (in process): {json.dumps({k: round(v, 3) for k, v in stages(path).items()})}"
+            )
+    if args.only is None or args.only == "frf":
+        figures = {k: round(v, 3) for k, v in frf_stages(frf_chain).items()}
+        print(f"stages of {frf_chain.name} (in process): {json.dumps(figures)}")
     loop = calibration()
     print(f"\n{os.cpu_count()} cores, Python {sys.version.split()[0]}; a 10^7-step Python loop took {loop:.2f} s")
 

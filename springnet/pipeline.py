@@ -929,11 +929,15 @@ def frequency_response(
         skipped_at = []
     base = excitation is not None and excitation.kind == "base"
 
+    unit = None if base else _unit_force(nodes, excitation)
+
     def at_omega(w: float) -> Any:
-        steady, _ = _driven(net, nodes, excitation, w / (2.0 * math.pi), unit=True)
         if quantity == "transmissibility":
+            steady, _ = _driven(net, nodes, excitation, w / (2.0 * math.pi), unit=True)
             return steady.displacement if base else np.array([steady.transmitted])
-        return _derived(steady.displacement, w, quantity)
+        # X alone, per unit of the drive (as _driven gives it, without the supports' force).
+        drive = net.ground_stiffness + 1j * w * net.ground_damping if unit is None else unit
+        return _derived(forced.displacement(net, w, drive), w, quantity)
 
     shown = ("supports",) if quantity == "transmissibility" and not base else nodes
     if at is not None:
