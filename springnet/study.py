@@ -65,6 +65,10 @@ PARTITION = 1 << 14
 #: Samples a partition where each is solved alone (several masses, a parameter with no
 #: vectorised path): small enough to share out and to show progress.
 PARTITION_ALONE = 1 << 8
+#: Several masses vectorised, at most this many for partitions of :data:`PARTITION` (more:
+#: each sample's eigenproblem takes a millisecond or so, and partitions of
+#: :data:`PARTITION_ALONE` share out and show progress).
+FEW_MASSES = 10
 #: The most samples a study may ask for: its figures are held in memory (8 bytes a sample
 #: each), so that percentiles are exact.
 MAX_SAMPLES = 10_000_000
@@ -615,8 +619,11 @@ def _model(text: str, file: str, source: str, varied: tuple[Varied, ...]) -> Mod
 
 def size_for(text: str, file: str, source: str, varied: tuple[Varied, ...]) -> int:
     """The partition size of a study of this system and these parameters: :data:`PARTITION`
-    where it is vectorised, :data:`PARTITION_ALONE` where each sample is solved alone."""
-    return PARTITION if _model(text, file, source, varied).vectorised else PARTITION_ALONE
+    where it is vectorised, :data:`PARTITION_ALONE` where each sample is solved alone or
+    costs as much (more than :data:`FEW_MASSES` masses, each an eigenproblem of its own)."""
+    model = _model(text, file, source, varied)
+    few = not model.several or len(model.system.masses) <= FEW_MASSES
+    return PARTITION if model.vectorised and few else PARTITION_ALONE
 
 
 def _stripped(system: Any) -> Any:

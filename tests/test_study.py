@@ -568,6 +568,8 @@ def test_the_partition_size_is_fixed_by_the_system_and_its_parameters() -> None:
     assert spec.partition_size == PARTITION and spec.partitions == 3 and spec.size_of(2) == 40_000 - 2 * 16384
     rod = "kind: compound\nmass: 3\npivot_to_cm: 0.5\ninertia_cm: 0.25\n"
     assert spec_of(rod, {"pivot_to_cm": "5%"}, samples=1000).partition_size == PARTITION_ALONE
+    assert spec_of(chain(10), {"k0": "5%"}, samples=1000).partition_size == PARTITION
+    assert spec_of(chain(11), {"k0": "5%"}, samples=1000).partition_size == PARTITION_ALONE
 
 
 # --- limits --------------------------------------------------------------------------------
