@@ -87,10 +87,11 @@ def least_damping(K: np.ndarray, masses: np.ndarray, C: np.ndarray, low: float, 
 def unmatched(found: list[float], maxima: list[Maximum]) -> tuple[list[Maximum], list[float]]:
     """(the maxima above the rounding with no peak of ``found`` (Hz) by them, the peaks of
     ``found`` by no maximum): by, within the maximum's samples either side, widened by as
-    much again (and by 10⁻⁹ of the frequency)."""
+    much again (and by 10⁻⁸ of the frequency: where a broad top is flat, |H| rounded to
+    ε moves its argmax by ~√ε of its width, and hypothesis found a peak 8e-11 of f off)."""
 
     def by(f: float, m: Maximum) -> bool:
-        slack = (m.high - m.low) + 1e-9 * f
+        slack = (m.high - m.low) + 1e-8 * f
         return m.low - slack <= f <= m.high + slack
 
     missed = [m for m in maxima if m.above_rounding and not any(by(f, m) for f in found)]
