@@ -13,7 +13,7 @@ import math
 from collections import deque
 from collections.abc import Callable, Hashable, Iterable, Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from .errors import RigidBodyError
 from .model import Spring, System
@@ -73,6 +73,17 @@ class Joins:
     idle: tuple[str, ...] = ()
 
 
+def root_of(parent: dict[Any, Any], n: Any) -> Any:
+    """The root of ``n`` in a disjoint-set forest held as ``parent`` (absent: its own
+    root), the path to it compressed on the way."""
+    root = n
+    while parent.get(root, root) != root:
+        root = parent[root]
+    while parent.get(n, n) != root:
+        parent[n], n = root, parent[n]
+    return root
+
+
 def join_rigid(system: System) -> Joins:
     """Join the nodes of each rigid link (``k`` = inf) into one, supports merged into
     :data:`GROUND`.
@@ -91,12 +102,7 @@ def join_rigid(system: System) -> Joins:
     idle: list[str] = []
 
     def find(n: Node) -> Node:
-        root = n
-        while parent.get(root, root) != root:
-            root = parent[root]
-        while parent.get(n, n) != root:
-            parent[n], n = root, parent[n]
-        return root
+        return root_of(parent, n)
 
     def rank(n: Node) -> int:
         return 0 if n is GROUND else 1 if n == mass else 2

@@ -49,7 +49,7 @@ from fractions import Fraction
 from typing import Any
 
 from .errors import FieldError, FreeBodyError, NotSeriesParallelError, SpringnetError, UnsolvableError
-from .graph import GROUND, Node, node_map
+from .graph import GROUND, Node, node_map, root_of
 from .model import Lever, MultiMass, Note, Reduction, Spring, Step, System
 
 #: Coordinates solved exactly (rational arithmetic) up to this many, when the factors hold at
@@ -499,12 +499,7 @@ def _components(
     parent: dict[str, str] = {}
 
     def find(x: str) -> str:
-        root = x
-        while parent.get(root, root) != root:
-            root = parent[root]
-        while parent.get(x, x) != root:
-            parent[x], x = root, parent[x]
-        return root
+        return str(root_of(parent, x))
 
     def inner(n: str) -> bool:
         return n not in terminals and n not in supports
