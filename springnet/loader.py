@@ -10,7 +10,7 @@ from __future__ import annotations
 import difflib
 import math
 import re
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -1776,7 +1776,9 @@ def _stem(file: str) -> str:
 
 
 def iter_systems(
-    text: str | Iterable[str], file: str = "<input>"
+    text: str | Iterable[str],
+    file: str = "<input>",
+    quick: Callable[[yamlio.Document, int], Any] | None = None,
 ) -> Iterator[System | Pendulum | MultiMass | EnergySystem | Failure]:
     """Each system in ``text``, or a :class:`Failure` for each one that cannot be read.
 
@@ -1784,13 +1786,21 @@ def iter_systems(
     document ``systems: [...]`` with a list of them. Systems are numbered in file order
     (``file#1``, ``file#2``, …); a document that is not valid YAML counts as one. ``text`` may be a stream of lines
     (an open file, ``sys.stdin``): each system is then yielded as soon as its document
-    has been read.
+    has been read. ``quick(document, number)``, where given, may take a document's system
+    first: what it gives (not ``None``) is yielded in place of the loaded system
+    (:mod:`springnet.batch`).
     """
     number = 0
     documents = 0
     marked = False  # a '---' seen: the file has documents, all of them empty
     for document in yamlio.iter_documents(text, file):
         documents += 1
+        if quick is not None and document.error is None:
+            made = quick(document, number + 1)
+            if made is not None:
+                number += 1
+                yield made
+                continue
         found = document_systems(document, number)
         if not found and "---" in document.text:
             marked = True

@@ -9,6 +9,7 @@ from typing import Annotated, Any
 
 import typer
 
+from ..batch import quick_options, solve_quickly
 from ..errors import SpringnetError
 from ..loader import iter_systems
 from ..model import EnergySystem, Failure, MultiMass, Outcome, Pendulum
@@ -149,6 +150,9 @@ def solve(
                 lambda text, name: solve_items(counted(iter_systems(text, name), progress, name), options),
                 progress=progress,
             )
+        elif fmt is not Format.table and (chosen is None or chosen.plain) and quick_options(options):
+            # Straight from the data to the JSON object where a system allows (springnet.batch).
+            outcomes = each_file(sources, lambda text, name: solve_quickly(text, name, options))
         else:
             outcomes = each_file(sources, lambda text, name: solve_text(text, name, options))
         if progress is not None:
