@@ -27,6 +27,7 @@ from .yamlio import Document
 
 #: The keys of a system in the common form.
 _KEYS = frozenset(("name", "mass", "ground", "springs"))
+_GROUND = ["ground"]  # the supports when none are named
 _TINY = 2.2250738585072014e-308  # the smallest normal float, as springnet.dynamics has it
 _TWO_PI = 2.0 * math.pi
 _INF = math.inf
@@ -130,6 +131,31 @@ class _Quick:
     def __init__(self, method: str) -> None:
         self.method = method
         self.shapes: dict[tuple[Any, ...], _Shape | None] = {}
+        self.grounds: dict[tuple[Any, ...], tuple[str, ...]] = {}  # ground: lists of names, as read
+
+    def _ground(self, sub: _Document, data: dict[str, Any]) -> tuple[str, ...] | None:
+        """The supports as the loader reads them (``None`` where it refuses them); a list
+        of names read once a run."""
+        given = data.get("ground", _GROUND)
+        key = None
+        if type(given) is list and len(given) <= 8:
+            try:
+                key = tuple(given)
+                ground = self.grounds.get(key)
+            except TypeError:  # a list or mapping in the list: the loader says what is wrong
+                key = ground = None
+            if ground is not None:
+                return ground
+        try:
+            ground = _ground(sub, data)
+        except SpringnetError:
+            return None
+        if key is not None and all(type(g) is str for g in key):
+            # (only a list equal to this one finds it again: the same names, as a name equals no number)
+            if len(self.grounds) >= _PLANS_KEPT:
+                self.grounds.clear()
+            self.grounds[key] = ground
+        return ground
 
     def __call__(self, document: Document, number: int) -> Solved | None:
         data = document.data
@@ -150,11 +176,8 @@ class _Quick:
         items = data.get("springs")
         if type(items) is not list or not 0 < len(items) <= PLAN_MAX_SPRINGS:
             return None
-        try:
-            ground = _ground(sub, data)
-        except SpringnetError:
-            return None
-        if "mass" in ground:
+        ground = self._ground(sub, data)
+        if ground is None or "mass" in ground:
             return None
         # The short form [a, b, k] throughout, checked here as the loader checks it; any
         # other by the loader's own reading of springs.

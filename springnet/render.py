@@ -90,38 +90,44 @@ def _put(out: IO[str], record: JSONRecord, raw: IO[bytes] | None, before: str = 
         out.write(before + data.decode() + after)
 
 
-def write_json(records: Iterable[tuple[T, JSONRecord]], out: IO[str]) -> Iterator[T]:
+def write_json(records: Iterable[tuple[T, JSONRecord]], out: IO[str], *, each: bool = True) -> Iterator[T]:
     """One JSON array of the records' objects: opened before the first, each written as it
     comes, closed after the last. ``records`` are (item, its object); each item is passed
-    on once its object is written."""
+    on once its object is written. With ``each``, ``out`` is flushed after each object;
+    without, at the end (and wherever the caller flushes it: before it waits for input)."""
     raw = _bytes_of(out)
     before = "\n  "
     out.write("[")
     for item, record in records:
         _put(out, record, raw, before)
         before = ",\n  "
-        out.flush()
+        if each:
+            out.flush()
         yield item
         del item, record  # not held while the next is made
     out.write("]\n" if before == "\n  " else "\n]\n")
     out.flush()
 
 
-def write_ndjson(records: Iterable[tuple[T, JSONRecord]], out: IO[str]) -> Iterator[T]:
-    """One JSON object a line, flushed as each comes. ``records`` are (item, its object);
-    each item is passed on once its object is written."""
+def write_ndjson(records: Iterable[tuple[T, JSONRecord]], out: IO[str], *, each: bool = True) -> Iterator[T]:
+    """One JSON object a line, flushed as each comes (``each``: as in :func:`write_json`).
+    ``records`` are (item, its object); each item is passed on once its object is written."""
     raw = _bytes_of(out)
     for item, record in records:
         _put(out, record, raw, after="\n")
-        out.flush()
+        if each:
+            out.flush()
         yield item
         del item, record
     out.flush()
 
 
-def write_csv(records: Iterable[tuple[T, CSVRecord]], out: IO[str], header: Sequence[str]) -> Iterator[T]:
+def write_csv(
+    records: Iterable[tuple[T, CSVRecord]], out: IO[str], header: Sequence[str], *, each: bool = True
+) -> Iterator[T]:
     """A header, then each record's rows as it comes. ``records`` are (item, its rows); each
-    item is passed on once its rows are written (an item may have none, or many)."""
+    item is passed on once its rows are written (an item may have none, or many); ``out``
+    is flushed after each with ``each`` (as in :func:`write_json`)."""
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(header)
     for item, rows in records:
@@ -132,7 +138,8 @@ def write_csv(records: Iterable[tuple[T, CSVRecord]], out: IO[str], header: Sequ
                 out.write(chunk)
         else:
             writer.writerows(rows)
-        out.flush()
+        if each:
+            out.flush()
         yield item
         del item, rows
     out.flush()
@@ -779,19 +786,22 @@ def render(
     max_steps: int | None = DEFAULT_MAX_STEPS,
     units: Any = None,
     matrices: bool = False,
+    each: bool = True,
 ) -> Iterator[Outcome]:
     """Write ``outcomes`` to ``out`` in format ``fmt``, passing each one on as it is written.
 
     ``units`` (a :class:`springnet.units.OutputUnits`) converts what is written; without
     it, everything is in SI. A result that cannot be written in them is passed on as a
     failure. ``matrices``: several-mass results carry their K, M and C (JSON formats).
+    JSON, NDJSON and CSV flush ``out`` after each result, or with ``each=False`` only at
+    the end (the caller flushes it when it waits for input: see :func:`write_json`).
     """
     if fmt == "table":
         checked = outcomes if _si(units) else (writable(o, units) for o in outcomes)
         return write_table(checked, out, lambda held: _draw_results(held, out, terminal, max_steps, units))
     if fmt == "csv":
-        return write_csv(_records(outcomes, fmt, units), out, _csv_header(units))
-    return JSON_WRITERS[fmt](_records(outcomes, fmt, units, matrices), out)
+        return write_csv(_records(outcomes, fmt, units), out, _csv_header(units), each=each)
+    return JSON_WRITERS[fmt](_records(outcomes, fmt, units, matrices), out, each=each)
 
 
 # The modes of several-mass systems (and the one mode of a one-mass system).

@@ -87,7 +87,8 @@ def documents(draw: st.DrawFn, shape: tuple[list[tuple[str, str]], list[str]], n
     bad = draw(st.sampled_from([None] * 12 + ["mass", *range(len(edges))]))
     lines.append(f"mass: {_scalar(draw(refused if bad == 'mass' else numbers))}")
     if len(supports) > 1 or draw(st.booleans()):
-        lines.append(f"ground: [{', '.join(supports)}]")
+        odd = draw(st.sampled_from([None] * 12 + ["[x]", "1", "{a: 1}", '""', "mass"]))  # refused, or a number
+        lines.append(f"ground: [{', '.join(supports if odd is None else [*supports, odd])}]")
     extra = draw(st.sampled_from([""] * 6 + ["gravity: 9.81", "kind: translational", "force: 2.0", "dampers: []"]))
     if extra:
         lines.append(extra)

@@ -73,17 +73,23 @@ T = TypeVar("T")
 
 
 def each_file(
-    files: list[str], job: Callable[[Any, str], Iterable[T]], *, stream: bool = True, progress: Any = None
+    files: list[str],
+    job: Callable[[Any, str], Iterable[T]],
+    *,
+    stream: bool = True,
+    progress: Any = None,
+    waiting: Callable[[], None] | None = None,
 ) -> Iterator[T | Failure]:
     """``job(text, name)`` over each file; an unreadable file is a failure of its own.
 
     With ``stream``, ``text`` is the file's text in blocks as it is read (``job`` takes
     either), so that a pipe's systems are solved as they arrive, in memory that does not
-    grow; without it, the whole text. ``progress`` (a ProgressCount) hears of the bytes read.
+    grow; without it, the whole text. ``progress`` (a ProgressCount) hears of the bytes read;
+    ``waiting()`` is called before each block is read (what may wait for a pipe's writer).
     """
     for path in files:
         try:
-            name, text = _lines(path, progress) if stream else read_whole(path, progress)
+            name, text = _lines(path, progress, waiting) if stream else read_whole(path, progress)
         except SpringnetError as exc:
             yield Failure(name=None, source=path, error=exc)
             continue
@@ -93,7 +99,7 @@ def each_file(
             yield Failure(name=None, source=name, error=exc)
 
 
-def _lines(path: str, progress: Any = None) -> tuple[str, Iterator[str]]:
+def _lines(path: str, progress: Any = None, waiting: Callable[[], None] | None = None) -> tuple[str, Iterator[str]]:
     """(source name, the text in blocks as it is read) of a file, or of standard input.
 
     Nothing is held but the document being read, so a batch of any length runs in the
@@ -102,21 +108,34 @@ def _lines(path: str, progress: Any = None) -> tuple[str, Iterator[str]]:
     """
     read = progress.read if progress is not None else None
     if path == STDIN:
-        return "<stdin>", _decoded(_stdin(), "<stdin>", close=False, read=read)
-    return path, _decoded(_open(path), path, close=True, read=read)
+        return "<stdin>", _decoded(_stdin(), "<stdin>", close=False, read=read, waiting=waiting)
+    return path, _decoded(_open(path), path, close=True, read=read, waiting=waiting)
 
 
 #: Bytes read at a time: whatever has arrived, up to this.
 BLOCK = 1 << 16
 
 
-def _decoded(raw: IO[bytes], name: str, *, close: bool, read: Callable[[int], None] | None = None) -> Iterator[str]:
+def _decoded(
+    raw: IO[bytes],
+    name: str,
+    *,
+    close: bool,
+    read: Callable[[int], None] | None = None,
+    waiting: Callable[[], None] | None = None,
+) -> Iterator[str]:
     """The text of ``raw`` in blocks, each as soon as it arrives (``read1``: what a pipe
-    has), each block's size told to ``read``; ``raw`` is closed at the end if ``close``."""
+    has), each block's size told to ``read``, ``waiting()`` called before each is read;
+    ``raw`` is closed at the end if ``close``."""
     decoder = codecs.getincrementaldecoder("utf-8")("surrogateescape")
     take = getattr(raw, "read1", raw.read)
     try:
-        while block := take(BLOCK):
+        while True:
+            if waiting is not None:
+                waiting()
+            block = take(BLOCK)
+            if not block:
+                break
             if read is not None:
                 read(len(block))
             yield decoder.decode(block)

@@ -133,6 +133,11 @@ def solve(
         _solve_on(jobs, sources, options, fmt.value, chosen, output)
     with output_to(output, sources) as out:
         progress = ProgressCount(PROGRESS_AFTER, size_of(sources)) if shows_progress(out) else None
+        # Streamed results are flushed whenever springnet is about to wait for input, and at
+        # the end, not one by one (a write a system): a pipe's reader still has each result
+        # before springnet waits for the next document. On a terminal, each as it comes.
+        each = jobs > 1 or is_terminal(out)
+        waiting = None if each else out.flush
         outcomes: Iterable[Outcome]
         if jobs > 1:
             from ..parallel import solve_parallel
@@ -149,12 +154,13 @@ def solve(
                 sources,
                 lambda text, name: solve_items(counted(iter_systems(text, name), progress, name), options),
                 progress=progress,
+                waiting=waiting,
             )
         elif fmt is not Format.table and (chosen is None or chosen.plain) and quick_options(options):
             # Straight from the data to the JSON object where a system allows (springnet.batch).
-            outcomes = each_file(sources, lambda text, name: solve_quickly(text, name, options))
+            outcomes = each_file(sources, lambda text, name: solve_quickly(text, name, options), waiting=waiting)
         else:
-            outcomes = each_file(sources, lambda text, name: solve_text(text, name, options))
+            outcomes = each_file(sources, lambda text, name: solve_text(text, name, options), waiting=waiting)
         if progress is not None:
             outcomes = counting(outcomes, progress)
         written = render(
@@ -165,6 +171,7 @@ def solve(
             max_steps=None if all_steps else DEFAULT_MAX_STEPS,
             units=chosen,
             matrices=matrices,
+            each=each,
         )
         code = report_quietly(written)
     raise typer.Exit(code)
