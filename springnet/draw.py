@@ -340,7 +340,7 @@ def draw(results: list[Result | ModalResult], out: IO[bytes], fmt: str = "svg", 
                 f"{r.name}: condensation to K between {len(r.condensation.nodes)} masses ({r.condensation.method})"
             )
         else:
-            stages = _stages(r.system, r.reduction.steps if r.reduction else ())
+            stages = _stages(r.system, tuple(r.reduction.steps) if r.reduction else ())
             heading = f"{r.name}: reduction to keq = {r.reduction.keq:.6g} {unit}" if r.reduction else r.name
         blocks = _blocks(r.system)
         supports = {fixed_name(_network(r.system))}

@@ -34,16 +34,18 @@ is linear in the springs whatever their shape.
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from collections import defaultdict
+from collections.abc import Iterator, Sequence
 from itertools import chain, count, islice
 from operator import itemgetter
-from typing import Any
+from typing import Any, overload
 
 import numpy as np
 
 from .errors import FreeBodyError, UnsolvableError
 from .graph import GROUND, Node, join_rigid
-from .model import Reduction, Step, System
+from .model import Reduction, SpringTable, Step, System, step_dicts
 
 #: Rounds are abandoned for the walk once they have touched this many times the springs.
 WORK_LIMIT = 24
@@ -59,15 +61,67 @@ class _Abandon(Exception):
     """The rounds stopped paying: the walk takes the network."""
 
 
-def _names_block(namer: Any, prefix: str, count: int) -> list[str]:
-    """The next ``count`` names of ``prefix`` from a :class:`springnet.reduce._Namer`."""
-    taken = namer._taken
-    start = namer._count[prefix]
-    names = [f"{prefix}{i}" for i in range(start + 1, start + count + 1)]
-    if not taken or not any(name in taken for name in names):
-        namer._count[prefix] = start + count
-        return names
-    return [namer.next(prefix) for _ in range(count)]
+class _Results:
+    """The results' names in the order they were made: runs of a prefix and consecutive
+    numbers (P1, P2, …, from a :class:`springnet.reduce._Namer`), kept as (prefix, first
+    number, count) and written out only when asked for; a run the input's names break
+    into is a list of its names."""
+
+    __slots__ = ("runs", "size", "starts")
+
+    def __init__(self) -> None:
+        self.runs: list[tuple[str, int, int] | list[str]] = []
+        self.starts: list[int] = []  # each run's first position
+        self.size = 0
+
+    def add(self, namer: Any, prefix: str, count: int) -> None:
+        """The next ``count`` names of ``prefix`` from ``namer``."""
+        taken = namer._taken
+        start = namer._count[prefix]
+        if not taken or not any(f"{prefix}{i}" in taken for i in range(start + 1, start + count + 1)):
+            namer._count[prefix] = start + count
+            run: tuple[str, int, int] | list[str] = (prefix, start + 1, count)
+        else:
+            run = [namer.next(prefix) for _ in range(count)]
+        self.starts.append(self.size)
+        self.runs.append(run)
+        self.size += count
+
+    def __len__(self) -> int:
+        return self.size
+
+    def __getitem__(self, i: int) -> str:
+        j = bisect_right(self.starts, i) - 1
+        run, at = self.runs[j], i - self.starts[j]
+        return run[at] if isinstance(run, list) else f"{run[0]}{run[1] + at}"
+
+    def tolist(self) -> list[str]:
+        out: list[str] = []
+        for run in self.runs:
+            out += run if isinstance(run, list) else [f"{run[0]}{i}" for i in range(run[1], run[1] + run[2])]
+        return out
+
+    def coded(self) -> list[Any] | None:
+        """Each name's JSON text without its quotes, as NumPy bytes a run (see :meth:`_Names.coded`)."""
+        import orjson
+
+        parts = []
+        for run in self.runs:
+            if isinstance(run, list):
+                coded = orjson.dumps(run)[2:-2].split(b'","')
+                if max(map(len, coded)) > _WIDE_NAME:
+                    return None
+                parts.append(np.array(coded))
+            elif run[2]:
+                parts.append(_numbered(run[0], run[1], run[2]))
+        return parts
+
+
+def _numbered(prefix: str, first: int, count: int) -> Any:
+    """prefix + first, prefix + (first + 1), …: ``count`` names as NumPy bytes (their JSON
+    text, for a prefix JSON writes as it is)."""
+    last = first + count - 1  # (as wide as the longest number: astype("S") alone makes 21 bytes of each)
+    return np.strings.add(prefix.encode(), np.arange(first, last + 1).astype(f"S{len(str(last))}"))
 
 
 def _mix(ids: Any) -> Any:
@@ -117,6 +171,104 @@ def _group_sums(k: Any, starts: Any, sizes: Any) -> Any:
     return total
 
 
+def first_seen(names: list[str]) -> tuple[list[str], Any]:
+    """Each distinct name of ``names`` once, in order of first appearance, and the index of
+    each name among those. Short ASCII names (most node names) are told apart by NumPy, as
+    8 or 16 bytes each: sorting them is quicker than a dict look-up a name, 10^6 distinct
+    strings missing the cache in turn."""
+    n = len(names)
+    try:
+        raw = np.array(names, dtype="S") if n else None
+    except UnicodeEncodeError:  # not ASCII: a dict, as below
+        raw = None
+    if raw is not None and raw.dtype.itemsize <= 16:
+        # Padded with NULs, which no name holds: two names are equal when their bytes are.
+        new = np.empty(n, dtype=bool)
+        new[0] = True
+        if raw.dtype.itemsize > 8:  # two words a name
+            words = raw.astype("S16").view(">u8").reshape(n, 2)
+            order = np.lexsort((words[:, 1], words[:, 0]))
+            ordered = words[order]
+            np.any(ordered[1:] != ordered[:-1], axis=1, out=new[1:])
+        else:
+            keys = raw.astype("S8").view(">u8")
+            order = np.argsort(keys)  # equal names in any order: each one's first place is found below
+            ordered = keys[order]
+            np.not_equal(ordered[1:], ordered[:-1], out=new[1:])
+        del raw, ordered
+        starts = np.flatnonzero(new)
+        first = np.minimum.reduceat(order, starts)  # each distinct name's first place
+        by_first = np.argsort(first)
+        rank = np.empty(len(first), dtype=np.int64)
+        rank[by_first] = np.arange(len(first))
+        index = np.empty(n, dtype=np.int64)
+        index[order] = rank[np.cumsum(new) - 1]
+        return [names[i] for i in first[by_first].tolist()], index
+    ids: defaultdict[str, int] = defaultdict(count().__next__)
+    index = np.fromiter(map(ids.__getitem__, names), np.int64, n)
+    return list(ids), index
+
+
+class _Names(Sequence[str]):
+    """The names of a reduction's springs by id: the inputs' (k1, k2, … when ``inputs`` is
+    their count: a :class:`springnet.model.SpringTable`'s), then the results'."""
+
+    __slots__ = ("_inputs", "_results", "_size")
+
+    def __init__(self, inputs: Sequence[str] | int, results: _Results) -> None:
+        self._inputs = inputs
+        self._results = results
+        self._size = inputs if isinstance(inputs, int) else len(inputs)
+
+    def __len__(self) -> int:
+        return self._size + len(self._results)
+
+    @overload
+    def __getitem__(self, index: int) -> str: ...
+
+    @overload
+    def __getitem__(self, index: slice) -> list[str]: ...
+
+    def __getitem__(self, index: int | slice) -> str | list[str]:
+        if isinstance(index, slice):
+            return self.tolist()[index]
+        if index < 0:
+            index += len(self)
+        if index >= self._size:
+            return self._results[index - self._size]
+        inputs = self._inputs
+        return f"k{index + 1}" if isinstance(inputs, int) else inputs[index]
+
+    def tolist(self) -> list[str]:
+        inputs = self._inputs
+        given = [f"k{i}" for i in range(1, inputs + 1)] if isinstance(inputs, int) else list(inputs)
+        return given + self._results.tolist()
+
+    def coded(self) -> Any:
+        """Each name's JSON text (without its quotes), as NumPy bytes; ``None`` when a name
+        is too long for a fixed width to be worth it (or NumPy is older than 2.0, which
+        has no string functions)."""
+        import orjson
+
+        if not hasattr(np, "strings"):
+            return None
+        inputs = self._inputs
+        parts = []
+        if isinstance(inputs, int):  # k1, k2, …: made by NumPy
+            if inputs:
+                parts.append(_numbered("k", 1, inputs))
+        elif len(inputs):
+            coded = orjson.dumps(list(inputs))[2:-2].split(b'","')
+            if max(map(len, coded)) > _WIDE_NAME:
+                return None
+            parts.append(np.array(coded))
+        results = self._results.coded()
+        if results is None:
+            return None
+        parts += results
+        return np.concatenate(parts) if parts else np.zeros(0, dtype="S1")
+
+
 class _Rounds:
     """The network as arrays and the steps recorded so far."""
 
@@ -126,21 +278,32 @@ class _Rounds:
         springs = system.springs
         self.system = system
         self.inputs = n = len(springs)
-        names = tuple(map(itemgetter(0), springs))
-        self.input_names: tuple[str, ...] = names
-        self.namer = _Namer(names)
-        k = np.fromiter(map(itemgetter(3), springs), dtype=np.float64, count=n)
         self.rigid_steps: list[Step] = []
         self.idle: tuple[str, ...] = ()
-        # Node ids: every support 0, the mass 1, the others by first appearance. One pass
-        # over both ends, each spring's two names looked up while they are in the cache.
-        ids: defaultdict[Node, int] = defaultdict(count(2).__next__)
-        ids.update(dict.fromkeys(system.ground, 0))
-        ids[system.mass_node] = 1
-        fixed = len(ids)
-        ends = np.fromiter(map(ids.__getitem__, chain.from_iterable(map(itemgetter(1, 2), springs))), np.int64, 2 * n)
+        nodes: list[Node]
+        self.input_names: Sequence[str]
+        if isinstance(springs, SpringTable):  # the loader's columns, names k1, k2, … by position
+            self.input_names = _Names(n, _Results())
+            self.namer = _Namer(())  # (no kN is a result's name)
+            k = springs.k
+            ends, nodes = self._ids(springs, system)
+            id_of = {node: i for i, node in enumerate(nodes)}.__getitem__  # (rigid links alone need it)
+        else:
+            names = tuple(map(itemgetter(0), springs))
+            self.input_names = names
+            self.namer = _Namer(names)
+            k = np.fromiter(map(itemgetter(3), springs), dtype=np.float64, count=n)
+            # Node ids: every support 0, the mass 1, the others by first appearance. One pass
+            # over both ends, each spring's two names looked up while they are in the cache.
+            ids: defaultdict[Node, int] = defaultdict(count(2).__next__)
+            ids.update(dict.fromkeys(system.ground, 0))
+            ids[system.mass_node] = 1
+            fixed = len(ids)
+            get = ids.__getitem__
+            ends = np.fromiter(map(get, chain.from_iterable(map(itemgetter(1, 2), springs))), np.int64, 2 * n)
+            nodes = [GROUND, system.mass_node, *islice(ids, fixed, None)]
+            id_of = get
         a, b = ends[0::2], ends[1::2]
-        nodes: list[Node] = [GROUND, system.mass_node, *islice(ids, fixed, None)]
         self.nodes = nodes
         name = np.arange(len(springs), dtype=np.int64)
         rigid = np.isinf(k)
@@ -150,7 +313,7 @@ class _Rounds:
             self.idle = joins.idle
             where = np.arange(len(nodes), dtype=np.int64)
             for node, into in joins.where.items():
-                where[0 if node is GROUND else ids[node]] = 0 if into is GROUND else ids[into]
+                where[0 if node is GROUND else id_of(node)] = 0 if into is GROUND else id_of(into)
             a, b = where[a], where[b]
             keep = ~rigid
             a, b, k, name = a[keep], b[keep], k[keep], name[keep]
@@ -161,17 +324,35 @@ class _Rounds:
         self.count = len(nodes)
         self.prio = _mix(np.arange(self.count, dtype=np.int64))
         # Results: name ids from ``inputs`` on; their names; each step chunk.
-        self.result_names: list[str] = []
+        self.result_names = _Results()
         self.chunks: list[tuple[int, Any, Any, Any, Any]] = []  # rule, results, members, offsets, k
         self.parent_of: list[tuple[Any, Any]] = []  # (member ids, result ids) for unused leaves
         self.work = 0
         self.fresh: Any = None
 
+    @staticmethod
+    def _ids(table: SpringTable, system: System) -> tuple[Any, list[Node]]:
+        """The ends of a table's springs as node ids (as the look-ups below number them:
+        the supports 0, the mass 1, the others by first appearance), and the nodes by id."""
+        supports = set(system.ground)
+        mass = system.mass_node
+        kind = np.fromiter((0 if x in supports else 1 if x == mass else 2 for x in table.nodes), np.int8)
+        other = kind == 2
+        remap = np.where(other, 1 + np.cumsum(other), kind.astype(np.int64))
+        nodes: list[Node] = [GROUND, mass, *(x for x, o in zip(table.nodes, other.tolist(), strict=True) if o)]
+        return remap[table.ends], nodes
+
+    @property
+    def names(self) -> _Names:
+        """Every spring's name by id: the inputs', then the results'."""
+        inputs = self.input_names
+        return _Names(inputs._size if isinstance(inputs, _Names) else inputs, self.result_names)
+
     # -- the rules ---------------------------------------------------------------------
 
     def _new(self, prefix: str, count: int) -> Any:
         start = self.inputs + len(self.result_names)
-        self.result_names += _names_block(self.namer, prefix, count)
+        self.result_names.add(self.namer, prefix, count)
         return np.arange(start, start + count, dtype=np.int64)
 
     def parallel(self, fresh: Any = None) -> int:
@@ -350,28 +531,9 @@ class _Rounds:
 
     # -- the result --------------------------------------------------------------------
 
-    def steps(self) -> list[Step]:
-        names = np.array([*self.input_names, *self.result_names], dtype=object)
-        new = tuple.__new__
-        steps = list(self.rigid_steps)
-        for rule, results, members, offsets, ks in self.chunks:
-            label = _RULES[rule]
-            kk = ks.tolist()
-            if rule == _DEAD:
-                steps += [new(Step, (label, (n,), None, k)) for n, k in zip(names[members].tolist(), kk, strict=True)]
-            elif rule == _SERIES:
-                pairs = names[members].reshape(-1, 2).tolist()
-                outs = names[results].tolist()
-                steps += [new(Step, (label, tuple(p), r, k)) for p, r, k in zip(pairs, outs, kk, strict=True)]
-            else:
-                flat = names[members].tolist()
-                cuts = offsets.tolist()
-                outs = names[results].tolist()
-                steps += [
-                    new(Step, (label, tuple(flat[i:j]), r, k))
-                    for i, j, r, k in zip(cuts[:-1], cuts[1:], outs, kk, strict=True)
-                ]
-        return steps
+    def steps(self, tail: tuple[Step, ...] = ()) -> StepArrays:
+        """The steps recorded, as arrays (``tail``: steps after them, the nodal one)."""
+        return StepArrays(self.rigid_steps, self.names, self.chunks, tail)
 
     def unused(self) -> tuple[str, ...]:
         """The input springs inside the dropped springs, in input order."""
@@ -395,6 +557,203 @@ class _Rounds:
             leaves = np.union1d(leaves, [i for i, n in enumerate(self.input_names) if n in idle])
         names = self.input_names
         return tuple(names[i] for i in leaves.tolist())
+
+
+#: Chunks of steps: (rule, result ids, member ids, offsets of the members of each step
+#: (parallel steps) or None, each step's k), the ids indexing the names.
+_Chunk = tuple[int, Any, Any, Any, Any]
+
+
+class StepArrays(Sequence[Step]):
+    """A reduction's steps as the engine records them, arrays a round: a sequence of
+    :class:`Step`, each made only when it is asked for, equal to the tuple of the same steps.
+
+    ``head`` (rigid links) and ``tail`` (the nodal step) are steps; between them, the
+    rounds' chunks. :meth:`dicts` gives the steps' JSON objects and :meth:`json_bytes` their
+    JSON, from the arrays (a 10^6-spring network's 0.85·10^6 steps go to JSON without a
+    Step or a dict made for each).
+    """
+
+    __slots__ = ("_chunks", "_head", "_names", "_sizes", "_tail")
+
+    def __init__(self, head: Sequence[Step], names: _Names, chunks: list[_Chunk], tail: Sequence[Step] = ()):
+        self._head = tuple(head)
+        self._names = names
+        self._chunks = chunks
+        self._tail = tuple(tail)
+        self._sizes = [len(ks) for *_, ks in chunks]
+
+    def __len__(self) -> int:
+        return len(self._head) + sum(self._sizes) + len(self._tail)
+
+    def _made(self, chunk: _Chunk, start: int = 0, stop: int | None = None) -> list[Step]:
+        """The steps ``start:stop`` of ``chunk``."""
+        rule, results, members, offsets, ks = chunk
+        stop = len(ks) if stop is None else stop
+        label = _RULES[rule]
+        names = self._names
+        kk = ks[start:stop].tolist()
+        new = tuple.__new__
+        if rule == _DEAD:
+            dropped = members[start:stop].tolist()
+            return [new(Step, (label, (names[n],), None, k)) for n, k in zip(dropped, kk, strict=True)]
+        outs = [names[r] for r in results[start:stop].tolist()]
+        if rule == _SERIES:
+            ids = members[2 * start : 2 * stop].tolist()
+            return [
+                new(Step, (label, (names[x], names[y]), r, k))
+                for x, y, r, k in zip(ids[0::2], ids[1::2], outs, kk, strict=True)
+            ]
+        cuts = offsets[start : stop + 1].tolist()
+        flat = [names[m] for m in members[cuts[0] : cuts[-1]].tolist()]
+        base = cuts[0]
+        return [
+            new(Step, (label, tuple(flat[i - base : j - base]), r, k))
+            for i, j, r, k in zip(cuts[:-1], cuts[1:], outs, kk, strict=True)
+        ]
+
+    def __iter__(self) -> Iterator[Step]:
+        yield from self._head
+        for chunk in self._chunks:
+            yield from self._made(chunk)
+        yield from self._tail
+
+    @overload
+    def __getitem__(self, index: int) -> Step: ...
+
+    @overload
+    def __getitem__(self, index: slice) -> tuple[Step, ...]: ...
+
+    def __getitem__(self, index: int | slice) -> Step | tuple[Step, ...]:
+        n = len(self)
+        if isinstance(index, slice):
+            start, stop, step = index.indices(n)
+            if step != 1:
+                return tuple(self)[index]
+            return tuple(islice(self._from(start), max(stop - start, 0)))
+        i = index + n if index < 0 else index
+        if not 0 <= i < n:
+            raise IndexError("step index out of range")
+        return next(self._from(i))
+
+    def _from(self, i: int) -> Iterator[Step]:
+        """The steps from position ``i`` on."""
+        head = self._head
+        if i < len(head):
+            yield from head[i:]
+            i = 0
+        else:
+            i -= len(head)
+        for chunk, size in zip(self._chunks, self._sizes, strict=True):
+            if i >= size:
+                i -= size
+                continue
+            for start in range(i, size, 4096):  # made a few thousand at a time
+                yield from self._made(chunk, start, min(start + 4096, size))
+            i = 0
+        yield from self._tail[i:]
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, (tuple, StepArrays)):
+            return len(self) == len(other) and tuple(self) == tuple(other)
+        return NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(tuple(self))
+
+    def __add__(self, other: tuple[Step, ...]) -> tuple[Step, ...]:
+        return (*self, *other)
+
+    def __repr__(self) -> str:
+        return f"<{len(self)} reduction steps>"
+
+    def dicts(self) -> list[dict[str, Any]]:
+        """The steps' JSON objects, as :func:`springnet.model.step_dicts` makes them."""
+        names = np.array(self._names.tolist(), dtype=object)
+        out = step_dicts(self._head)
+        for rule, results, members, offsets, ks in self._chunks:
+            label = _RULES[rule]
+            kk = ks.tolist()
+            if rule == _DEAD:
+                out += [
+                    {"rule": label, "springs": (n,), "result": None, "k": k}
+                    for n, k in zip(names[members].tolist(), kk, strict=True)
+                ]
+                continue
+            outs = names[results].tolist()
+            if rule == _SERIES:
+                flat = names[members].tolist()
+                out += [
+                    {"rule": label, "springs": (x, y), "result": r, "k": k}
+                    for x, y, r, k in zip(flat[0::2], flat[1::2], outs, kk, strict=True)
+                ]
+                continue
+            flat = names[members].tolist()
+            cuts = offsets.tolist()
+            out += [
+                {"rule": label, "springs": tuple(flat[i:j]), "result": r, "k": k}
+                for i, j, r, k in zip(cuts[:-1], cuts[1:], outs, kk, strict=True)
+            ]
+        return out + step_dicts(self._tail)
+
+    def json_bytes(self) -> bytes:
+        """The steps' JSON array, byte for byte what orjson writes of :meth:`dicts`: each
+        chunk's objects put together from its arrays (names and numbers encoded by orjson,
+        once each; the objects by NumPy's string functions, on fixed-width bytes)."""
+        import orjson
+
+        coded = self._names.coded()
+        if coded is None:  # a long name: fixed widths would waste memory
+            return orjson.dumps(self.dicts())
+        parts = [orjson.dumps(step_dicts(self._head))[1:-1]] if self._head else []
+        for chunk in self._chunks:
+            if len(chunk[4]):
+                parts.append(b",".join(self._records(chunk, coded)))
+        if self._tail:
+            parts.append(orjson.dumps(step_dicts(self._tail))[1:-1])
+        return b"[" + b",".join(parts) + b"]"
+
+    @staticmethod
+    def _records(chunk: _Chunk, coded: Any) -> list[bytes]:
+        """Each step's JSON object of ``chunk`` (``coded``: each name's JSON, unquoted)."""
+        import orjson
+
+        add = np.strings.add
+        rule, results, members, offsets, ks = chunk
+        numbers = np.array(orjson.dumps(ks.tolist())[1:-1].split(b","))
+        if rule == _DEAD:
+            head = add(b'{"rule":"dead-end","springs":["', coded[members])
+            return add(add(add(head, b'"],"result":null,"k":'), numbers), b"}").tolist()
+        big: list[int] = []
+        if rule == _SERIES:
+            springs = add(add(coded[members[0::2]], b'","'), coded[members[1::2]])
+        else:  # each group's members joined, a member a round, for the groups that have one more
+            lead, sizes = offsets[:-1], np.diff(offsets)
+            springs = coded[members[lead]]
+            for j in range(1, min(int(sizes.max()), _VECTOR_MEMBERS)):
+                on = np.flatnonzero(sizes > j)
+                more = add(add(springs[on], b'","'), coded[members[lead[on] + j]])
+                if more.dtype.itemsize > springs.dtype.itemsize:
+                    springs = springs.astype(more.dtype)
+                springs[on] = more
+            big = np.flatnonzero(sizes > _VECTOR_MEMBERS).tolist()
+        label = _RULES[rule].encode()
+        head = add(add(b'{"rule":"' + label + b'","springs":["', springs), b'"],"result":"')
+        records: list[bytes] = add(add(add(add(head, coded[results]), b'","k":'), numbers), b"}").tolist()
+        for g in big:  # longer groups: their objects made one at a time
+            joined = b'","'.join(coded[members[offsets[g] : offsets[g + 1]]].tolist())
+            records[g] = b'{"rule":"parallel","springs":["%b"],"result":"%b","k":%b}' % (
+                joined,
+                coded[results[g]],
+                numbers[g],
+            )
+        return records
+
+
+#: Names longer than this (in JSON) are not put in fixed-width arrays.
+_WIDE_NAME = 64
+#: Parallel groups of up to this many springs have their JSON made by NumPy.
+_VECTOR_MEMBERS = 8
 
 
 def main_block(n: int, a: Any, b: Any) -> Any:
@@ -479,12 +838,10 @@ def reduce_arrays(system: System, method: str) -> Reduction:
         net.reduce(method)
     except _Abandon:
         return _reduce(system, method)
-    steps = net.steps()
     unused = net.unused()
+    names = net.names
     if len(net.a) == 1 and method != "nodal":
-        name = [*net.input_names, *net.result_names][int(net.name[0])]
-        return Reduction(keq=float(net.k[0]), steps=tuple(steps), unused=unused, spring=name)
-    names = [*net.input_names, *net.result_names]
+        return Reduction(keq=float(net.k[0]), steps=net.steps(), unused=unused, spring=names[int(net.name[0])])
     left = [names[i] for i in net.name.tolist()]
     nodes = net.nodes
     if method == "series-parallel":
@@ -503,12 +860,12 @@ def reduce_arrays(system: System, method: str) -> Reduction:
             strict=True,
         )
     )
-    applied = method != "nodal" and any(s.rule != "rigid" for s in steps)
+    applied = method != "nodal" and any(len(ks) for *_, ks in net.chunks)
     name = net.namer.next("N")
-    steps.append(Step("nodal", tuple(left), name, keq))
+    steps = net.steps((Step("nodal", tuple(left), name, keq),))
     return Reduction(
         keq=keq,
-        steps=tuple(steps),
+        steps=steps,
         unused=unused,
         method="series-parallel+nodal" if applied else "nodal",
         core=core,

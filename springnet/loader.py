@@ -10,14 +10,26 @@ from __future__ import annotations
 import difflib
 import math
 import re
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
-from typing import Any
+from itertools import chain
+from typing import Any, Literal, overload
 
 from . import parts as formulas
 from . import yamlio
 from .errors import FieldError, InputError, SpringnetError, clipped
-from .model import DampingGiven, EnergySystem, Excitation, Failure, Lever, MultiMass, Pendulum, Spring, System
+from .model import (
+    DampingGiven,
+    EnergySystem,
+    Excitation,
+    Failure,
+    Lever,
+    MultiMass,
+    Pendulum,
+    Spring,
+    SpringTable,
+    System,
+)
 from .parts import DIMENSIONS as PART_DIMENSIONS
 from .parts import PARTS, SECTIONS, SUPPORTS, Part
 from .perf import no_gc
@@ -384,16 +396,41 @@ _QUICK_KEYS = {"k": frozenset(("name", "between", "k")), "c": frozenset(("name",
 _DEFAULT_NAMES = {prefix: [f"{prefix}{i}" for i in range(1, 257)] for prefix in ("k", "c")}
 
 
+@overload
 def _springs(
     doc: _Document,
     data: dict[str, Any],
     edges: _Edges = SPRINGS,
     parts: list[Part] | None = None,
     massive: list[int] | None = None,
-) -> tuple[Spring, ...]:
+    table: Literal[False] = False,
+) -> tuple[Spring, ...]: ...
+
+
+@overload
+def _springs(
+    doc: _Document,
+    data: dict[str, Any],
+    edges: _Edges = SPRINGS,
+    parts: list[Part] | None = None,
+    massive: list[int] | None = None,
+    *,
+    table: Literal[True],
+) -> tuple[Spring, ...] | SpringTable: ...
+
+
+def _springs(
+    doc: _Document,
+    data: dict[str, Any],
+    edges: _Edges = SPRINGS,
+    parts: list[Part] | None = None,
+    massive: list[int] | None = None,
+    table: bool = False,
+) -> tuple[Spring, ...] | SpringTable:
     """The edges under ``edges.key``; the springs given as parts (or at an angle) are
     added to ``parts``, and ``massive`` gets the positions of those that give their own
-    mass (``mass:``), where given."""
+    mass (``mass:``), where given. With ``table``, a large list of springs all in the short
+    form comes as a :class:`SpringTable` (for the array engine), not as tuples."""
     key, value_key, prefix = edges.key, edges.value, edges.value
     if key not in data:
         raise doc.error((), f"{key}: missing: list the {key}, e.g. '{key}: {edges.example}'")
@@ -404,6 +441,10 @@ def _springs(
         if key == "dampers":
             return ()
         raise doc.error((key,), "the list is empty: the mass needs at least one spring")
+    if table and len(items) >= TABLE_MIN_SPRINGS:
+        columns = _spring_table(items)
+        if columns is not None:
+            return columns
     quick = _QUICK_KEYS[value_key]
     defaults = _DEFAULT_NAMES[prefix]
     new = tuple.__new__
@@ -462,6 +503,39 @@ def _springs(
 
         parts += [replace(part, spring=springs[i].name) for i, part in pending]
     return tuple(springs)
+
+
+#: A list of at least this many springs is read as a SpringTable, where a table may be
+#: taken: as many as the array engine takes before NumPy is imported (reduce.ARRAY_MIN_COLD).
+TABLE_MIN_SPRINGS = 100_000
+
+
+def _spring_table(items: list[Any]) -> SpringTable | None:
+    """Springs all written ``[a, b, k]``, both ends text and k a plain positive finite
+    number (the common form, as :func:`_springs` takes it one by one), as columns; ``None``
+    when any is not. The checks go over the columns: a set of types, NumPy's comparisons."""
+    if set(map(type, items)) != {list} or set(map(len, items)) != {3}:
+        return None
+    a, b, k = zip(*items, strict=True)
+    if set(map(type, a)) != {str} or set(map(type, b)) != {str} or "" in a or "" in b:
+        return None
+    if not set(map(type, k)) <= {float, int}:  # (bool is neither)
+        return None
+    import numpy as np
+
+    from .engine import first_seen
+
+    try:
+        ks = np.array(k, dtype=np.float64)  # an int as float() has it, correctly rounded
+    except OverflowError:  # an integer beyond the floats: refused one by one
+        return None
+    if not bool(np.all(ks > 0.0) and np.all(ks <= _LARGEST)):
+        return None
+    del k
+    ends = list(chain.from_iterable(zip(a, b, strict=True)))
+    del a, b
+    nodes, index = first_seen(ends)
+    return SpringTable(nodes, index, ks)
 
 
 def _spring(
@@ -840,7 +914,7 @@ def _shape(doc: _Document, path: Path, shape: str, value: Any) -> float:
 
 
 def _spring_masses(
-    sub: _Document, data: dict[str, Any], massive: list[int], springs: tuple[Spring, ...]
+    sub: _Document, data: dict[str, Any], massive: list[int], springs: Sequence[Spring]
 ) -> tuple[tuple[str, float], ...]:
     """(name, m_s) of each spring that gives its own mass (kg, ≥ 0; 0 is none)."""
     out = []
@@ -863,7 +937,7 @@ def _levers(
     sub: _Document,
     data: dict[str, Any],
     ground: tuple[str, ...],
-    springs: tuple[Spring, ...],
+    springs: Sequence[Spring],
     dampers: tuple[Spring, ...],
     masses: list[str],
 ) -> tuple[Lever, ...]:
@@ -1027,11 +1101,12 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
     deflection = None
     parts: list[Part] = []
     massive: list[int] = []
+    springs: tuple[Spring, ...] | SpringTable
     if "static_deflection" in data:
         gravity = gravity if gravity is not None else STANDARD_GRAVITY
         springs, deflection = _static_deflection(sub, data, mass, at, ground, gravity)
     else:
-        springs = _springs(sub, data, spring_kind, parts, massive)
+        springs = _springs(sub, data, spring_kind, parts, massive, table=True)
     if parts:
         where["parts"] = tuple(parts)
     torsional = kind == "torsional"
@@ -1068,7 +1143,7 @@ def _one_mass(
     mass: float,
     at: str,
     ground: tuple[str, ...],
-    springs: tuple[Spring, ...],
+    springs: tuple[Spring, ...] | SpringTable,
     dampers: tuple[Spring, ...],
     initial: tuple[float, float] | None,
     gravity: float | None,
@@ -1225,7 +1300,7 @@ def _constraints(
     sub: _Document,
     data: dict[str, Any],
     ground: tuple[str, ...],
-    springs: tuple[Spring, ...],
+    springs: Sequence[Spring],
     dampers: tuple[Spring, ...],
     masses: list[str],
     massive: list[int],
@@ -1754,7 +1829,7 @@ def _printable(
     name: str,
     at: str,
     ground: tuple[str, ...],
-    springs: tuple[Spring, ...],
+    springs: Sequence[Spring],
     dampers: tuple[Spring, ...],
 ) -> None:
     """Every name printable: a terminal escape or a line break in one would reach a user's

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple
+from itertools import count
+from typing import Any, NamedTuple, overload
 
 from .errors import SpringnetError, bare
 from .parts import Part
@@ -22,6 +23,86 @@ class Spring(NamedTuple):
     a: str
     b: str
     k: float
+
+
+class SpringTable(Sequence[Spring]):
+    """Springs held as columns: a large network's short-form springs (``[a, b, k]``), as
+    the loader reads them for the array engine (:mod:`springnet.engine`), which takes the
+    columns as they are.
+
+    ``nodes`` names each end once, in order of first appearance (a spring's a before its
+    b); ``ends`` holds each spring's two ends as indices into ``nodes`` (a, b, a, b, …);
+    ``k`` the stiffnesses (NumPy arrays both). The springs are named by position, k1, k2, …
+    The :class:`Spring` values are made the first time anything reads them, then kept: the
+    table reads as the tuple of the same springs (the same values each time), and is equal
+    to it.
+    """
+
+    __slots__ = ("_made", "ends", "k", "nodes")
+
+    def __init__(self, nodes: list[str], ends: Any, k: Any) -> None:
+        self.nodes = nodes
+        self.ends = ends
+        self.k = k
+        self._made: tuple[Spring, ...] | None = None
+
+    def __len__(self) -> int:
+        return len(self.k)
+
+    def springs(self) -> tuple[Spring, ...]:
+        """The springs as a tuple (made once)."""
+        if self._made is None:
+            nodes, new = self.nodes, tuple.__new__
+            ends = self.ends.tolist()
+            self._made = tuple(
+                new(Spring, (f"k{i}", nodes[a], nodes[b], k))
+                for i, a, b, k in zip(count(1), ends[0::2], ends[1::2], self.k.tolist())
+            )
+        return self._made
+
+    def __iter__(self) -> Iterator[Spring]:
+        return iter(self.springs())
+
+    @overload
+    def __getitem__(self, index: int) -> Spring: ...
+
+    @overload
+    def __getitem__(self, index: slice) -> tuple[Spring, ...]: ...
+
+    def __getitem__(self, index: int | slice) -> Spring | tuple[Spring, ...]:
+        return self.springs()[index]
+
+    def __contains__(self, value: object) -> bool:
+        return value in self.springs()
+
+    @property
+    def names(self) -> list[str]:
+        """The springs' names: k1, k2, …"""
+        return [f"k{i}" for i in range(1, len(self) + 1)]
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, SpringTable):
+            other = other.springs()
+        return self.springs() == other if isinstance(other, tuple) else NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(self.springs())
+
+    def __add__(self, other: tuple[Spring, ...]) -> tuple[Spring, ...]:
+        return self.springs() + other
+
+    def __radd__(self, other: tuple[Spring, ...]) -> tuple[Spring, ...]:
+        return other + self.springs()
+
+    def __getstate__(self) -> tuple[Any, Any, Any]:
+        return self.nodes, self.ends, self.k  # not the springs made from them
+
+    def __setstate__(self, state: tuple[Any, Any, Any]) -> None:
+        self.nodes, self.ends, self.k = state
+        self._made = None
+
+    def __repr__(self) -> str:
+        return f"<{len(self)} springs>"
 
 
 class Lever(NamedTuple):
@@ -78,7 +159,7 @@ class System:
 
     name: str
     mass: float
-    springs: tuple[Spring, ...]
+    springs: tuple[Spring, ...] | SpringTable  # a table: a large network's, read from a file
     mass_node: str = "mass"
     ground: tuple[str, ...] = ("ground",)
     source: str = "<input>#1"
@@ -249,10 +330,15 @@ class Step(NamedTuple):
         return step_dicts((self,))[0]
 
 
-def step_dicts(steps: tuple[Step, ...]) -> list[dict[str, Any]]:
+def step_dicts(steps: Sequence[Step]) -> list[dict[str, Any]]:
     """The steps as JSON objects. Dict displays in one comprehension, not a method call a
     step: 0.3 s instead of 0.8 s for 10^6 steps. ``springs`` stays a tuple: JSON writes it
-    as a list."""
+    as a list. The array engine's steps (:class:`springnet.engine.StepArrays`) make theirs
+    from their arrays."""
+    if not isinstance(steps, tuple):
+        dicts = getattr(steps, "dicts", None)
+        if dicts is not None:
+            return dicts()
     return [{"rule": r, "springs": s, "result": n, "k": k} for r, s, n, k in steps]
 
 
@@ -262,10 +348,13 @@ class Reduction:
 
     ``core`` holds the springs the rules could not reduce, solved by nodal analysis, as
     (name, a, b, k), the fixed node being ``reduce.GROUND``; empty when the rules sufficed.
+    ``steps`` is a tuple of :class:`Step`, or for a network the array engine reduced a
+    :class:`springnet.engine.StepArrays`: a sequence of the same steps, made as they are
+    read, equal to their tuple.
     """
 
     keq: float
-    steps: tuple[Step, ...]
+    steps: Sequence[Step]
     unused: tuple[str, ...] = ()
     method: str = "series-parallel"
     core: tuple[tuple[str, Any, Any, float], ...] = ()

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -259,7 +259,7 @@ def _mass_nodes(system: System | MultiMass) -> tuple[str, ...]:
     return tuple(n for n, _ in system.masses) if isinstance(system, MultiMass) else (system.mass_node,)
 
 
-def _hints(system: System | MultiMass, edges: tuple[Spring, ...], idle: set[str]) -> list[str]:
+def _hints(system: System | MultiMass, edges: Sequence[Spring], idle: set[str]) -> list[str]:
     """For the ``idle`` edges: each end node that looks like a misspelled support or mass
     (``did you mean 'ground'?``), or that holds that edge alone (a support left out of
     ``ground:``); four at most, found in bounded work."""
@@ -355,7 +355,7 @@ def _damping(system: System, reduction: Reduction, inertia: float | None = None)
             field="dampers",
         ) from None
     found = damping(reduction.keq, system.mass if inertia is None else inertia, reduced.keq)
-    return replace(found, steps=reduced.steps, unused=reduced.unused)
+    return replace(found, steps=tuple(reduced.steps), unused=reduced.unused)
 
 
 def _given_damping(system: System, reduction: Reduction, mass: float) -> Damping:

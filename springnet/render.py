@@ -1013,11 +1013,20 @@ def _written(
     """``outcome`` and its object, its quantities in ``units`` (converted once); or, when one
     of them overflows there, its failure and the failure's object. ``matrices``: a
     several-mass result's K, M and C too."""
+    encoded = _steps_json(outcome) if steps and _si(units) else None
     obj = (
         outcome.to_dict(steps=steps, matrices=matrices)
         if isinstance(outcome, ModalResult)
-        else outcome.to_dict(steps=steps)
+        else outcome.to_dict(steps=steps and encoded is None)
     )
+    if encoded is not None:  # the steps' JSON as the engine writes it, in their place (before unused)
+        keys = list(obj)
+        at = keys.index("unused")
+        obj = {
+            **{k: obj[k] for k in keys[:at]},
+            "steps": orjson.Fragment(encoded()),
+            **{k: obj[k] for k in keys[at:]},
+        }
     if _si(units) or isinstance(outcome, Failure):
         return outcome, obj
     converted = units.convert(obj, _family(outcome))
@@ -1032,6 +1041,12 @@ def _written(
     if outcome.notes:
         converted["notes"] = [note_text(n, units) for n in outcome.notes]
     return outcome, converted
+
+
+def _steps_json(outcome: Outcome) -> Callable[[], bytes] | None:
+    """What writes a result's steps as JSON from the array engine's arrays, if it has them."""
+    reduction = outcome.reduction if isinstance(outcome, Result) else None
+    return getattr(reduction.steps, "json_bytes", None) if reduction is not None else None
 
 
 def _overflows(before: Any, after: Any) -> bool:

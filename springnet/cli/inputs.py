@@ -132,8 +132,11 @@ def _decoded(
     try:
         while True:
             if waiting is not None:
-                waiting()
-            block = take(BLOCK)
+                waiting()  # (not in the reading's try: a write that fails is the output's error)
+            try:
+                block = take(BLOCK)
+            except OSError as exc:
+                raise _unreadable(exc, name) from None
             if not block:
                 break
             if read is not None:
@@ -141,8 +144,6 @@ def _decoded(
             yield decoder.decode(block)
         if rest := decoder.decode(b"", final=True):
             yield rest
-    except OSError as exc:
-        raise _unreadable(exc, name) from None
     finally:
         if close:
             raw.close()
