@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -35,6 +35,7 @@ from .model import (
     Spring,
     System,
 )
+from .parts import quotient
 from .reduce import GROUND, node_map, reduce_system
 from .units import si_label, stiffness_of
 
@@ -192,7 +193,11 @@ def solve_system(system: System | Pendulum | EnergySystem, options: Options | No
             )
         )
     if system.gravity is not None:
-        delta = system.mass * system.gravity / reduction.keq
+        delta = (  # the deflection given, or m·g/keq with no overflow on the way
+            system.static_deflection
+            if system.static_deflection is not None
+            else quotient((system.mass, system.gravity), (reduction.keq,))
+        )
         extra["static_deflection"] = delta
         if inertia == system.mass:
             notes.append(Note("under gravity the mass settles {0} lower; ω = √(g/δ)", ((delta, "length"),)))
@@ -208,7 +213,7 @@ def solve_system(system: System | Pendulum | EnergySystem, options: Options | No
     motion = None
     if system.initial is not None:
         motion, beyond = kinematics(free_motion(oscillation.omega, *system.initial, damped), reduction.keq)
-        notes += [f"{what} is beyond the range of floating-point numbers: left out" for what in beyond]
+        notes += [f"{why}: left out" for why in beyond]
     loads = formula = None
     if options.loads or options.sensitivity:
         from .loads import static_loads
@@ -425,7 +430,7 @@ def _pendulum(p: Pendulum) -> Result:
         motion, beyond = pendulum_kinematics(
             free_motion(oscillation.omega, *p.initial), oscillation.omega, *p.initial, restoring
         )
-        notes += [f"{what} is beyond the range of floating-point numbers: left out" for what in beyond]
+        notes += [f"{why}: left out" for why in beyond]
     _representable(p, extra)
     return Result(system=p, reduction=None, oscillation=oscillation, motion=motion, extra=extra, notes=tuple(notes))
 
@@ -661,7 +666,7 @@ def _forced_motion(result: Result | ModalResult, excitation: Any, duration: floa
     import numpy as np
 
     from . import forced
-    from .modes import FREE_RESPONSE_MAX
+    from .modes import FREE_RESPONSE_MAX, NotClassical
 
     system = result.system
     nodes, _ = _drive_nodes(result)
@@ -695,23 +700,27 @@ def _forced_motion(result: Result | ModalResult, excitation: Any, duration: floa
     t = np.linspace(0.0, span, points)
     # The free part: the dampers' C, with the damping model (if any) as free_response takes it.
     C = result.condensation.damping if isinstance(result, ModalResult) else net.damping
+    if X is None and (model or (C is not None and np.any(C.toarray() if hasattr(C, "toarray") else C))):
+        raise UnsolvableError(
+            "driven at the frequency of a mode that its dampers do not reach: the motion grows "
+            "without bound; add damping to that mode, or drive it at another frequency",
+            file=system.file,
+            line=system.line,
+        )
+    if excitation.kind == "base":  # the force the moving supports exert, as the steady state has it
+        Y = _support_displacement(excitation, excitation.frequency)
+        f = (net.ground_stiffness + 1j * omega * net.ground_damping) * Y
+    else:
+        f = np.zeros(len(nodes), dtype=complex)
+        f[nodes.index(excitation.at) if excitation.at in nodes else 0] = excitation.amplitude
+    try:  # each mode in closed form (at or near resonance too): no huge, opposite steady and free parts
+        x, v, a = _driven_free(net, C, model, rigid, f, omega, x0, v0, t)
+    except NotClassical:  # the state space: the steady state plus the free motion it leaves
+        assert X is not None
+        x, v, a = _steady_plus_free(net, C, model, rigid, X, omega, x0, v0, t)
     if X is None:  # undamped, at a natural frequency: the resonant mode's amplitude grows as t
-        if model or (C is not None and np.any(C.toarray() if hasattr(C, "toarray") else C)):
-            raise UnsolvableError(
-                "driven at the frequency of a mode that its dampers do not reach: the motion grows "
-                "without bound; add damping to that mode, or drive it at another frequency",
-                file=system.file,
-                line=system.line,
-            )
-        if excitation.kind == "base":
-            f = net.ground_stiffness * _support_displacement(excitation, excitation.frequency)
-        else:
-            f = np.zeros(len(nodes), dtype=complex)
-            f[nodes.index(excitation.at) if excitation.at in nodes else 0] = excitation.amplitude
-        x, v, a = _resonant_motion(net, nodes, rigid, f, omega, x0, v0, t)
         how = f"linear, undamped and driven at a natural frequency ({excitation.frequency:.6g} Hz): grows as t"
     else:
-        x, v, a = _steady_plus_free(net, C, model, rigid, X, omega, x0, v0, t)
         how = f"linear, steady state at {excitation.frequency:.6g} Hz plus the free motion"
     if not (np.all(np.isfinite(x)) and np.all(np.isfinite(v)) and np.all(np.isfinite(a))):
         raise UnsolvableError(
@@ -748,40 +757,29 @@ def _steady_plus_free(
         return xh + turn.real, vh + (1j * omega * turn).real, ah - omega * omega * turn.real
 
 
-def _resonant_motion(
-    net: Any, nodes: tuple[str, ...], rigid: int, f: Any, omega: float, x0: Any, v0: Any, t: Any
+def _driven_free(
+    net: Any, C: Any, model: dict[str, Any], rigid: int, f: Any, omega: float, x0: Any, v0: Any, t: Any
 ) -> tuple[Any, Any, Any]:
-    """x, v, a of the undamped M ẍ + K x = Re(f e^{iωt}) with ω at a natural frequency, mode by
-    mode (φᵀMφ = 1): q̈ + ωⱼ² q = Re(pⱼ e^{iωt}), pⱼ = φⱼᵀf. A mode at ω (to 1e-8) takes the
-    secular particular solution Re(pⱼ t e^{iωt} / 2iω); the others Re(pⱼ e^{iωt} / (ωⱼ² − ω²));
-    each then starts from what its particular solution leaves of x0, v0."""
+    """x, v, a (each (len(t), n)) of M ẍ + C ẋ + K x = Re(f e^{iωt}) from x0, v0, mode by mode
+    in closed form (:func:`springnet.modes.free_response` with its drive); ``NotClassical``
+    when the damping couples the modes."""
     import numpy as np
 
-    from .modes import natural_modes
+    from .modes import free_response
 
-    M = np.asarray(net.masses, dtype=float)
-    every = natural_modes(net.stiffness, M, nodes=nodes, normalize="mass", rigid=rigid, ground=net.ground_stiffness)
-    Phi = np.array([mode.shape for mode in every.modes]).T  # n × n, φᵀMφ = 1
-    w = np.array([mode.omega for mode in every.modes])
-    p = Phi.T @ f
-    q0, dq0 = Phi.T @ (M * x0), Phi.T @ (M * v0)
-    e = np.exp(1j * omega * t)[:, None]
-    T = np.asarray(t, dtype=float)[:, None]
-    at = np.abs(w * w - omega * omega) <= 1e-8 * omega * omega
-    P = np.where(at, 0.0, p / np.where(at, 1.0, w * w - omega * omega))
-    R = np.where(at, p / (2j * omega), 0.0)
-    qp = (P * e + R * T * e).real
-    dqp = (1j * omega * P * e + R * (1 + 1j * omega * T) * e).real
-    ddqp = (-omega * omega * P * e + R * (2j * omega - omega * omega * T) * e).real
-    A = q0 - P.real  # what the particular solutions leave at t = 0
-    B = dq0 - (1j * omega * P + R).real
-    still = w == 0.0
-    safe = np.where(still, 1.0, w)
-    cos, sin = np.cos(T * w), np.sin(T * w)
-    qh = A * cos + np.where(still, B * T, B * sin / safe)
-    dqh = -A * w * sin + B * cos
-    ddqh = -w * w * (A * cos + np.where(still, 0.0, B * sin / safe))
-    return (qp + qh) @ Phi.T, (dqp + dqh) @ Phi.T, (ddqp + ddqh) @ Phi.T
+    with np.errstate(all="ignore"):
+        return free_response(
+            net.stiffness,
+            net.masses,
+            C,
+            x0,
+            v0,
+            t,
+            rigid=rigid,
+            ground=net.ground_stiffness,
+            drive=(f, omega),
+            **model,
+        )
 
 
 def response(result: Result | ModalResult, duration: float | None = None, points: int = 500) -> Trajectory:
@@ -981,6 +979,15 @@ def _support_displacement(excitation: Any, frequency: float) -> complex:
     return Y
 
 
+def _unit_force(nodes: tuple[str, ...], excitation: Any) -> Any:
+    """1 N at the node the excitation names (else at the first mass)."""
+    import numpy as np
+
+    F = np.zeros(len(nodes), dtype=complex)
+    F[nodes.index(excitation.at) if excitation is not None and excitation.at in nodes else 0] = 1.0
+    return F
+
+
 def _driven(net: Any, nodes: tuple[str, ...], excitation: Any, frequency: float, *, unit: bool = False) -> Any:
     """(the steady state at ``frequency`` Hz under the system's drive, the supports' complex
     displacement Y, or ``None`` under a force). ``unit``: per unit of the drive (1 N at its
@@ -1000,7 +1007,7 @@ def _driven(net: Any, nodes: tuple[str, ...], excitation: Any, frequency: float,
     return forced.under_force(net, omega, F), None
 
 
-def _derived(X: Any, omega: float, quantity: str) -> Any:
+def _derived(X: Any, omega: Any, quantity: str) -> Any:
     if quantity == "mobility":
         return 1j * omega * X
     if quantity == "accelerance":
@@ -1034,9 +1041,9 @@ def steady_state(result: Result | ModalResult, frequency: float) -> dict[str, An
     out["transmitted_torque" if result.system.kind == "torsional" else "transmitted_force"] = abs(steady.transmitted)
     if T is not None:
         at = nodes.index(excitation.at or nodes[0])
-        static = excitation.amplitude / net.ground_stiffness.sum() if len(nodes) == 1 else None
-        if static is not None:
-            out["amplification"] = float(abs(X[at]) / static)
+        if len(nodes) == 1 and abs(X[at]) > 0:  # X·k/F, with no F/k past the floats on the way
+            k = float(net.ground_stiffness.sum())
+            out["amplification"] = quotient((float(abs(X[at])), k), (excitation.amplitude,))
         out["transmissibility"] = T
         out["isolation"] = 1.0 - T
     else:
@@ -1044,6 +1051,31 @@ def steady_state(result: Result | ModalResult, frequency: float) -> dict[str, An
         out["transmissibility"] = {n: float(abs(x)) / abs(Y) for n, x in zip(nodes, X, strict=True)}
         out["isolation"] = {n: 1.0 - float(abs(x)) / abs(Y) for n, x in zip(nodes, X, strict=True)}
     return out
+
+
+class _Peaks(Mapping[str, list[Any]]):
+    """Each node's resonance peaks, found when first asked for (a CSV of the curve never
+    asks: the search solves the system again about each peak)."""
+
+    def __init__(self, nodes: tuple[str, ...], find: Callable[[str], list[Any]]) -> None:
+        self._nodes, self._find = nodes, find
+        self._found: dict[str, list[Any]] = {}
+
+    def __getitem__(self, node: str) -> list[Any]:
+        if node not in self._found:
+            if node not in self._nodes:
+                raise KeyError(node)
+            self._found[node] = self._find(node)
+        return self._found[node]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._nodes)
+
+    def __len__(self) -> int:
+        return len(self._nodes)
+
+    def __reduce__(self) -> tuple[Any, ...]:  # pickled (to or from a worker) as the peaks found
+        return (dict, (dict(self.items()),))
 
 
 @dataclass(frozen=True)
@@ -1059,9 +1091,32 @@ class FrequencyResponse:
     nodes: tuple[str, ...]
     frequency: Any
     values: Any
-    peaks: dict[str, list[Any]]
+    peaks: Mapping[str, list[Any]]
     skipped: tuple[float, ...] = ()
     beyond: tuple[float, ...] = ()  # frequencies whose response floats cannot hold: left out
+    #: The output units (see :meth:`in_units`): the phase's factor from rad, and the unit of
+    #: each converted key (the frequencies, the phase); the magnitudes stay SI.
+    phase_scale: float = 1.0
+    units: tuple[tuple[str, str], ...] = ()
+
+    def in_units(self, units: Any) -> FrequencyResponse:
+        """The same response with its frequencies (and the peaks', and the skipped ones) and
+        its phase in ``units`` (an OutputUnits); ``self`` for plain SI."""
+        from dataclasses import replace
+
+        if units is None or units.plain:
+            return self
+        f, p = units.factor("frequency"), units.factor("angle")
+        peaks = {node: [replace(k, frequency=k.frequency * f) for k in found] for node, found in self.peaks.items()}
+        return replace(
+            self,
+            frequency=self.frequency * f,
+            peaks=peaks,
+            skipped=tuple(x * f for x in self.skipped),
+            beyond=tuple(x * f for x in self.beyond),
+            phase_scale=p,
+            units=(("frequency", units.unit("frequency")), ("phase", units.unit("angle"))),
+        )
 
     def to_dict(self) -> dict[str, Any]:
         import numpy as np
@@ -1071,7 +1126,7 @@ class FrequencyResponse:
             column = self.values[:, j]
             response[node] = {
                 "magnitude": np.abs(column),
-                "phase": np.angle(column),
+                "phase": np.angle(column) * self.phase_scale if self.phase_scale != 1.0 else np.angle(column),
                 "real": column.real.copy(),
                 "imag": column.imag.copy(),
             }
@@ -1100,12 +1155,16 @@ class FrequencyResponse:
             out["resonances_skipped"] = list(self.skipped)
         if self.beyond:
             out["beyond_floats_skipped"] = list(self.beyond)
+        if self.units:
+            out["units"] = {**dict(self.units), "peaks.frequency": dict(self.units)["frequency"]}
         return out
 
 
-#: Peaks are sharpened by search (golden section, bisection for the half-power points) on at
-#: most this many nodes of systems of at most this many masses (each search solves the
-#: system some 200 times); beyond, they are read from the grid, without a half-power ζ.
+#: Peaks are searched for on at most this many nodes of systems of at most this many masses:
+#: on samples resolved about each pole and zero of the curve (some 70 each, in one batched
+#: solve), so that every local maximum of |H| is found, then sharpened (golden section, and
+#: bisection for the half-power points: some 200 solves a peak). Beyond, they are read from
+#: the grid (each mode has points of its own), without a half-power ζ.
 SHARPENED_NODES = 8
 SHARPENED_SIZE = 50
 
@@ -1161,13 +1220,14 @@ def frequency_response(
         pick = [shown.index(at)]
     else:
         pick = list(range(len(shown)))
+    taken = slice(None) if len(pick) == len(shown) else np.array(pick)  # indexing by a list converts it each time
     kept: list[float] = []
     rows: list[Any] = []
     skipped: list[float] = list(skipped_at)
     beyond: list[float] = []
     for w in grid:
         try:
-            rows.append(at_omega(float(w))[pick])
+            rows.append(at_omega(float(w))[taken])
             kept.append(w)
         except forced.Resonance:
             skipped.append(float(w) / (2 * math.pi))
@@ -1183,23 +1243,74 @@ def frequency_response(
     if values.size and not np.all(np.isfinite(values)):
         raise UnsolvableError("the response is beyond the range of floating-point numbers in this band")
     chosen = tuple(shown[j] for j in pick)
-    found: dict[str, list[Any]] = {}
-    for column, node in enumerate(chosen):
-        index = pick[column]
+    sharpened = len(chosen) <= SHARPENED_NODES and net.size <= SHARPENED_SIZE
 
-        def magnitude(w: float, index: int = index) -> float:
-            try:
-                return float(abs(at_omega(w)[index]))
-            except forced.Resonance:
-                return math.inf
-            except UnsolvableError:
-                return 0.0
+    def magnitude(w: float, index: int) -> float:
+        try:
+            return float(abs(at_omega(w)[index]))
+        except forced.Resonance:
+            return math.inf
+        except UnsolvableError:
+            return 0.0
 
-        sharpen = magnitude if len(chosen) <= SHARPENED_NODES and net.size <= SHARPENED_SIZE else None
-        peaks = forced.peaks(omegas, np.abs(values[:, column]), sharpen) if len(omegas) >= 3 else []
+    def rounding(w: float) -> float:
+        """What the solve's rounding leaves of the response at ``w``: 10⁻¹³ of the largest
+        motion (or, of the supports' force, of the largest spring or damper force to them)."""
+        try:
+            steady, _ = _driven(net, nodes, excitation, w / (2.0 * math.pi), unit=True)
+        except UnsolvableError:
+            return 0.0
+        X = np.abs(steady.displacement)
+        if quantity == "transmissibility" and not base:
+            return 1e-13 * float(np.sum(np.abs(net.ground_stiffness + 1j * w * net.ground_damping) * X))
+        return 1e-13 * float(np.max(np.abs(_derived(X, w, quantity))))
+
+    searched: list[tuple[Any, Any]] = []
+
+    def samples() -> tuple[Any, Any]:
+        """The band's samples with, for a damped system, those of a search resolved about
+        each pole (:func:`springnet.forced.resolved`), so that no peak lies between two."""
+        if not searched:
+            if undamped or len(omegas) < 2:  # |H| is unbounded at each pole: the grid has points by them
+                searched.append((omegas, values))
+            else:
+                F = _unit_force(nodes, excitation)
+                drive = (net.ground_stiffness, net.ground_damping) if base else (F.real, 0.0)
+                singular = [forced.poles(net)]
+                for j in pick:  # and where each curve dips (its zeros): it may turn about them too
+                    output = np.zeros(net.size)
+                    if shown == ("supports",):
+                        output, rate = net.ground_stiffness, net.ground_damping
+                    else:
+                        output[j], rate = 1.0, 0.0
+                    singular.append(forced.zeros(net, drive[0], output, drive[1], rate))
+                fine = forced.resolved(float(grid[0]), float(grid[-1]), np.concatenate(singular))  # all the band
+                X, transmitted, ok = forced.sweep(net, fine, None if base else F)
+                if quantity == "transmissibility":
+                    more = X if base else transmitted[:, None]
+                else:
+                    more = _derived(X, fine[:, None], quantity)
+                w = np.concatenate([omegas, fine[ok]])
+                v = np.concatenate([values, more[ok][:, pick]])
+                order = np.argsort(w, kind="stable")  # the band's own samples first where both have one
+                w, v = w[order], v[order]
+                apart = np.concatenate([[True], np.diff(w) > 1e-12 * w[1:]])  # not two a rounding apart
+                searched.append((w[apart], v[apart]))
+        return searched[0]
+
+    def find(node: str) -> list[Any]:
+        column = chosen.index(node)
+        if len(omegas) < 3:
+            return []
+        if sharpened:
+            w, v = samples()
+            peaks = forced.peaks(w, np.abs(v[:, column]), lambda x: magnitude(x, pick[column]), rounding)
+        else:
+            peaks = forced.peaks(omegas, np.abs(values[:, column]))
         if undamped:  # a peak of an undamped system is a resonance: no width, no ζ to measure
             peaks = [forced.Peak(p.frequency, p.magnitude, None, None) for p in peaks]
-        found[node] = peaks
+        return peaks
+
     return FrequencyResponse(
         name=result.name,
         source=result.source,
@@ -1208,7 +1319,7 @@ def frequency_response(
         nodes=chosen,
         frequency=omegas / (2 * math.pi),
         values=values,
-        peaks=found,
+        peaks=_Peaks(chosen, find),
         skipped=tuple(sorted(set(skipped))),
         beyond=tuple(beyond),
     )
