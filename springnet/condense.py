@@ -14,11 +14,12 @@ from __future__ import annotations
 import math
 from collections import defaultdict
 from dataclasses import dataclass
+from operator import itemgetter
 from typing import Any
 
 from .errors import FieldError, RigidBodyError, UnsolvableError
 from .graph import GROUND
-from .model import MultiMass, Step
+from .model import MultiMass, SpringTable, Step
 from .reduce import parallel, series
 
 
@@ -114,11 +115,12 @@ def condense(system: MultiMass) -> Condensation:
     n = len(names)
     steps: list[Step] = []
     unused: list[str] = []
-    ids: dict[Any, int] = {name: i for i, name in enumerate(names)}
+    table = system.springs if isinstance(system.springs, SpringTable) and math.inf not in system.springs.k else None
+    ids: dict[Any, int] = {name: i for i, name in enumerate(names)} if table is None or system.dampers else {}
     ids[GROUND] = _G
     for g in system.ground:
         ids[g] = _G
-    rigid = any(s.k == math.inf for s in system.springs)
+    rigid = table is None and any(s.k == math.inf for s in system.springs)
     joins = _joins(system, set(names), steps) if rigid else {}
     for node, to in joins.items():
         if to is not node and to in ids:
@@ -136,10 +138,18 @@ def condense(system: MultiMass) -> Condensation:
             ids[node] = found
         return found
 
-    elastic = [s for s in system.springs if s.k != math.inf] if rigid else list(system.springs)
-    a = np.fromiter((id_of(s.a) for s in elastic), dtype=np.int64, count=len(elastic))
-    b = np.fromiter((id_of(s.b) for s in elastic), dtype=np.int64, count=len(elastic))
-    k = np.fromiter((s.k for s in elastic), dtype=float, count=len(elastic))
+    elastic: Any
+    if table is not None:  # the loader's columns: the same ids, from arrays
+        a, b, massless[0] = _table_ids(table, names, system.ground)
+        k = table.k
+        elastic = _Named(len(table))
+        born: Any = _Born(len(table))
+    else:
+        elastic = [s for s in system.springs if s.k != math.inf] if rigid else list(system.springs)
+        a = np.fromiter((id_of(s.a) for s in elastic), dtype=np.int64, count=len(elastic))
+        b = np.fromiter((id_of(s.b) for s in elastic), dtype=np.int64, count=len(elastic))
+        k = np.fromiter((s.k for s in elastic), dtype=float, count=len(elastic))
+        born = {s.name: i for i, s in enumerate(system.springs)}
     loop = a == b
     if loop.any():  # both ends on one node: it never stretches
         unused += [elastic[i].name for i in np.flatnonzero(loop)]
@@ -149,12 +159,9 @@ def condense(system: MultiMass) -> Condensation:
     pair_key = (lo + 1) * (massless[0] + 1) + hi
     _, first, inverse, counts = np.unique(pair_key, return_index=True, return_inverse=True, return_counts=True)
     order = np.argsort(first, kind="stable")  # the edges in input order of their first spring
-    born = {s.name: i for i, s in enumerate(system.springs)}
     namer = _Namer(born)
-    edge_lo = lo[first[order]].tolist()
-    edge_hi = hi[first[order]].tolist()
-    edge_name = [elastic[keep[i]].name for i in first[order]]
-    edge_k = k[keep[first[order]]].tolist()
+    edge_lo, edge_hi, edge_k = lo[first[order]], hi[first[order]], k[keep[first[order]]]  # (copies)
+    edge_name: Any = _Names(keep[first[order]]) if table is not None else [elastic[keep[i]].name for i in first[order]]
     if (counts > 1).any():
         rank = np.empty_like(order)
         rank[order] = np.arange(len(order))
@@ -165,10 +172,10 @@ def condense(system: MultiMass) -> Condensation:
         for e in sorted(groups):
             members = groups[e]
             name = namer.fresh(tuple(elastic[i].name for i in members))
-            edge_k[e] = parallel([elastic[i].k for i in members])
-            steps.append(Step("parallel", tuple(elastic[i].name for i in members), name, edge_k[e]))
+            total = parallel([float(k[i]) for i in members])
+            edge_k[e] = total
+            steps.append(Step("parallel", tuple(elastic[i].name for i in members), name, total))
             edge_name[e] = name
-    alive = [True] * len(edge_lo)
     held = np.zeros(n, dtype=bool)
     held[lo[(lo >= 0) & (lo < n)]] = True
     held[hi[hi < n]] = True
@@ -179,12 +186,17 @@ def condense(system: MultiMass) -> Condensation:
             field=f"masses.{node}",
             line=system.locate(("masses", node)) if system.locate is not None else None,
         )
-    if massless[0] > n:
-        _rules(n, edge_lo, edge_hi, edge_name, edge_k, alive, born, namer, steps, unused)
-    lo_a = np.array([x for x, live in zip(edge_lo, alive, strict=True) if live], dtype=np.int64)
-    hi_a = np.array([x for x, live in zip(edge_hi, alive, strict=True) if live], dtype=np.int64)
-    k_a = np.array([x for x, live in zip(edge_k, alive, strict=True) if live], dtype=float)
-    live_names = [x for x, live in zip(edge_name, alive, strict=True) if live]
+    if massless[0] > n:  # the rules at the massless nodes, on lists
+        lo_l, hi_l, k_l, name_l = edge_lo.tolist(), edge_hi.tolist(), edge_k.tolist(), list(edge_name)
+        alive = [True] * len(lo_l)
+        _rules(n, lo_l, hi_l, name_l, k_l, alive, born, namer, steps, unused)
+        live = np.array(alive, dtype=bool)
+        lo_a = np.array(lo_l, dtype=np.int64)[live]
+        hi_a = np.array(hi_l, dtype=np.int64)[live]
+        k_a = np.array(k_l, dtype=float)[live]
+        live_names = [x for x, on in zip(name_l, alive, strict=True) if on]
+    else:
+        lo_a, hi_a, k_a, live_names = edge_lo, edge_hi, edge_k, edge_name
     floating, detached = _parts(n, massless[0], lo_a, hi_a)
     if detached.any():
         unused += [x for i in np.flatnonzero(detached) for x in namer.inputs(live_names[i])]
@@ -231,10 +243,15 @@ def condense(system: MultiMass) -> Condensation:
     else:
         stiffness = full
         ground = tuple(to_ground.tolist())
+    if table is not None:  # (a damper must end at masses or a support: any other end is refused)
+
+        def id_of(node: str) -> int:
+            return ids.get(node, n)
+
     damping = _damping(system, id_of, n) if system.dampers else None
     return Condensation(
         nodes=tuple(names),
-        masses=tuple(m for _, m in system.masses),
+        masses=tuple(map(itemgetter(1), system.masses)),
         stiffness=stiffness,
         damping=damping,
         steps=tuple(steps),
@@ -243,6 +260,107 @@ def condense(system: MultiMass) -> Condensation:
         rigid=floating,
         ground=ground,
     )
+
+
+def _table_ids(table: SpringTable, names: list[str], ground: tuple[str, ...]) -> tuple[Any, Any, int]:
+    """Each spring's two end ids, as ``id_of`` numbers them (the mass nodes 0…n−1 in the
+    order of ``names``, every support −1, the massless nodes n, n+1, … in order of first
+    appearance among the springs' a ends, then their b ends), and the count of ids; from
+    the columns (the names matched by :func:`springnet.engine.first_seen`, no dict)."""
+    import numpy as np
+
+    from .engine import first_seen
+
+    n, nodes = len(names), table.nodes
+    supports = list(dict.fromkeys(ground))
+    s = len(supports)
+    _, index = first_seen([*supports, *names, *nodes])
+    # What each distinct name is: a support (first, so that a support named as a mass is
+    # one, as in ids), a mass node, or massless (-2).
+    what = np.full(int(index.max()) + 1, -2, dtype=np.int64)
+    what[index[s : s + n]] = np.arange(n)
+    what[:s] = _G
+    code = what[index[s + n :]]
+    ea, eb = table.ends[0::2], table.ends[1::2]
+    m = len(ea)
+    place = np.arange(m, dtype=np.int64)
+    first_a = np.full(len(nodes), 2 * m + 1, dtype=np.int64)
+    np.minimum.at(first_a, ea, place)  # each node's first place among the a ends
+    first_b = np.full(len(nodes), 2 * m + 1, dtype=np.int64)
+    np.minimum.at(first_b, eb, place)
+    seen = np.where(first_a < m, first_a, m + first_b)
+    massless = np.flatnonzero(code == -2)
+    code[massless[np.argsort(seen[massless], kind="stable")]] = n + np.arange(len(massless))
+    return code[ea], code[eb], n + len(massless)
+
+
+class _Named:
+    """The springs of a table, by index, as far as condense reads them: their names (k1, …)."""
+
+    def __init__(self, size: int) -> None:
+        self.size = size
+
+    def __getitem__(self, i: Any) -> Any:
+        return _Name(f"k{int(i) + 1}")
+
+
+class _Names:
+    """The names of the edges of a table's springs (each spring ``indices[e]``: k1, …),
+    written out when read; a name given an edge (a parallel result) is kept."""
+
+    def __init__(self, indices: Any) -> None:
+        self.indices = indices
+        self.given: dict[int, str] = {}
+
+    def __len__(self) -> int:
+        return len(self.indices)
+
+    def __getitem__(self, e: int) -> str:
+        name = self.given.get(e)
+        return name if name is not None else f"k{int(self.indices[e]) + 1}"
+
+    def __setitem__(self, e: int, name: str) -> None:
+        self.given[e] = name
+
+    def __iter__(self) -> Any:
+        given = self.given
+        for e, i in enumerate(self.indices.tolist()):
+            yield given.get(e) or f"k{i + 1}"
+
+
+class _Name:
+    __slots__ = ("name",)
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+
+
+class _Born(dict[str, int]):
+    """Each spring's place, input springs first (k1, k2, … of a table, not held as keys)."""
+
+    def __init__(self, inputs: int) -> None:
+        super().__init__()
+        self.inputs = inputs
+
+    def _place(self, name: str) -> int | None:
+        digits = name[1:]
+        if name[:1] == "k" and digits.isdigit() and digits.isascii() and digits[0] != "0":
+            i = int(digits)
+            if i <= self.inputs:
+                return i - 1
+        return None
+
+    def __contains__(self, name: object) -> bool:
+        return super().__contains__(name) or (isinstance(name, str) and self._place(name) is not None)
+
+    def __missing__(self, name: str) -> int:
+        place = self._place(name)
+        if place is None:
+            raise KeyError(name)
+        return place
+
+    def __len__(self) -> int:
+        return self.inputs + super().__len__()
 
 
 class _Namer:

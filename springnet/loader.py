@@ -539,6 +539,26 @@ def _spring_table(items: list[Any]) -> SpringTable | None:
     return SpringTable(nodes, index, ks)
 
 
+def _mass_columns(value: dict[Any, Any], supports: set[str]) -> list[tuple[str, float]] | None:
+    """A large ``masses:`` mapping all in the common form (names, and plain positive finite
+    numbers, no node a support) as (node, mass) pairs, checked over its columns as
+    :func:`_several` checks it one entry at a time; ``None`` when any entry is not."""
+    if set(map(type, value)) != {str} or "" in value or not supports.isdisjoint(value):
+        return None
+    given = list(value.values())
+    if not set(map(type, given)) <= {float, int}:
+        return None
+    import numpy as np
+
+    try:
+        ms = np.array(given, dtype=np.float64)
+    except OverflowError:
+        return None
+    if not bool(np.all(ms > 0.0) and np.all(ms <= _LARGEST)):
+        return None
+    return list(zip(value, ms.tolist(), strict=True))
+
+
 def _spring(
     doc: _Document,
     i: int,
@@ -1252,44 +1272,47 @@ def _several(sub: _Document, data: dict[str, Any], name: str, kind: str, where: 
     if not isinstance(value, dict) or not value:
         raise sub.error((key,), f"{key} maps each mass node to its {what}, e.g. {example}, got {_shown(value)}")
     ground = _ground(sub, data)
-    masses: list[tuple[str, float]] = []
     supports = set(ground)
-    for node_key, given in value.items():
-        # The common form (a name and a plain positive number) in a few checks; anything
-        # else is checked field by field below.
-        number = type(given)
-        if type(node_key) is str and (number is float or number is int) and 0 < given <= _LARGEST and node_key:
-            if node_key not in supports:
-                masses.append((node_key, float(given)))
-                continue
-        path: Path = (key, node_key)
-        if isinstance(node_key, bool) or not isinstance(node_key, (str, int, float)) or node_key == "":
-            raise sub.error((key,), f"a mass node's name must be text, got {_shown(node_key)}")
-        node = sub.text(path, node_key, key=True)  # as written, as the springs' ends are: 007 stays 007
-        if torsional and isinstance(given, dict):
-            _check_keys(sub, path, given, tuple(SHAPES))
-            if len(given) != 1:
-                raise sub.error(path, f"give one shape ({', '.join(SHAPES)}) or a number (kg·m²)")
-            (shape,) = given
-            m = _shape(sub, (*path, shape), shape, given[shape])
-        else:
-            m = _positive(sub, path, given, what, dimension=FIELD_DIMENSIONS[what])
-        if node in supports:
-            raise sub.error(
-                path, f"node {node!r} holds a {what} and is also a support: a mass fixed to the ground cannot move"
-            )
-        masses.append((node, m))
+    masses = _mass_columns(value, supports) if len(value) >= TABLE_MIN_SPRINGS else None
+    if masses is None:
+        masses = []
+        for node_key, given in value.items():
+            # The common form (a name and a plain positive number) in a few checks; anything
+            # else is checked field by field below.
+            number = type(given)
+            if type(node_key) is str and (number is float or number is int) and 0 < given <= _LARGEST and node_key:
+                if node_key not in supports:
+                    masses.append((node_key, float(given)))
+                    continue
+            path: Path = (key, node_key)
+            if isinstance(node_key, bool) or not isinstance(node_key, (str, int, float)) or node_key == "":
+                raise sub.error((key,), f"a mass node's name must be text, got {_shown(node_key)}")
+            node = sub.text(path, node_key, key=True)  # as written, as the springs' ends are: 007 stays 007
+            if torsional and isinstance(given, dict):
+                _check_keys(sub, path, given, tuple(SHAPES))
+                if len(given) != 1:
+                    raise sub.error(path, f"give one shape ({', '.join(SHAPES)}) or a number (kg·m²)")
+                (shape,) = given
+                m = _shape(sub, (*path, shape), shape, given[shape])
+            else:
+                m = _positive(sub, path, given, what, dimension=FIELD_DIMENSIONS[what])
+            if node in supports:
+                raise sub.error(
+                    path, f"node {node!r} holds a {what} and is also a support: a mass fixed to the ground cannot move"
+                )
+            masses.append((node, m))
     parts: list[Part] = []
     massive: list[int] = []
-    springs = _springs(sub, data, TORSION_SPRINGS if torsional else SPRINGS, parts, massive)
+    springs = _springs(sub, data, TORSION_SPRINGS if torsional else SPRINGS, parts, massive, table=True)
     if parts:
         where = {**where, "parts": tuple(parts)}
-    touched = {n for s in springs for n in (s.a, s.b)}
+    touched = set(springs.nodes) if isinstance(springs, SpringTable) else {n for s in springs for n in (s.a, s.b)}
     if "levers" in data:  # a mass on a lever sits on the network through it
         touched |= _arm_nodes(sub, data["levers"])
-    for (node, _), node_key in zip(masses, value, strict=True):
-        if node not in touched:
-            raise sub.error((key, node_key), f"no spring touches node {node!r}: a {what} must sit on the network")
+    if not touched.issuperset([node for node, _ in masses]):
+        for (node, _), node_key in zip(masses, value, strict=True):
+            if node not in touched:
+                raise sub.error((key, node_key), f"no spring touches node {node!r}: a {what} must sit on the network")
     dampers = _springs(sub, data, TORSION_DAMPERS if torsional else DAMPERS) if "dampers" in data else ()
     if _may_hide_controls(sub):
         _printable(sub, name, masses[0][0], ground, springs, dampers)
@@ -1356,7 +1379,7 @@ def _arm_nodes(sub: _Document, value: Any) -> set[str]:
 def _several_constrained(
     sub: _Document,
     data: dict[str, Any],
-    springs: tuple[Spring, ...],
+    springs: Sequence[Spring],
     levers: tuple[Lever, ...],
     spring_masses: tuple[tuple[str, float], ...],
 ) -> None:

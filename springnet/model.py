@@ -194,7 +194,7 @@ class MultiMass:
 
     name: str
     masses: tuple[tuple[str, float], ...]
-    springs: tuple[Spring, ...]
+    springs: tuple[Spring, ...] | SpringTable
     ground: tuple[str, ...] = ("ground",)
     source: str = "<input>#1"
     file: str | None = None
@@ -605,8 +605,11 @@ class ModalResult:
         """The first mode with ω > 0, or ``None`` when every mode computed is rigid-body."""
         return next((m for m in self.modes.modes if not m.rigid), None)
 
-    def to_dict(self, *, steps: bool = True, matrices: bool = False) -> dict[str, Any]:
-        """The result object of the JSON formats (SI units, plain numbers)."""
+    def to_dict(
+        self, *, steps: bool = True, matrices: bool = False, shape: Callable[[Any], Any] | None = None
+    ) -> dict[str, Any]:
+        """The result object of the JSON formats (SI units, plain numbers). ``shape``, where
+        given, makes each mode's ``shape`` from its values (in place of a dict of them)."""
         system = self.system
         out: dict[str, Any] = {"name": system.name, "source": system.source}
         if self.kind != "translational":
@@ -620,7 +623,7 @@ class ModalResult:
         if first is not None and first.damping_ratio is not None:
             out["damping_ratio"] = first.damping_ratio
         out["damping_method"] = self.modes.damping
-        out["modes"] = [mode_dict(m, self.modes.nodes) for m in self.modes.modes]
+        out["modes"] = [mode_dict(m, self.modes.nodes, shape) for m in self.modes.modes]
         if self.steady_state is not None:
             out["steady_state"] = self.steady_state
         if self.notes:
@@ -675,14 +678,14 @@ def _no_negative_zero(values: tuple[float, ...]) -> list[float]:
     return (np.asarray(values, dtype=float) + 0.0).tolist()
 
 
-def mode_dict(mode: Any, nodes: tuple[str, ...]) -> dict[str, Any]:
-    """One mode as a JSON object (SI)."""
+def mode_dict(mode: Any, nodes: tuple[str, ...], shape: Callable[[Any], Any] | None = None) -> dict[str, Any]:
+    """One mode as a JSON object (SI); ``shape(values)``, where given, makes its shape."""
     out: dict[str, Any] = {
         "mode": mode.index,
         "omega": mode.omega,
         "frequency": mode.omega / (2 * math.pi),
         "period": 2 * math.pi / mode.omega if mode.omega > 0 else None,
-        "shape": dict(zip(nodes, _no_negative_zero(mode.shape), strict=True)),
+        "shape": dict(zip(nodes, _no_negative_zero(mode.shape), strict=True)) if shape is None else shape(mode.shape),
         "participation": mode.participation + 0.0,  # no -0.0 (a mode the support's motion does not excite)
         "effective_mass": mode.effective_mass,
         "effective_mass_share": mode.effective_mass_share,

@@ -1015,7 +1015,7 @@ def _written(
     several-mass result's K, M and C too."""
     encoded = _steps_json(outcome) if steps and _si(units) else None
     obj = (
-        outcome.to_dict(steps=steps, matrices=matrices)
+        outcome.to_dict(steps=steps, matrices=matrices, shape=_shapes_json(outcome) if _si(units) else None)
         if isinstance(outcome, ModalResult)
         else outcome.to_dict(steps=steps and encoded is None)
     )
@@ -1041,6 +1041,29 @@ def _written(
     if outcome.notes:
         converted["notes"] = [note_text(n, units) for n in outcome.notes]
     return outcome, converted
+
+
+#: Mode shapes over this many nodes are written as JSON from their arrays.
+SHAPE_JSON_MIN = 1000
+
+
+def _shapes_json(outcome: ModalResult) -> Callable[[Any], Any] | None:
+    """What writes a large system's mode shapes as JSON (``{"node": value, …}``), the
+    object orjson writes of the dict of each: one dict, its keys the nodes, made once a
+    result and given each mode's values in turn (10^6 keys inserted once, not once a
+    mode), each shape written as it comes."""
+    nodes = outcome.modes.nodes
+    if len(nodes) < SHAPE_JSON_MIN:
+        return None
+    import numpy as np
+
+    held = dict.fromkeys(nodes)
+
+    def shape(values: Any) -> Any:
+        held.update(zip(nodes, (np.asarray(values, dtype=float) + 0.0).tolist(), strict=True))  # no -0.0
+        return orjson.Fragment(orjson.dumps(held))
+
+    return shape
 
 
 def _steps_json(outcome: Outcome) -> Callable[[], bytes] | None:

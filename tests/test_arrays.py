@@ -18,6 +18,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_engine import METHODS, outcome, random_graphs, replay, shaped_networks
+from test_several import several
 
 from springnet import Spring, System, engine, loader
 from springnet import reduce as walk
@@ -200,3 +201,91 @@ def test_a_large_network_read_as_a_table_writes_what_tuples_write(seed: int, mon
     tupled = replace(result, reduction=replace(result.reduction, steps=tuple(result.reduction.steps)))
     expected = orjson.dumps(tupled.to_dict()).decode()
     assert arrays == (f"[\n  {expected}\n]\n", f"{expected}\n")
+
+
+@st.composite
+def several_masses(draw: st.DrawFn) -> str:
+    """Several masses on a network with massless nodes (series joins and dead ends among
+    them), springs side by side, a part with no mass, loops, a support or two, now and then
+    dampers (to a massless node: refused), as a file writes them."""
+    springs, masses = draw(several())
+    nodes = sorted({x for a, b, _ in springs for x in (a, b)} - {"ground"})
+    for _ in range(draw(st.integers(0, 3))):  # dead ends and chains off the network
+        root = draw(st.sampled_from(nodes))
+        springs += [(root, f"d{len(springs)}", draw(st.floats(0.1, 1e3)))]
+    if draw(st.booleans()):
+        springs += [("x1", "x2", 3.0), ("x2", "x3", 4.0), ("x3", "x1", 5.0)]  # no mass, no support
+    if draw(st.booleans()):
+        springs += [(draw(st.sampled_from(nodes)),) * 2 + (7.0,)]  # a loop: it never stretches
+    if draw(st.booleans()):
+        a, b, _ = draw(st.sampled_from(springs))
+        springs += [(a, b, draw(st.floats(0.1, 1e3))) for _ in range(draw(st.integers(1, 3)))]
+    springs = draw(st.permutations(springs))
+    ground = draw(st.sampled_from(["", "ground: [ground, g2]\n"]))
+    if ground:
+        springs = [(a, "g2" if b == "ground" and i % 2 else b, k) for i, (a, b, k) in enumerate(springs)]
+    lines = ["masses: {" + ", ".join(f"{m}: {draw(st.floats(0.1, 10.0))!r}" for m in masses) + "}", "springs:"]
+    lines += [f"  - [{a}, {b}, {k!r}]" for a, b, k in springs]
+    if draw(st.integers(0, 3)) == 0:
+        end = draw(st.sampled_from([*masses, "ground", *nodes]))
+        lines.append(f"dampers: [[{masses[0]}, {end}, 2.5]]")
+    return ground + "\n".join(lines) + "\n"
+
+
+@settings(max_examples=400, deadline=None)
+@given(several_masses(), st.sampled_from(["json", "ndjson", "csv"]))
+def test_several_masses_read_as_columns_condense_and_write_as_tuples_do(text: str, fmt: str) -> None:
+    from springnet import condense as module
+    from springnet import render as render_module
+    from springnet.pipeline import Options, solve_text
+
+    def run(minimum: int) -> Any:
+        with pytest.MonkeyPatch.context() as patch:
+            patch.setattr(loader, "TABLE_MIN_SPRINGS", minimum)
+            patch.setattr(render_module, "SHAPE_JSON_MIN", minimum)  # shapes from one dict, or dicts
+            try:
+                (system,) = loader.load(text, "m.yaml")
+            except Exception as exc:  # noqa: BLE001 - the same refusal either way
+                return str(exc)
+            try:
+                c = module.condense(system)
+                condensed: Any = (c.nodes, c.masses, c.stiffness.toarray().tobytes(), c.steps, c.unused, c.method)
+                condensed += (c.rigid, c.ground, None if c.damping is None else c.damping.toarray().tobytes())
+            except Exception as exc:  # noqa: BLE001
+                condensed = (type(exc), str(exc))
+            out = io.StringIO()
+            for _ in render_module.render_modes(solve_text(text, "m.yaml", Options(count=3)), out, fmt):
+                pass
+            return type(system.springs), system.masses, tuple(system.springs), condensed, out.getvalue()
+
+    table, tuples = run(1), run(10**9)
+    if isinstance(tuples, str):
+        assert table == tuples
+        return
+    assert table[0] is SpringTable and tuples[0] is tuple
+    assert table[1:] == tuples[1:]
+
+
+def test_a_chain_of_masses_read_as_columns_writes_what_tuples_write(monkeypatch: pytest.MonkeyPatch) -> None:
+    from springnet import render as render_module
+    from springnet.pipeline import Options, solve_text
+
+    n = 3000
+    text = "masses: {" + ", ".join(f"m{i}: {1.0 + i % 5 * 0.25}" for i in range(1, n + 1)) + "}\nsprings:\n"
+    text += "".join(f"  - [{'ground' if i == 1 else f'm{i - 1}'}, m{i}, {1000.0 + i % 89}]\n" for i in range(1, n + 1))
+
+    def written() -> str:
+        out = io.StringIO()
+        for _ in render_module.render_modes(solve_text(text, "c.yaml", Options(count=4)), out, "json"):
+            pass
+        return out.getvalue()
+
+    monkeypatch.setattr(loader, "TABLE_MIN_SPRINGS", 1000)
+    (system,) = loader.load(text, "c.yaml")
+    assert isinstance(system.springs, SpringTable) and len(system.masses) == n
+    arrays = written()  # (shapes over 1000 nodes or more: from one dict)
+    monkeypatch.setattr(loader, "TABLE_MIN_SPRINGS", 10**9)
+    monkeypatch.setattr(render_module, "SHAPE_JSON_MIN", 10**9)
+    assert arrays == written()
+    (result,) = solve_text(text, "c.yaml", Options(count=4))
+    assert arrays == "[\n  " + orjson.dumps(result.to_dict()).decode() + "\n]\n"
