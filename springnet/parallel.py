@@ -63,7 +63,7 @@ def _work(job: tuple[str, list[Item], Options | None, str | None, Any]) -> list[
     """One chunk read and solved (in a worker process); rendered there too when ``fmt`` is
     a machine format, since sending text back costs a fraction of sending the results."""
     file, items, options, fmt, units = job
-    outcomes, exact = _solve(file, items, options)
+    outcomes, exact = _solve(file, items, options, _quick(options, fmt, units))
     collected(len(outcomes))
     if fmt is None:
         return [outcomes, exact]
@@ -72,13 +72,36 @@ def _work(job: tuple[str, list[Item], Options | None, str | None, Any]) -> list[
     return [[rendered(o, fmt, units) for o in outcomes], exact]
 
 
-def _solve(file: str, items: list[Item], options: Options | None) -> tuple[list[Outcome], bool]:
+#: The quick path of this process (springnet.batch), by method: shapes met are kept.
+_QUICK: dict[str, Any] = {}
+
+
+def _quick(options: Options | None, fmt: str | None, units: Any) -> Any:
+    """The quick path for outcomes rendered here (a machine format, in SI), or ``None``."""
+    from .batch import _Quick, quick_options
+
+    if fmt is None or not (units is None or units.plain) or not quick_options(options):
+        return None
+    method = options.method if options is not None else "auto"
+    if method not in _QUICK:
+        _QUICK[method] = _Quick(method)
+    return _QUICK[method]
+
+
+def _solve(file: str, items: list[Item], options: Options | None, quick: Any = None) -> tuple[list[Any], bool]:
     """The chunk's outcomes, numbered as the main process foresaw (one system a document),
-    and whether that was so: the loader, not a guess, says how many systems each holds."""
-    out: list[Outcome] = []
+    and whether that was so: the loader, not a guess, says how many systems each holds.
+    ``quick`` (springnet.batch) takes the documents it can first."""
+    out: list[Any] = []
     exact = True
     for text, offset, number, stopped in items:
-        found = document_systems(_document(text, file, offset, stopped), number - 1)
+        document = _document(text, file, offset, stopped)
+        if quick is not None and document.error is None:
+            solved = quick(document, number)
+            if solved is not None:
+                out.append(solved)
+                continue
+        found = document_systems(document, number - 1)
         exact = exact and len(found) == 1
         for item in found:
             outcome = solve_item(item, options)

@@ -205,4 +205,12 @@ def test_the_command_line_writes_the_plain_way_s_bytes(tmp_path: Path, monkeypat
         assert "stiffness must be a positive finite number, got 'soft'" in done.stderr
     lines = done.stdout.splitlines()
     assert len(lines) == 302  # the header, then a row a system
+    # On two processes, each taking the quick path in its chunks of documents.
+    text = same_shape(700) + "---\n" + same_shape(3).replace("[top, a, 100.0]", "[top, a, 0]")
+    path.write_text(text)
+    for fmt in ("ndjson", "json"):
+        done = subprocess.run(
+            [str(SCRIPT), "solve", str(path), "-f", fmt, "-j", "2"], capture_output=True, text=True, check=False
+        )
+        assert done.returncode == 1 and done.stdout == plain(text, fmt, monkeypatch).replace("batch.yaml", str(path))
     assert json.loads(plain(same_shape(1), "json", monkeypatch))[0]["keq"] == pytest.approx(370.5555555555)
