@@ -11,14 +11,26 @@ import difflib
 import math
 import re
 import sys
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
-from typing import Any
+from itertools import chain
+from typing import Any, Literal, overload
 
 from . import parts as formulas
 from . import yamlio
 from .errors import FieldError, InputError, SpringnetError, clipped
-from .model import DampingGiven, EnergySystem, Excitation, Failure, Lever, MultiMass, Pendulum, Spring, System
+from .model import (
+    DampingGiven,
+    EnergySystem,
+    Excitation,
+    Failure,
+    Lever,
+    MultiMass,
+    Pendulum,
+    Spring,
+    SpringTable,
+    System,
+)
 from .parts import DIMENSIONS as PART_DIMENSIONS
 from .parts import PARTS, SECTIONS, SUPPORTS, Part
 from .perf import no_gc
@@ -385,16 +397,41 @@ _QUICK_KEYS = {"k": frozenset(("name", "between", "k")), "c": frozenset(("name",
 _DEFAULT_NAMES = {prefix: [f"{prefix}{i}" for i in range(1, 257)] for prefix in ("k", "c")}
 
 
+@overload
 def _springs(
     doc: _Document,
     data: dict[str, Any],
     edges: _Edges = SPRINGS,
     parts: list[Part] | None = None,
     massive: list[int] | None = None,
-) -> tuple[Spring, ...]:
+    table: Literal[False] = False,
+) -> tuple[Spring, ...]: ...
+
+
+@overload
+def _springs(
+    doc: _Document,
+    data: dict[str, Any],
+    edges: _Edges = SPRINGS,
+    parts: list[Part] | None = None,
+    massive: list[int] | None = None,
+    *,
+    table: Literal[True],
+) -> tuple[Spring, ...] | SpringTable: ...
+
+
+def _springs(
+    doc: _Document,
+    data: dict[str, Any],
+    edges: _Edges = SPRINGS,
+    parts: list[Part] | None = None,
+    massive: list[int] | None = None,
+    table: bool = False,
+) -> tuple[Spring, ...] | SpringTable:
     """The edges under ``edges.key``; the springs given as parts (or at an angle) are
     added to ``parts``, and ``massive`` gets the positions of those that give their own
-    mass (``mass:``), where given."""
+    mass (``mass:``), where given. With ``table``, a large list of springs all in the short
+    form comes as a :class:`SpringTable` (for the array engine), not as tuples."""
     key, value_key, prefix = edges.key, edges.value, edges.value
     if key not in data:
         raise doc.error((), f"{key}: missing: list the {key}, e.g. '{key}: {edges.example}'")
@@ -405,6 +442,10 @@ def _springs(
         if key == "dampers":
             return ()
         raise doc.error((key,), "the list is empty: the mass needs at least one spring")
+    if table and len(items) >= TABLE_MIN_SPRINGS:
+        columns = _spring_table(items)
+        if columns is not None:
+            return columns
     quick = _QUICK_KEYS[value_key]
     defaults = _DEFAULT_NAMES[prefix]
     new = tuple.__new__
@@ -463,6 +504,59 @@ def _springs(
 
         parts += [replace(part, spring=springs[i].name) for i, part in pending]
     return tuple(springs)
+
+
+#: A list of at least this many springs is read as a SpringTable, where a table may be
+#: taken: as many as the array engine takes before NumPy is imported (reduce.ARRAY_MIN_COLD).
+TABLE_MIN_SPRINGS = 100_000
+
+
+def _spring_table(items: list[Any]) -> SpringTable | None:
+    """Springs all written ``[a, b, k]``, both ends text and k a plain positive finite
+    number (the common form, as :func:`_springs` takes it one by one), as columns; ``None``
+    when any is not. The checks go over the columns: a set of types, NumPy's comparisons."""
+    if set(map(type, items)) != {list} or set(map(len, items)) != {3}:
+        return None
+    a, b, k = zip(*items, strict=True)
+    if set(map(type, a)) != {str} or set(map(type, b)) != {str} or "" in a or "" in b:
+        return None
+    if not set(map(type, k)) <= {float, int}:  # (bool is neither)
+        return None
+    import numpy as np
+
+    from .engine import first_seen
+
+    try:
+        ks = np.array(k, dtype=np.float64)  # an int as float() has it, correctly rounded
+    except OverflowError:  # an integer beyond the floats: refused one by one
+        return None
+    if not bool(np.all(ks > 0.0) and np.all(ks <= _LARGEST)):
+        return None
+    del k
+    ends = list(chain.from_iterable(zip(a, b, strict=True)))
+    del a, b
+    nodes, index = first_seen(ends)
+    return SpringTable(nodes, index, ks)
+
+
+def _mass_columns(value: dict[Any, Any], supports: set[str]) -> list[tuple[str, float]] | None:
+    """A large ``masses:`` mapping all in the common form (names, and plain positive finite
+    numbers, no node a support) as (node, mass) pairs, checked over its columns as
+    :func:`_several` checks it one entry at a time; ``None`` when any entry is not."""
+    if set(map(type, value)) != {str} or "" in value or not supports.isdisjoint(value):
+        return None
+    given = list(value.values())
+    if not set(map(type, given)) <= {float, int}:
+        return None
+    import numpy as np
+
+    try:
+        ms = np.array(given, dtype=np.float64)
+    except OverflowError:
+        return None
+    if not bool(np.all(ms > 0.0) and np.all(ms <= _LARGEST)):
+        return None
+    return list(zip(value, ms.tolist(), strict=True))
 
 
 def _spring(
@@ -866,7 +960,7 @@ def _shape(doc: _Document, path: Path, shape: str, value: Any) -> float:
 
 
 def _spring_masses(
-    sub: _Document, data: dict[str, Any], massive: list[int], springs: tuple[Spring, ...]
+    sub: _Document, data: dict[str, Any], massive: list[int], springs: Sequence[Spring]
 ) -> tuple[tuple[str, float], ...]:
     """(name, m_s) of each spring that gives its own mass (kg, ≥ 0; 0 is none)."""
     out = []
@@ -889,7 +983,7 @@ def _levers(
     sub: _Document,
     data: dict[str, Any],
     ground: tuple[str, ...],
-    springs: tuple[Spring, ...],
+    springs: Sequence[Spring],
     dampers: tuple[Spring, ...],
     masses: list[str],
 ) -> tuple[Lever, ...]:
@@ -1053,11 +1147,12 @@ def _system(sub: _Document, data: Any, number: int) -> System | Pendulum | Multi
     deflection = None
     parts: list[Part] = []
     massive: list[int] = []
+    springs: tuple[Spring, ...] | SpringTable
     if "static_deflection" in data:
         gravity = gravity if gravity is not None else STANDARD_GRAVITY
         springs, deflection = _static_deflection(sub, data, mass, at, ground, gravity)
     else:
-        springs = _springs(sub, data, spring_kind, parts, massive)
+        springs = _springs(sub, data, spring_kind, parts, massive, table=True)
     if parts:
         where["parts"] = tuple(parts)
     torsional = kind == "torsional"
@@ -1094,7 +1189,7 @@ def _one_mass(
     mass: float,
     at: str,
     ground: tuple[str, ...],
-    springs: tuple[Spring, ...],
+    springs: tuple[Spring, ...] | SpringTable,
     dampers: tuple[Spring, ...],
     initial: tuple[float, float] | None,
     gravity: float | None,
@@ -1177,44 +1272,47 @@ def _several(sub: _Document, data: dict[str, Any], name: str, kind: str, where: 
     if not isinstance(value, dict) or not value:
         raise sub.error((key,), f"{key} maps each mass node to its {what}, e.g. {example}, got {_shown(value)}")
     ground = _ground(sub, data)
-    masses: list[tuple[str, float]] = []
     supports = set(ground)
-    for node_key, given in value.items():
-        # The common form (a name and a plain positive number) in a few checks; anything
-        # else is checked field by field below.
-        number = type(given)
-        if type(node_key) is str and (number is float or number is int) and 0 < given <= _LARGEST and node_key:
-            if node_key not in supports:
-                masses.append((node_key, float(given)))
-                continue
-        path: Path = (key, node_key)
-        if isinstance(node_key, bool) or not isinstance(node_key, (str, int, float)) or node_key == "":
-            raise sub.error((key,), f"a mass node's name must be text, got {_shown(node_key)}")
-        node = sub.text(path, node_key, key=True)  # as written, as the springs' ends are: 007 stays 007
-        if torsional and isinstance(given, dict):
-            _check_keys(sub, path, given, tuple(SHAPES))
-            if len(given) != 1:
-                raise sub.error(path, f"give one shape ({', '.join(SHAPES)}) or a number (kg·m²)")
-            (shape,) = given
-            m = _shape(sub, (*path, shape), shape, given[shape])
-        else:
-            m = _positive(sub, path, given, what, dimension=FIELD_DIMENSIONS[what])
-        if node in supports:
-            raise sub.error(
-                path, f"node {node!r} holds a {what} and is also a support: a mass fixed to the ground cannot move"
-            )
-        masses.append((node, m))
+    masses = _mass_columns(value, supports) if len(value) >= TABLE_MIN_SPRINGS else None
+    if masses is None:
+        masses = []
+        for node_key, given in value.items():
+            # The common form (a name and a plain positive number) in a few checks; anything
+            # else is checked field by field below.
+            number = type(given)
+            if type(node_key) is str and (number is float or number is int) and 0 < given <= _LARGEST and node_key:
+                if node_key not in supports:
+                    masses.append((node_key, float(given)))
+                    continue
+            path: Path = (key, node_key)
+            if isinstance(node_key, bool) or not isinstance(node_key, (str, int, float)) or node_key == "":
+                raise sub.error((key,), f"a mass node's name must be text, got {_shown(node_key)}")
+            node = sub.text(path, node_key, key=True)  # as written, as the springs' ends are: 007 stays 007
+            if torsional and isinstance(given, dict):
+                _check_keys(sub, path, given, tuple(SHAPES))
+                if len(given) != 1:
+                    raise sub.error(path, f"give one shape ({', '.join(SHAPES)}) or a number (kg·m²)")
+                (shape,) = given
+                m = _shape(sub, (*path, shape), shape, given[shape])
+            else:
+                m = _positive(sub, path, given, what, dimension=FIELD_DIMENSIONS[what])
+            if node in supports:
+                raise sub.error(
+                    path, f"node {node!r} holds a {what} and is also a support: a mass fixed to the ground cannot move"
+                )
+            masses.append((node, m))
     parts: list[Part] = []
     massive: list[int] = []
-    springs = _springs(sub, data, TORSION_SPRINGS if torsional else SPRINGS, parts, massive)
+    springs = _springs(sub, data, TORSION_SPRINGS if torsional else SPRINGS, parts, massive, table=True)
     if parts:
         where = {**where, "parts": tuple(parts)}
-    touched = {n for s in springs for n in (s.a, s.b)}
+    touched = set(springs.nodes) if isinstance(springs, SpringTable) else {n for s in springs for n in (s.a, s.b)}
     if "levers" in data:  # a mass on a lever sits on the network through it
         touched |= _arm_nodes(sub, data["levers"])
-    for (node, _), node_key in zip(masses, value, strict=True):
-        if node not in touched:
-            raise sub.error((key, node_key), f"no spring touches node {node!r}: a {what} must sit on the network")
+    if not touched.issuperset([node for node, _ in masses]):
+        for (node, _), node_key in zip(masses, value, strict=True):
+            if node not in touched:
+                raise sub.error((key, node_key), f"no spring touches node {node!r}: a {what} must sit on the network")
     dampers = _springs(sub, data, TORSION_DAMPERS if torsional else DAMPERS) if "dampers" in data else ()
     if _may_hide_controls(sub):
         _printable(sub, name, masses[0][0], ground, springs, dampers)
@@ -1257,7 +1355,7 @@ def _constraints(
     sub: _Document,
     data: dict[str, Any],
     ground: tuple[str, ...],
-    springs: tuple[Spring, ...],
+    springs: Sequence[Spring],
     dampers: tuple[Spring, ...],
     masses: list[str],
     massive: list[int],
@@ -1281,7 +1379,7 @@ def _arm_nodes(sub: _Document, value: Any) -> set[str]:
 def _several_constrained(
     sub: _Document,
     data: dict[str, Any],
-    springs: tuple[Spring, ...],
+    springs: Sequence[Spring],
     levers: tuple[Lever, ...],
     spring_masses: tuple[tuple[str, float], ...],
 ) -> None:
@@ -1790,7 +1888,7 @@ def _printable(
     name: str,
     at: str,
     ground: tuple[str, ...],
-    springs: tuple[Spring, ...],
+    springs: Sequence[Spring],
     dampers: tuple[Spring, ...],
 ) -> None:
     """Every name printable: a terminal escape or a line break in one would reach a user's
@@ -1812,7 +1910,9 @@ def _stem(file: str) -> str:
 
 
 def iter_systems(
-    text: str | Iterable[str], file: str = "<input>"
+    text: str | Iterable[str],
+    file: str = "<input>",
+    quick: Callable[[yamlio.Document, int], Any] | None = None,
 ) -> Iterator[System | Pendulum | MultiMass | EnergySystem | Failure]:
     """Each system in ``text``, or a :class:`Failure` for each one that cannot be read.
 
@@ -1820,13 +1920,21 @@ def iter_systems(
     document ``systems: [...]`` with a list of them. Systems are numbered in file order
     (``file#1``, ``file#2``, …); a document that is not valid YAML counts as one. ``text`` may be a stream of lines
     (an open file, ``sys.stdin``): each system is then yielded as soon as its document
-    has been read.
+    has been read. ``quick(document, number)``, where given, may take a document's system
+    first: what it gives (not ``None``) is yielded in place of the loaded system
+    (:mod:`springnet.batch`).
     """
     number = 0
     documents = 0
     marked = False  # a '---' seen: the file has documents, all of them empty
     for document in yamlio.iter_documents(text, file):
         documents += 1
+        if quick is not None and document.error is None:
+            made = quick(document, number + 1)
+            if made is not None:
+                number += 1
+                yield made
+                continue
         found = document_systems(document, number)
         if not found and "---" in document.text:
             marked = True

@@ -90,38 +90,44 @@ def _put(out: IO[str], record: JSONRecord, raw: IO[bytes] | None, before: str = 
         out.write(before + data.decode() + after)
 
 
-def write_json(records: Iterable[tuple[T, JSONRecord]], out: IO[str]) -> Iterator[T]:
+def write_json(records: Iterable[tuple[T, JSONRecord]], out: IO[str], *, each: bool = True) -> Iterator[T]:
     """One JSON array of the records' objects: opened before the first, each written as it
     comes, closed after the last. ``records`` are (item, its object); each item is passed
-    on once its object is written."""
+    on once its object is written. With ``each``, ``out`` is flushed after each object;
+    without, at the end (and wherever the caller flushes it: before it waits for input)."""
     raw = _bytes_of(out)
     before = "\n  "
     out.write("[")
     for item, record in records:
         _put(out, record, raw, before)
         before = ",\n  "
-        out.flush()
+        if each:
+            out.flush()
         yield item
         del item, record  # not held while the next is made
     out.write("]\n" if before == "\n  " else "\n]\n")
     out.flush()
 
 
-def write_ndjson(records: Iterable[tuple[T, JSONRecord]], out: IO[str]) -> Iterator[T]:
-    """One JSON object a line, flushed as each comes. ``records`` are (item, its object);
-    each item is passed on once its object is written."""
+def write_ndjson(records: Iterable[tuple[T, JSONRecord]], out: IO[str], *, each: bool = True) -> Iterator[T]:
+    """One JSON object a line, flushed as each comes (``each``: as in :func:`write_json`).
+    ``records`` are (item, its object); each item is passed on once its object is written."""
     raw = _bytes_of(out)
     for item, record in records:
         _put(out, record, raw, after="\n")
-        out.flush()
+        if each:
+            out.flush()
         yield item
         del item, record
     out.flush()
 
 
-def write_csv(records: Iterable[tuple[T, CSVRecord]], out: IO[str], header: Sequence[str]) -> Iterator[T]:
+def write_csv(
+    records: Iterable[tuple[T, CSVRecord]], out: IO[str], header: Sequence[str], *, each: bool = True
+) -> Iterator[T]:
     """A header, then each record's rows as it comes. ``records`` are (item, its rows); each
-    item is passed on once its rows are written (an item may have none, or many)."""
+    item is passed on once its rows are written (an item may have none, or many); ``out``
+    is flushed after each with ``each`` (as in :func:`write_json`)."""
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(header)
     for item, rows in records:
@@ -132,7 +138,8 @@ def write_csv(records: Iterable[tuple[T, CSVRecord]], out: IO[str], header: Sequ
                 out.write(chunk)
         else:
             writer.writerows(rows)
-        out.flush()
+        if each:
+            out.flush()
         yield item
         del item, rows
     out.flush()
@@ -779,19 +786,22 @@ def render(
     max_steps: int | None = DEFAULT_MAX_STEPS,
     units: Any = None,
     matrices: bool = False,
+    each: bool = True,
 ) -> Iterator[Outcome]:
     """Write ``outcomes`` to ``out`` in format ``fmt``, passing each one on as it is written.
 
     ``units`` (a :class:`springnet.units.OutputUnits`) converts what is written; without
     it, everything is in SI. A result that cannot be written in them is passed on as a
     failure. ``matrices``: several-mass results carry their K, M and C (JSON formats).
+    JSON, NDJSON and CSV flush ``out`` after each result, or with ``each=False`` only at
+    the end (the caller flushes it when it waits for input: see :func:`write_json`).
     """
     if fmt == "table":
         checked = outcomes if _si(units) else (writable(o, units) for o in outcomes)
         return write_table(checked, out, lambda held: _draw_results(held, out, terminal, max_steps, units))
     if fmt == "csv":
-        return write_csv(_records(outcomes, fmt, units), out, _csv_header(units))
-    return JSON_WRITERS[fmt](_records(outcomes, fmt, units, matrices), out)
+        return write_csv(_records(outcomes, fmt, units), out, _csv_header(units), each=each)
+    return JSON_WRITERS[fmt](_records(outcomes, fmt, units, matrices), out, each=each)
 
 
 # The modes of several-mass systems (and the one mode of a one-mass system).
@@ -1003,11 +1013,20 @@ def _written(
     """``outcome`` and its object, its quantities in ``units`` (converted once); or, when one
     of them overflows there, its failure and the failure's object. ``matrices``: a
     several-mass result's K, M and C too."""
+    encoded = _steps_json(outcome) if steps and _si(units) else None
     obj = (
-        outcome.to_dict(steps=steps, matrices=matrices)
+        outcome.to_dict(steps=steps, matrices=matrices, shape=_shapes_json(outcome) if _si(units) else None)
         if isinstance(outcome, ModalResult)
-        else outcome.to_dict(steps=steps)
+        else outcome.to_dict(steps=steps and encoded is None)
     )
+    if encoded is not None:  # the steps' JSON as the engine writes it, in their place (before unused)
+        keys = list(obj)
+        at = keys.index("unused")
+        obj = {
+            **{k: obj[k] for k in keys[:at]},
+            "steps": orjson.Fragment(encoded()),
+            **{k: obj[k] for k in keys[at:]},
+        }
     if _si(units) or isinstance(outcome, Failure):
         return outcome, obj
     converted = units.convert(obj, _family(outcome))
@@ -1022,6 +1041,35 @@ def _written(
     if outcome.notes:
         converted["notes"] = [note_text(n, units) for n in outcome.notes]
     return outcome, converted
+
+
+#: Mode shapes over this many nodes are written as JSON from their arrays.
+SHAPE_JSON_MIN = 1000
+
+
+def _shapes_json(outcome: ModalResult) -> Callable[[Any], Any] | None:
+    """What writes a large system's mode shapes as JSON (``{"node": value, …}``), the
+    object orjson writes of the dict of each: one dict, its keys the nodes, made once a
+    result and given each mode's values in turn (10^6 keys inserted once, not once a
+    mode), each shape written as it comes."""
+    nodes = outcome.modes.nodes
+    if len(nodes) < SHAPE_JSON_MIN:
+        return None
+    import numpy as np
+
+    held = dict.fromkeys(nodes)
+
+    def shape(values: Any) -> Any:
+        held.update(zip(nodes, (np.asarray(values, dtype=float) + 0.0).tolist(), strict=True))  # no -0.0
+        return orjson.Fragment(orjson.dumps(held))
+
+    return shape
+
+
+def _steps_json(outcome: Outcome) -> Callable[[], bytes] | None:
+    """What writes a result's steps as JSON from the array engine's arrays, if it has them."""
+    reduction = outcome.reduction if isinstance(outcome, Result) else None
+    return getattr(reduction.steps, "json_bytes", None) if reduction is not None else None
 
 
 def _overflows(before: Any, after: Any) -> bool:
