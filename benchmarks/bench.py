@@ -3,6 +3,7 @@
     python benchmarks/bench.py            # all cases, best of 5 runs each
     python benchmarks/bench.py --quick    # best of 2
     python benchmarks/bench.py --heavy    # and the 10^6-spring and 10^5-system cases (minutes)
+    python benchmarks/bench.py --huge     # once: a 10^7-spring network (needs 14 GB of free memory)
     python benchmarks/bench.py --only frf # the cases of one command (or whose label has the text)
 
 Writes its generated inputs to benchmarks/data/ (not committed). Each case runs the
@@ -253,6 +254,47 @@ def stages(path: Path) -> dict[str, float]:
     return {"parse": t1 - t0, "parse+validate": t2 - t1, "reduce+dynamics": t3 - t2}
 
 
+def batch_stages(path: Path) -> dict[str, float]:
+    """Seconds a batch spends being split and parsed (the floor), solved and written the plain
+    way (a Result a system) and the quick way (springnet.batch), NDJSON to /dev/null, here."""
+    import springnet
+    from springnet import batch, yamlio
+    from springnet.render import render
+
+    text = path.read_text()
+    times = {}
+    for label, run in (
+        ("parse", lambda: list(yamlio.iter_documents(text, str(path)))),
+        ("plain", lambda: _written(springnet.solve_text(text, str(path)), render)),
+        ("quick", lambda: _written(batch.solve_quickly(text, str(path)), render)),
+    ):
+        start = time.perf_counter()
+        run()
+        times[label] = time.perf_counter() - start
+    return times
+
+
+def _written(outcomes: object, render: object) -> None:
+    with open(os.devnull, "w") as out:
+        for _ in render(outcomes, out, "ndjson"):  # type: ignore[operator]
+            pass
+
+
+def run_huge() -> None:
+    """The 10^7-spring random series-parallel network, once, if the memory allows (its run
+    peaks near 8 GB; with less than 14 GB free it is skipped)."""
+    with open("/proc/meminfo") as info:
+        free = next(int(line.split()[1]) for line in info if line.startswith("MemAvailable")) / 2**20
+    if free < 14:
+        print(f"skipped: {free:.1f} GB of memory free, 14 GB wanted")
+        return
+    path = DATA / "sp-1e7.yaml"
+    if not path.exists():
+        write_random_sp(path, 10_000_000)
+    seconds, rss = timed([str(SCRIPT), "solve", str(path), "-f", "json"], 1)
+    print(f"solve a 10^7-spring random series-parallel network: {seconds:.1f} s, {rss / 1024:.2f} GB (target < 10 GB)")
+
+
 def frf_stages(path: Path) -> dict[str, float]:
     """Seconds the frf case spends loading and finding the modes, solving its frequencies,
     and writing its CSV (to /dev/null), in this process: the floors of each."""
@@ -276,11 +318,16 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="best of 2 instead of 5")
     parser.add_argument("--heavy", action="store_true", help="also the 10^6-spring grid (a minute or more)")
     parser.add_argument("--crossover", action="store_true", help="only the walk against the array engine, by size")
+    parser.add_argument("--huge", action="store_true", help="only the 10^7-spring network, once (14 GB free)")
     parser.add_argument("--only", metavar="TEXT", help="only the cases whose label has TEXT, or of that command (frf)")
     args = parser.parse_args()
     if args.crossover:
         DATA.mkdir(exist_ok=True)
         crossover()
+        return
+    if args.huge:
+        DATA.mkdir(exist_ok=True)
+        run_huge()
         return
     repeat = 2 if args.quick else 5
     DATA.mkdir(exist_ok=True)
@@ -309,7 +356,11 @@ def main() -> None:
             f"≤ {1.3 * baseline:.3f} s",
         ),
         (f"solve {springs:,}-spring network --format json", [str(SCRIPT), "solve", str(big), "-f", "json"], "< 1 s"),
-        ("solve 10^4 systems × 8 springs --format ndjson", [str(SCRIPT), "solve", str(batch), "-f", "ndjson"], "< 1 s"),
+        (
+            "solve 10^4 systems × 8 springs --format ndjson",
+            [str(SCRIPT), "solve", str(batch), "-f", "ndjson"],
+            "≤ 0.4 s",
+        ),
         ("solve 10^4 systems × 8 springs (table)", [str(SCRIPT), "solve", str(batch)], ""),
         (f"solve {grid_springs:,}-spring grid --format json", [str(SCRIPT), "solve", str(grid), "-f", "json"], "< 2 s"),
         ("  the same with --loads", [str(SCRIPT), "solve", str(grid), "-f", "json", "--loads"], ""),
@@ -402,6 +453,8 @@ def main() -> None:
             {
                 "random-sp": parse_floor(random_sp, once),
                 "grid": parse_floor(huge, once) + sparse_floor(708, once),
+                "batch-1e5": parse_floor(many, once),
+                "mass-chain": parse_floor(long_chain, once),
             }
         )
         heavy += [
@@ -412,13 +465,13 @@ def main() -> None:
             ),
             ("solve 10^6-spring network, [a, b, k] form", [*solve, str(compact), "-f", "json"], "< 8 s, < 2 GB"),
             ("solve 10^6-spring network, {name, between, k}", [*solve, str(named), "-f", "json"], "< 8 s, < 2 GB"),
-            ("solve 10^5 systems --format ndjson", [*solve, str(many), "-f", "ndjson"], "< 10 s"),
-            ("  the same with -j 2", [*solve, str(many), "-f", "ndjson", "-j", "2"], "< 10 s"),
+            ("solve 10^5 systems --format ndjson", [*solve, str(many), "-f", "ndjson"], "≤ 3 s"),
+            ("  the same with -j 2", [*solve, str(many), "-f", "ndjson", "-j", "2"], "≤ 3 s"),
             (f"solve {huge_springs:,}-spring grid --format json", [*solve, str(huge), "-f", "json"], "< 15 s, < 3 GB"),
             (
                 "modes: chain of 10^6 masses, lowest 10",
                 [str(SCRIPT), "modes", str(long_chain), "--count", "10", "-f", "json"],
-                "≤ 40 s, < 4 GB",
+                "≤ 20 s, < 4 GB",
             ),
         ]
     if args.only is not None:
@@ -441,6 +494,8 @@ def main() -> None:
         sp_floor, grid_floor = floors["random-sp"], floors["grid"]
         print(f"\nfloor of the random network (parsing it): {sp_floor:.3f} s, ratio {sp_time / sp_floor:.2f}")
         print(f"floor of the grid (parsing it, one sparse LU): {grid_floor:.3f} s, ratio {grid_time / grid_floor:.2f}")
+        print(f"floor of 10^5 systems (parsing them): {floors['batch-1e5']:.3f} s")
+        print(f"floor of the chain of 10^6 masses (parsing it): {floors['mass-chain']:.3f} s")
     if args.only is None:
         print(f"\nsmall solve / imports: {rows[2][1] / baseline:.2f}× (json), {rows[1][1] / baseline:.2f}× (table)")
         first, end = first_result(batch)
@@ -449,6 +504,8 @@ def main() -> None:
             print(
                 f"stages of {path.name} (in process): {json.dumps({k: round(v, 3) for k, v in stages(path).items()})}"
             )
+        figures = {k: round(v, 3) for k, v in batch_stages(batch).items()}
+        print(f"{batch.name}, NDJSON (in process): {json.dumps(figures)}")
     if args.only is None or args.only == "frf":
         figures = {k: round(v, 3) for k, v in frf_stages(frf_chain).items()}
         print(f"stages of {frf_chain.name} (in process): {json.dumps(figures)}")
