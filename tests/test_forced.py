@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from springnet import forced
@@ -416,6 +416,7 @@ def test_the_zeros_of_two_masses() -> None:
     st.floats(1.5, 1e4),
     st.sampled_from([0.1, 0.25, 0.5]),
 )
+@example(poles=[(523.078125, 1e-06)], low=8.0, span=66.0, r=0.1)
 def test_the_search_steps_by_a_share_of_the_distance_to_the_nearest_pole(
     poles: list[tuple[float, float]], low: float, span: float, r: float
 ) -> None:
@@ -425,7 +426,9 @@ def test_the_search_steps_by_a_share_of_the_distance_to_the_nearest_pole(
     assert grid[0] == low and grid[-1] == high and np.all(np.diff(grid) > 0)
     a = grid[:-1]
     distance = np.min(np.abs(a[:, None] - np.concatenate([singular, [0.0]])[None, :]), axis=1)
-    assert np.all(np.diff(grid) <= r * distance * (1 + 1e-9))
+    # The grid is floats: x ± y·u is rounded to x's ulp, which for a pole 10⁻⁶ from the
+    # axis is 10⁻⁹ of the step (hypothesis found x = 523.078125, ζ = 1e-6, r = 0.1).
+    assert np.all(np.diff(grid) <= r * distance * (1 + 1e-9) + 2 * np.spacing(grid[1:]))
 
 
 @settings(max_examples=30, deadline=None)
