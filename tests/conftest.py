@@ -5,8 +5,19 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Any
 
+import os
+
 import numpy as np
 import pytest
+from hypothesis import settings
+
+# The suite is reproducible: the same commit draws the same examples (each test's seed is a
+# hash of the test), so a run that passes passes again. New examples are drawn, many more of
+# them, under HYPOTHESIS_PROFILE=explore: that is how the property tests go looking for bugs
+# (and what a session runs before it hands in).
+settings.register_profile("repeatable", derandomize=True, print_blob=True)
+settings.register_profile("explore", max_examples=1000, print_blob=True)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "repeatable"))
 
 
 def grounded(springs: Iterable[tuple[str, str, Any]], mass: str, ground: Iterable[str]) -> tuple[list[Any], set[str]]:
