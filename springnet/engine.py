@@ -182,31 +182,48 @@ def first_seen(names: list[str]) -> tuple[list[str], Any]:
     except UnicodeEncodeError:  # not ASCII: a dict, as below
         raw = None
     if raw is not None and raw.dtype.itemsize <= 16:
-        # Padded with NULs, which no name holds: two names are equal when their bytes are.
-        new = np.empty(n, dtype=bool)
-        new[0] = True
-        if raw.dtype.itemsize > 8:  # two words a name
-            words = raw.astype("S16").view(">u8").reshape(n, 2)
-            order = np.lexsort((words[:, 1], words[:, 0]))
-            ordered = words[order]
-            np.any(ordered[1:] != ordered[:-1], axis=1, out=new[1:])
-        else:
-            keys = raw.astype("S8").view(">u8")
-            order = np.argsort(keys)  # equal names in any order: each one's first place is found below
-            ordered = keys[order]
-            np.not_equal(ordered[1:], ordered[:-1], out=new[1:])
-        del raw, ordered
-        starts = np.flatnonzero(new)
-        first = np.minimum.reduceat(order, starts)  # each distinct name's first place
-        by_first = np.argsort(first)
-        rank = np.empty(len(first), dtype=np.int64)
-        rank[by_first] = np.arange(len(first))
-        index = np.empty(n, dtype=np.int64)
-        index[order] = rank[np.cumsum(new) - 1]
-        return [names[i] for i in first[by_first].tolist()], index
+        first, index = _first_seen_raw(raw)
+        return [names[i] for i in first.tolist()], index
     ids: defaultdict[str, int] = defaultdict(count().__next__)
     index = np.fromiter(map(ids.__getitem__, names), np.int64, n)
     return list(ids), index
+
+
+def first_seen_bytes(raw: Any) -> tuple[list[str], Any]:
+    """:func:`first_seen` of names given as a NumPy array of ASCII bytes (``S``, padded
+    with NULs, none empty)."""
+    if raw.dtype.itemsize <= 16:
+        first, index = _first_seen_raw(raw)
+        return [x.decode() for x in raw[first].tolist()], index
+    return first_seen([x.decode() for x in raw.tolist()])
+
+
+def _first_seen_raw(raw: Any) -> tuple[Any, Any]:
+    """(the first place of each distinct name, in order; each name's index among them) of
+    names as fixed-width bytes, 16 at most."""
+    n = len(raw)
+    # Padded with NULs, which no name holds: two names are equal when their bytes are.
+    new = np.empty(n, dtype=bool)
+    new[0] = True
+    if raw.dtype.itemsize > 8:  # two words a name
+        words = raw.astype("S16").view(">u8").reshape(n, 2)
+        order = np.lexsort((words[:, 1], words[:, 0]))
+        ordered = words[order]
+        np.any(ordered[1:] != ordered[:-1], axis=1, out=new[1:])
+    else:
+        keys = raw.astype("S8").view(">u8")
+        order = np.argsort(keys)  # equal names in any order: each one's first place is found below
+        ordered = keys[order]
+        np.not_equal(ordered[1:], ordered[:-1], out=new[1:])
+    del ordered
+    starts = np.flatnonzero(new)
+    first = np.minimum.reduceat(order, starts)  # each distinct name's first place
+    by_first = np.argsort(first)
+    rank = np.empty(len(first), dtype=np.int64)
+    rank[by_first] = np.arange(len(first))
+    index = np.empty(n, dtype=np.int64)
+    index[order] = rank[np.cumsum(new) - 1]
+    return first[by_first], index
 
 
 class _Names(Sequence[str]):

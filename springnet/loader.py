@@ -18,6 +18,7 @@ from typing import Any, Literal, overload
 
 from . import parts as formulas
 from . import yamlio
+from .compact import SpringColumns
 from .errors import FieldError, InputError, SpringnetError, clipped
 from .model import (
     DampingGiven,
@@ -436,6 +437,10 @@ def _springs(
     if key not in data:
         raise doc.error((), f"{key}: missing: list the {key}, e.g. '{key}: {edges.example}'")
     items = data[key]
+    if isinstance(items, SpringColumns):  # a large block of [a, b, k], read as columns
+        if table and len(items) >= TABLE_MIN_SPRINGS and (columns := _columns_table(items)) is not None:
+            return columns
+        items = data[key] = items.tolist()  # as yaml-rs reads it: checked, and refused, below
     if not isinstance(items, list):
         raise doc.error((key,), f"must be a list of {key}, got {_shown(items)}")
     if not items:
@@ -537,6 +542,17 @@ def _spring_table(items: list[Any]) -> SpringTable | None:
     del a, b
     nodes, index = first_seen(ends)
     return SpringTable(nodes, index, ks)
+
+
+def _columns_table(columns: SpringColumns) -> SpringTable | None:
+    """The table of springs read as columns (:mod:`springnet.compact`: their ends are
+    names, each k a number) when every k is as :func:`_spring_table` takes it."""
+    import numpy as np
+
+    ks = columns.k
+    if not bool(np.all(ks > 0.0) and np.all(ks <= _LARGEST)):
+        return None
+    return SpringTable(columns.nodes, columns.ends, ks)
 
 
 def _mass_columns(value: dict[Any, Any], supports: set[str]) -> list[tuple[str, float]] | None:

@@ -114,7 +114,7 @@ def _solve(file: str, items: list[Item], options: Options | None, quick: Any = N
 def _document(text: str, file: str, offset: int, stopped: str | None) -> yamlio.Document:
     document = yamlio.Document(text, file, offset)
     if stopped is None:
-        document._load()
+        document._load(columns=True)
     else:
         document.error = YAMLSyntaxError(stopped, file=file, line=offset)
     return document

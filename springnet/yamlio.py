@@ -359,6 +359,11 @@ def _refusal(exc: Exception, document: str, file: str, offset: int, start: int) 
     )
 
 
+#: Documents shorter than this cannot hold a block of compact springs long enough for
+#: :mod:`springnet.compact` (its MIN_SPRINGS lines of at least 12 characters).
+_COLUMNS_MIN_CHARS = 1_200_000
+
+
 class Document:
     """One YAML document: its data, where it is, and the lines of paths in it on demand.
 
@@ -378,8 +383,12 @@ class Document:
         self.hidden: bool | None = None  # the loader's note: a backslash or control that a name could hold
         self._nodes: Any = None
 
-    def _load(self) -> None:
-        """Read the document: ``data``, or ``error`` saying where and why it cannot be read."""
+    def _load(self, columns: bool = False) -> None:
+        """Read the document: ``data``, or ``error`` saying where and why it cannot be read.
+
+        With ``columns``, a large block of compact springs comes as
+        :class:`springnet.compact.SpringColumns` (for the loader alone: what reads data to
+        change it, a sweep's or a study's, reads it without)."""
         text = self.text
         self.error = _forbidden_character(text, self.file, self.offset) or _merge_key(text, self.file, self.offset)
         # str's own search first: it is ten times quicker than the regex over a big file.
@@ -391,6 +400,13 @@ class Document:
                 self.error = self._located()
         if self.error is not None:
             return
+        if columns and len(text) >= _COLUMNS_MIN_CHARS and "\nsprings:" in text:
+            from . import compact
+
+            with no_gc():
+                self.data = compact.read(text, data_loader())
+            if self.data is not None:
+                return
         try:
             with no_gc():
                 self.data = data_loader()(text)
@@ -661,7 +677,7 @@ def iter_documents(text: str | Iterable[str], file: str) -> Iterator[Document]:
         for chunk, offset in chunks:
             doc = Document(chunk, file, offset)
             del chunk
-            doc._load()
+            doc._load(columns=True)
             yield doc
             del doc  # not held while the next document is read
     except StreamError as exc:  # the rest cannot be read: this is the last document

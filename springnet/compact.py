@@ -1,0 +1,221 @@
+"""A large list of springs in the compact form, read straight into columns.
+
+A 10^6-spring network is mostly one block of lines ``  - [a, b, k]`` under ``springs:``.
+yaml-rs reads it in about 2 s, making 10^6 lists of three values that the loader then
+turns into arrays (:class:`springnet.model.SpringTable`); this reads the block's text
+straight into those arrays, in about a third of the time, and yaml-rs reads the rest.
+
+It is a second reader of one form only, so it is narrow and checks itself:
+
+- the key ``springs:`` alone on a line at the left margin, then consecutive lines each
+  ``- [a, b, k]`` at one indentation, with ``a`` and ``b`` names yaml-rs reads as text
+  (a letter, then letters, digits, ``_``, ``.``, ``-``; not ``null``, ``true`` or
+  ``false`` in any of YAML's spellings) and ``k`` an unsigned decimal number; after the
+  block, only blank or comment lines before the end or a line at the left margin (the
+  next key);
+- the rest of the document, with the block taken out and the key given a value no file
+  can hold, must read (yaml-rs) as a mapping whose ``springs`` is that value.
+
+Anything else, and any block of fewer than :data:`MIN_SPRINGS` lines, is not taken: the
+document is read the plain way, as if this module did not exist. The loader takes the
+columns as a table when every spring is valid, and otherwise reads the springs from
+:meth:`SpringColumns.tolist` (exactly yaml-rs's data), so every message is the plain
+path's. tests/test_compact.py checks both against yaml-rs over generated blocks.
+"""
+
+from __future__ import annotations
+
+import re
+import secrets
+from collections.abc import Callable
+from typing import Any
+
+#: Blocks shorter than this are read the plain way (the loader's table threshold).
+MIN_SPRINGS = 100_000
+
+_KEY = re.compile(r"^springs:[ \t]*(?:#[^\n]*)?\n", re.M)
+_FIRST = re.compile(r"( *)- ")
+_ENDS: dict[str, re.Pattern[str]] = {}
+_AFTER = re.compile(r"(?:[ \t]*(?:#[^\n]*)?\n)*")
+#: What yaml-rs reads as null, true or false, not as text.
+_WORDS = frozenset(("null", "Null", "NULL", "true", "True", "TRUE", "false", "False", "FALSE"))
+#: The value the block's key is given in the rest: no file can hold it (it is drawn anew
+#: by each process).
+SENTINEL = f"springnet-columns-{secrets.token_hex(16)}"
+
+_LETTERS = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+_DIGITS = b"0123456789"
+#: The bytes of a name (after its first, a letter) and of a number; a name's or a
+#: number's bytes are "word" bytes, which a space must not part.
+_NAME_BYTES = _LETTERS + _DIGITS + b"_.-"
+_NUMBER_BYTES = _DIGITS + b".eE+-"
+_WORD_BYTES = _NAME_BYTES + b"+"
+
+
+def _table(allowed: bytes) -> Any:
+    import numpy as np
+
+    table = np.zeros(256, dtype=bool)
+    table[np.frombuffer(allowed, dtype=np.uint8)] = True
+    table[0] = True  # the padding of a fixed-width field
+    return table
+
+
+class SpringColumns:
+    """A block of compact springs as columns: ``nodes`` (each end's name once, in order of
+    first appearance, a spring's a before its b), ``ends`` (indices into ``nodes``: a, b,
+    a, b, …) and ``k`` (float64), as :class:`springnet.model.SpringTable` holds them; and
+    each k as written (fixed-width bytes), for :meth:`tolist`."""
+
+    __slots__ = ("ends", "k", "k_text", "nodes")
+
+    def __init__(self, nodes: list[str], ends: Any, k: Any, k_text: Any) -> None:
+        self.nodes = nodes
+        self.ends = ends
+        self.k = k
+        self.k_text = k_text
+
+    def __len__(self) -> int:
+        return len(self.k)
+
+    def tolist(self) -> list[list[Any]]:
+        """The springs as yaml-rs reads them: ``[a, b, k]`` lists, k an int or a float."""
+        from .yamlio import plain_scalar
+
+        nodes, ends = self.nodes, self.ends.tolist()
+        return [
+            [nodes[a], nodes[b], plain_scalar(k.decode())]
+            for a, b, k in zip(ends[0::2], ends[1::2], self.k_text.tolist(), strict=True)
+        ]
+
+
+def _fields(raw: bytes, starts: Any, stops: Any) -> Any:
+    """The bytes ``raw[starts[i]:stops[i]]`` of each i as one fixed-width array (``S``
+    of the longest, NUL-padded): each a copy of a window of ``raw``, the bytes past its
+    end zeroed."""
+    import numpy as np
+
+    lengths = stops - starts
+    width = int(lengths.max())
+    padded = raw + bytes(width)
+    windows = np.ndarray(shape=(len(raw),), dtype=f"S{width}", buffer=padded, strides=(1,))
+    out = windows[starts]
+    out.view(np.uint8).reshape(len(starts), width)[np.arange(width)[None, :] >= lengths[:, None]] = 0
+    return out
+
+
+def _columns(block: str) -> SpringColumns | None:
+    """The springs of ``block`` (lines each ``- [a, b, k]`` at one indentation, the first
+    two characters past it ``- ``) as columns, or ``None`` unless every line is a spring
+    of the form the module says, checked over the bytes with NumPy."""
+    import numpy as np
+
+    from .engine import first_seen_bytes
+
+    try:
+        text = block.encode("ascii")
+    except UnicodeEncodeError:
+        return None
+    if not text.endswith(b"\n"):
+        text += b"\n"
+    raw = text.translate(None, b" ")  # each line now "-[a,b,k]"
+    if raw.translate(None, _WORD_BYTES + b"[],\n"):
+        return None  # a byte no spring of the form holds
+    word = _table(_WORD_BYTES)
+    spaced, tight = np.frombuffer(text, dtype=np.uint8), np.frombuffer(raw, dtype=np.uint8)
+    # A space between two word bytes (in a name, "a b", which YAML reads as one name) would
+    # join them: then more word bytes meet once the spaces go than before.
+    w_spaced, w_tight = word[spaced], word[tight]
+    if np.count_nonzero(w_tight[1:] & w_tight[:-1]) != np.count_nonzero(w_spaced[1:] & w_spaced[:-1]):
+        return None
+    del w_spaced, w_tight, spaced, text
+    stops = np.flatnonzero(tight == 10)
+    n = len(stops)
+    starts = np.empty(n, dtype=np.int64)
+    starts[0], starts[1:] = 0, stops[:-1] + 1
+    commas = np.flatnonzero(tight == 44)
+    if len(commas) != 2 * n or n == 0:
+        return None
+    first, second = commas[0::2], commas[1::2]
+    close = stops - 1
+    # Pair i of the commas in line i, the three fields not empty: two commas a line.
+    if not (
+        np.all(tight[starts] == 45)  # -
+        and np.all(tight[starts + 1] == 91)  # [
+        and np.all(tight[close] == 93)  # ]
+        and np.all(first > starts + 2)
+        and np.all(second > first + 1)
+        and np.all(close > second + 1)
+    ):
+        return None
+    a, b, k = _fields(raw, starts + 2, first), _fields(raw, first + 1, second), _fields(raw, second + 1, close)
+    del raw, tight, starts, stops, commas, first, second, close
+    name, letter, number = _table(_NAME_BYTES), _table(_LETTERS), _table(_NUMBER_BYTES)
+    for names in (a, b):
+        codes = names.view(np.uint8).reshape(n, -1)
+        if not (np.all(name[codes]) and np.all(letter[codes[:, 0]]) and np.all(codes[:, 0])):
+            return None
+    if not np.all(number[k.view(np.uint8)]):
+        return None
+    try:
+        ks = k.astype(np.float64)  # refuses what is not a number (1e, 1.2.3, +-1)
+    except ValueError:
+        return None
+    width = max(a.dtype.itemsize, b.dtype.itemsize)
+    ends = np.empty(2 * n, dtype=f"S{width}")
+    ends[0::2], ends[1::2] = a, b
+    del a, b
+    nodes, index = first_seen_bytes(ends)
+    if not _WORDS.isdisjoint(nodes):
+        return None
+    return SpringColumns(nodes, index, ks, k)
+
+
+def _end(indent: str) -> re.Pattern[str]:
+    """The first line break not followed by a spring's ``- `` at ``indent``."""
+    pattern = _ENDS.get(indent)
+    if pattern is None:
+        pattern = _ENDS[indent] = re.compile(rf"\n(?!{indent}- )")
+    return pattern
+
+
+def split(text: str) -> tuple[str, SpringColumns] | None:
+    """(the document without its block of compact springs, the block as columns), or
+    ``None`` when the document does not have such a block, as the module says."""
+    key = _KEY.search(text)
+    if key is None:
+        return None
+    start = key.end()
+    first = _FIRST.match(text, start)
+    if first is None:
+        return None
+    stop = _end(first.group(1)).search(text, start)
+    end = len(text) if stop is None else stop.end()
+    if text.count("\n", start, end) + (stop is None) < MIN_SPRINGS:
+        return None
+    after = _AFTER.match(text, end).end()  # type: ignore[union-attr] # (it matches the empty text)
+    if after < len(text) and text[after] in " \t-":
+        return None  # the list goes on after a blank line or a comment, or is not over
+    columns = _columns(text[start:end])
+    if columns is None:
+        return None
+    return f"{text[: key.start()]}springs: {SENTINEL}\n{text[end:]}", columns
+
+
+def read(text: str, load: Callable[[str], Any]) -> Any:
+    """The document's data with its block of compact springs as :class:`SpringColumns`
+    (under ``springs``), the rest read by ``load``; ``None`` when the block is not there
+    or the rest does not read as the module says (the caller then reads it all)."""
+    cut = split(text)
+    if cut is None:
+        return None
+    rest, columns = cut
+    del cut
+    try:
+        data = load(rest)
+    except Exception:  # noqa: BLE001 - the plain reading says what is wrong, and where
+        return None
+    if not (isinstance(data, dict) and data.get("springs") == SENTINEL):
+        return None
+    data["springs"] = columns
+    return data
