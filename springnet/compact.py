@@ -89,21 +89,6 @@ class SpringColumns:
         ]
 
 
-def _fields(raw: bytes, starts: Any, stops: Any) -> Any:
-    """The bytes ``raw[starts[i]:stops[i]]`` of each i as one fixed-width array (``S``
-    of the longest, NUL-padded): each a copy of a window of ``raw``, the bytes past its
-    end zeroed."""
-    import numpy as np
-
-    lengths = stops - starts
-    width = int(lengths.max())
-    padded = raw + bytes(width)
-    windows = np.ndarray(shape=(len(raw),), dtype=f"S{width}", buffer=padded, strides=(1,))
-    out = windows[starts]
-    out.view(np.uint8).reshape(len(starts), width)[np.arange(width)[None, :] >= lengths[:, None]] = 0
-    return out
-
-
 def _columns(block: str) -> SpringColumns | None:
     """The springs of ``block`` (lines each ``- [a, b, k]`` at one indentation, the first
     two characters past it ``- ``) as columns, or ``None`` unless every line is a spring
@@ -111,6 +96,7 @@ def _columns(block: str) -> SpringColumns | None:
     import numpy as np
 
     from .engine import first_seen_bytes
+    from .perf import windows
 
     try:
         text = block.encode("ascii")
@@ -148,7 +134,7 @@ def _columns(block: str) -> SpringColumns | None:
         and np.all(close > second + 1)
     ):
         return None
-    a, b, k = _fields(raw, starts + 2, first), _fields(raw, first + 1, second), _fields(raw, second + 1, close)
+    a, b, k = windows(raw, starts + 2, first), windows(raw, first + 1, second), windows(raw, second + 1, close)
     del raw, tight, starts, stops, commas, first, second, close
     name, letter, number = _table(_NAME_BYTES), _table(_LETTERS), _table(_NUMBER_BYTES)
     for names in (a, b):

@@ -37,7 +37,7 @@ import math
 from bisect import bisect_right
 from collections import defaultdict
 from collections.abc import Iterator, Sequence
-from itertools import chain, count, islice
+from itertools import chain, compress, count, islice
 from operator import itemgetter
 from typing import Any, overload
 
@@ -46,6 +46,7 @@ import numpy as np
 from .errors import FreeBodyError, UnsolvableError
 from .graph import GROUND, Node, join_rigid
 from .model import Reduction, SpringTable, Step, System, step_dicts
+from .perf import windows
 
 #: Rounds are abandoned for the walk once they have touched this many times the springs.
 WORK_LIMIT = 24
@@ -119,9 +120,24 @@ class _Results:
 
 def _numbered(prefix: str, first: int, count: int) -> Any:
     """prefix + first, prefix + (first + 1), …: ``count`` names as NumPy bytes (their JSON
-    text, for a prefix JSON writes as it is)."""
-    last = first + count - 1  # (as wide as the longest number: astype("S") alone makes 21 bytes of each)
-    return np.strings.add(prefix.encode(), np.arange(first, last + 1).astype(f"S{len(str(last))}"))
+    text, for a prefix JSON writes as it is). The digits are worked out by integer
+    arithmetic, the numbers of each length as one block of bytes (NumPy's own int-to-text
+    cast is 5x slower: 0.1 s for 10^6 names)."""
+    head = np.frombuffer(prefix.encode(), dtype=np.uint8)
+    last = first + count - 1
+    width = len(head) + len(str(last))
+    out = np.zeros((count, width), dtype=np.uint8)
+    out[:, : len(head)] = head
+    low = first
+    for digits in range(len(str(first)), len(str(last)) + 1):
+        high = min(last, 10**digits - 1)  # the numbers of this many digits
+        rows = out[low - first : high - first + 1]
+        number = np.arange(low, high + 1, dtype=np.int64)
+        for place in range(digits - 1, -1, -1):
+            number, digit = np.divmod(number, 10)
+            rows[:, len(head) + place] = digit + 48
+        low = high + 1
+    return out.view(f"S{width}").ravel()
 
 
 def _mix(ids: Any) -> Any:
@@ -351,12 +367,22 @@ class _Rounds:
     def _ids(table: SpringTable, system: System) -> tuple[Any, list[Node]]:
         """The ends of a table's springs as node ids (as the look-ups below number them:
         the supports 0, the mass 1, the others by first appearance), and the nodes by id."""
-        supports = set(system.ground)
         mass = system.mass_node
-        kind = np.fromiter((0 if x in supports else 1 if x == mass else 2 for x in table.nodes), np.int8)
+        kind = np.full(len(table.nodes), 2, dtype=np.int64)
+        # The few supports and the mass found by a search each (list.index, in C), or by
+        # one pass when there are many supports.
+        if len(system.ground) <= 16:
+            for name, value in [*((x, 0) for x in system.ground), (mass, 1)]:
+                try:
+                    kind[table.nodes.index(name)] = value
+                except ValueError:  # no spring reaches it
+                    pass
+        else:
+            supports = set(system.ground)
+            kind = np.fromiter((0 if x in supports else 1 if x == mass else 2 for x in table.nodes), np.int64)
         other = kind == 2
-        remap = np.where(other, 1 + np.cumsum(other), kind.astype(np.int64))
-        nodes: list[Node] = [GROUND, mass, *(x for x, o in zip(table.nodes, other.tolist(), strict=True) if o)]
+        remap = np.where(other, 1 + np.cumsum(other), kind)
+        nodes: list[Node] = [GROUND, mass, *compress(table.nodes, other.tolist())]
         return remap[table.ends], nodes
 
     @property
@@ -380,15 +406,19 @@ class _Rounds:
         a, b = self.a, self.b
         if len(a) < 2:
             return 0
-        key = np.minimum(a, b) * self.count + np.maximum(a, b)
+        low, high = np.minimum(a, b), np.maximum(a, b)
+        key = low * self.count + high
         if fresh is None:
             pick = np.arange(len(a))
         else:
-            wanted = np.unique(key[fresh])
-            at = np.searchsorted(wanted, key)
-            pick = np.flatnonzero(wanted[np.minimum(at, len(wanted) - 1)] == key)
-            if len(pick) == len(wanted):  # every fresh spring alone between its nodes
-                return 0
+            # Every group holds a fresh spring (the last round merged all the others), and
+            # only a spring whose lower node is a fresh one's lower node, and its higher
+            # node a fresh one's higher node, can share a fresh one's pair: those few
+            # are found by marks on the nodes, and grouped below.
+            lows, highs = np.zeros(self.count, dtype=bool), np.zeros(self.count, dtype=bool)
+            lows[low[fresh]] = True
+            highs[high[fresh]] = True
+            pick = np.flatnonzero(lows[low] & highs[high])
         sub = key[pick]
         order = pick[np.argsort(sub, kind="stable")]
         sk = key[order]
@@ -407,7 +437,9 @@ class _Rounds:
         lead = np.cumsum(gz) - gz
         group = np.repeat(np.arange(len(gs)), gz)
         spots = order[np.repeat(gs, gz) + (np.arange(int(gz.sum())) - np.repeat(lead, gz))]
-        spots = spots[np.lexsort((self.name[spots], group))]
+        named = self.name[spots]
+        if not np.all((named[1:] > named[:-1]) | (group[1:] != group[:-1])):  # (in order already: the inputs)
+            spots = spots[np.lexsort((named, group))]
         firsts = self.name[spots[lead]]
         by = np.argsort(firsts, kind="stable")
         if not np.all(by[:-1] < by[1:]):
@@ -725,46 +757,119 @@ class StepArrays(Sequence[Step]):
         parts = [orjson.dumps(step_dicts(self._head))[1:-1]] if self._head else []
         for chunk in self._chunks:
             if len(chunk[4]):
-                parts.append(b",".join(self._records(chunk, coded)))
+                parts.append(self._records(chunk, coded))
         if self._tail:
             parts.append(orjson.dumps(step_dicts(self._tail))[1:-1])
-        return b"[" + b",".join(parts) + b"]"
+        if not parts:
+            return b"[]"
+        pieces = [b","] * (2 * len(parts) + 1)  # one join: 78 MB copied once, not three times
+        pieces[0], pieces[-1] = b"[", b"]"
+        pieces[1:-1:2] = parts
+        return b"".join(pieces)
 
     @staticmethod
-    def _records(chunk: _Chunk, coded: Any) -> list[bytes]:
-        """Each step's JSON object of ``chunk`` (``coded``: each name's JSON, unquoted)."""
+    def _records(chunk: _Chunk, coded: Any) -> bytes:
+        """The steps' JSON objects of ``chunk``, comma-separated (``coded``: each name's
+        JSON, unquoted): see :func:`_glued`."""
         import orjson
 
-        add = np.strings.add
         rule, results, members, offsets, ks = chunk
-        numbers = np.array(orjson.dumps(ks.tolist())[1:-1].split(b","))
+        text = orjson.dumps(ks.tolist())  # [k, k, …]: each k's JSON between its commas
+        commas = np.flatnonzero(np.frombuffer(text, dtype=np.uint8) == 44)
+        numbers = windows(text, np.append(1, commas + 1), np.append(commas, len(text) - 1))
         if rule == _DEAD:
-            head = add(b'{"rule":"dead-end","springs":["', coded[members])
-            return add(add(add(head, b'"],"result":null,"k":'), numbers), b"}").tolist()
-        big: list[int] = []
-        if rule == _SERIES:
-            springs = add(add(coded[members[0::2]], b'","'), coded[members[1::2]])
-        else:  # each group's members joined, a member a round, for the groups that have one more
-            lead, sizes = offsets[:-1], np.diff(offsets)
-            springs = coded[members[lead]]
-            for j in range(1, min(int(sizes.max()), _VECTOR_MEMBERS)):
-                on = np.flatnonzero(sizes > j)
-                more = add(add(springs[on], b'","'), coded[members[lead[on] + j]])
-                if more.dtype.itemsize > springs.dtype.itemsize:
-                    springs = springs.astype(more.dtype)
-                springs[on] = more
-            big = np.flatnonzero(sizes > _VECTOR_MEMBERS).tolist()
+            return _glued(b'{"rule":"dead-end","springs":["', coded[members], b'"],"result":null,"k":', numbers, b"}")
         label = _RULES[rule].encode()
-        head = add(add(b'{"rule":"' + label + b'","springs":["', springs), b'"],"result":"')
-        records: list[bytes] = add(add(add(add(head, coded[results]), b'","k":'), numbers), b"}").tolist()
-        for g in big:  # longer groups: their objects made one at a time
+        if rule == _SERIES:
+            springs: list[Any] = [coded[members[0::2]], b'","', coded[members[1::2]]]
+            big: list[int] = []
+        else:  # each group's members, a member a column; past a group's last, NULs
+            lead, sizes = offsets[:-1], np.diff(offsets)
+            springs = [coded[members[lead]]]
+            comma, none = np.array(b'","', dtype="S3"), np.array(b"", dtype="S3")
+            for j in range(1, min(int(sizes.max()), _VECTOR_MEMBERS)):
+                on = sizes > j
+                name = coded[members[np.minimum(lead + j, len(members) - 1)]]
+                springs += [np.where(on, comma, none), np.where(on, name, b"")]
+            big = np.flatnonzero(sizes > _VECTOR_MEMBERS).tolist()
+        parts = [b'{"rule":"' + label + b'","springs":["', *springs, b'"],"result":"', coded[results], b'","k":']
+        if not big:
+            return _glued(*parts, numbers, b"}")
+        # Longer groups: their objects made one at a time, put in their places.
+        blob, length = _glued(*parts, numbers, b"}", lengths=True)
+        ends = np.cumsum(length + 1)  # each object's end in the blob, and its comma's
+        pieces, done = [], 0
+        for g in big:
             joined = b'","'.join(coded[members[offsets[g] : offsets[g + 1]]].tolist())
-            records[g] = b'{"rule":"parallel","springs":["%b"],"result":"%b","k":%b}' % (
-                joined,
-                coded[results[g]],
-                numbers[g],
+            start = int(ends[g] - length[g] - 1)
+            pieces.append(blob[done:start])
+            pieces.append(
+                b'{"rule":"parallel","springs":["%b"],"result":"%b","k":%b}' % (joined, coded[results[g]], numbers[g])
             )
-        return records
+            done = int(ends[g]) - 1
+        pieces.append(blob[done:])
+        return b"".join(pieces)
+
+
+def _glued(*parts: Any, lengths: bool = False) -> Any:
+    """Rows of text side by side, the rows joined by commas: ``parts[0]`` is bytes (the
+    same in every row), each other part bytes too or a fixed-width ``S`` array (a row
+    each, NUL-padded). With ``lengths``, also each row's length (without its comma).
+
+    No Python object is made for each row, and no NUL is searched for: each part is
+    written, for every row at once, at its place in the output (each row's place from the
+    lengths of its parts), through a view of the output as fixed-width fields starting at
+    every byte. A field's padding runs on past its text, over what follows it, which is
+    written after it; past the row's end, over the next row's first part, which is written
+    last of all. (10^6 steps: 0.25 s; NumPy's string functions and a join took 0.9 s.)
+    """
+    head = parts[0]
+    n = next(len(p) for p in parts if not isinstance(p, bytes))
+    sizes = [len(p) if isinstance(p, bytes) else np.strings.str_len(p).astype(np.int64) for p in parts]
+    row = sum(sizes[1:], np.full(n, len(head) + 1, dtype=np.int64))  # (and a comma)
+    ends = np.cumsum(row)
+    total = int(ends[-1])
+    spare = max([p.dtype.itemsize for p in parts if not isinstance(p, bytes)] + [len(p) for p in parts])
+    places, at, spill = [], ends - row + len(head), 0  # where each row's second part goes, …
+    for part, size in zip(parts[1:], sizes[1:], strict=True):
+        places.append(at)
+        if not isinstance(part, bytes):
+            spill = max(spill, int(np.max(at + part.dtype.itemsize - ends)))
+        at = at + size
+    if spill > len(head):  # a long name's padding would run past the next row's first part
+        blob = _squeezed(n, parts)
+    else:
+        out = np.zeros(total + spare, dtype=np.uint8)
+        for part, place in zip([*parts[1:], b",", head], [*places, at, ends - row], strict=True):
+            if isinstance(part, bytes):
+                if part:
+                    _fields(out, len(part))[place] = np.array(part, dtype=f"S{len(part)}")
+            else:
+                _fields(out, part.dtype.itemsize)[place] = part
+        blob = out[: total - 1].tobytes()
+    return (blob, row - 1) if lengths else blob
+
+
+def _squeezed(n: int, parts: tuple[Any, ...]) -> bytes:
+    """What :func:`_glued` writes, made the plain way: the parts side by side in a matrix,
+    a row each, the NULs of their padding deleted (for names so long that their padding
+    would run past the next row's first part)."""
+    out = []
+    for start in range(0, n, 1 << 18):
+        stop = min(n, start + (1 << 18))
+        blocks = [
+            np.broadcast_to(np.frombuffer(p, dtype=np.uint8), (stop - start, len(p)))
+            if isinstance(p, bytes)
+            else p[start:stop].view(np.uint8).reshape(stop - start, p.dtype.itemsize)
+            for p in (*parts, b",")
+        ]
+        out.append(np.concatenate(blocks, axis=1).tobytes().translate(None, b"\0"))
+    return b"".join(out)[:-1]
+
+
+def _fields(out: Any, width: int) -> Any:
+    """``out`` (bytes) seen as fixed-width fields of ``width``, one starting at each byte."""
+    return np.ndarray(shape=(len(out) - width + 1,), dtype=f"S{width}", buffer=out, strides=(1,))
 
 
 #: Names longer than this (in JSON) are not put in fixed-width arrays.

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import gc
 from types import TracebackType
+from typing import Any
 
 
 class no_gc:  # noqa: N801 - used like a function: ``with no_gc():``
@@ -66,3 +67,21 @@ def collected(outcomes: int = 1) -> None:
     if _since >= COLLECT_EVERY:
         _since = 0
         gc.collect()
+
+
+def windows(raw: bytes, starts: Any, stops: Any) -> Any:
+    """The bytes ``raw[starts[i]:stops[i]]`` of each i as one fixed-width NumPy array
+    (``S`` of the longest, NUL-padded): each a copy of a window of ``raw`` (a view of
+    ``raw`` as overlapping fields, one starting at each byte), the bytes past its end
+    zeroed. 10^6 fields of a few bytes: 0.05 s, with no Python object made for each."""
+    import numpy as np
+
+    lengths = stops - starts
+    if not len(lengths):
+        return np.zeros(0, dtype="S1")
+    width = max(int(lengths.max()), 1)
+    padded = raw + bytes(width)
+    fields = np.ndarray(shape=(len(raw),), dtype=f"S{width}", buffer=padded, strides=(1,))
+    out = fields[starts]
+    out.view(np.uint8).reshape(len(starts), width)[np.arange(width)[None, :] >= lengths[:, None]] = 0
+    return out

@@ -13,6 +13,7 @@ import random
 from dataclasses import replace
 from typing import Any
 
+import numpy as np
 import orjson
 import pytest
 from hypothesis import given, settings
@@ -289,3 +290,40 @@ def test_a_chain_of_masses_read_as_columns_writes_what_tuples_write(monkeypatch:
     assert arrays == written()
     (result,) = solve_text(text, "c.yaml", Options(count=4))
     assert arrays == "[\n  " + orjson.dumps(result.to_dict()).decode() + "\n]\n"
+
+
+@st.composite
+def glue_parts(draw: st.DrawFn) -> tuple[int, list[Any]]:
+    """A first part (bytes), then bytes and fixed-width fields in any order, over n rows."""
+    n = draw(st.integers(1, 30))
+    text = st.binary(min_size=0, max_size=40).map(lambda b: b.replace(b"\0", b"x"))
+    parts: list[Any] = [draw(st.binary(min_size=1, max_size=35).map(lambda b: b.replace(b"\0", b"y")))]
+    for _ in range(draw(st.integers(0, 6))):
+        if draw(st.booleans()):
+            parts.append(draw(text))
+        else:
+            parts.append(np.array(draw(st.lists(text, min_size=n, max_size=n)), dtype="S"))
+    field = np.array(draw(st.lists(text, min_size=n, max_size=n)), dtype="S")  # (one at least)
+    parts.insert(draw(st.integers(1, len(parts))), field)
+    return n, parts
+
+
+@settings(max_examples=500, deadline=None)
+@given(glue_parts(), st.booleans())
+def test_rows_glued_are_their_parts_joined(drawn: tuple[int, list[Any]], lengths: bool) -> None:
+    """engine._glued against the rows put together one at a time (fields whose padding
+    runs past the next row's first part take the plain way: both are checked here)."""
+    n, parts = drawn
+    rows = [b"".join(p if isinstance(p, bytes) else p[i].tobytes().rstrip(b"\0") for p in parts) for i in range(n)]
+    got = engine._glued(*parts, lengths=lengths)
+    if lengths:
+        got, sizes = got
+        assert sizes.tolist() == [len(r) for r in rows]
+    assert got == b",".join(rows)
+
+
+@given(st.integers(1, 10**7), st.integers(0, 3000), st.sampled_from(["k", "P", "S", "N", ""]))
+def test_numbered_names_are_the_numbers_written_out(first: int, count: int, prefix: str) -> None:
+    assert engine._numbered(prefix, first, count).tolist() == [
+        f"{prefix}{i}".encode() for i in range(first, first + count)
+    ]
