@@ -327,3 +327,32 @@ def test_numbered_names_are_the_numbers_written_out(first: int, count: int, pref
     assert engine._numbered(prefix, first, count).tolist() == [
         f"{prefix}{i}".encode() for i in range(first, first + count)
     ]
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.integers(1, 60).flatmap(
+        lambda n: st.tuples(st.just(n), st.lists(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)), max_size=90))
+    )
+)
+def test_components_are_scipys(graph: tuple[int, list[tuple[int, int]]]) -> None:
+    """engine.components against SciPy's connected_components: the same parts, each
+    labelled by its least node."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    n, edges = graph
+    a = np.array([x for x, _ in edges], dtype=np.int64)
+    b = np.array([y for _, y in edges], dtype=np.int64)
+    label = engine.components(n, a, b)
+    _, part = connected_components(coo_matrix((np.ones(len(a)), (a, b)), shape=(n, n)), directed=False)
+    for i in range(n):
+        assert label[i] == min(j for j in range(n) if part[j] == part[i])
+
+
+def test_components_of_a_long_chain_in_any_order() -> None:
+    """A path of 10^5 nodes numbered at random: one part (the rounds stay few)."""
+    rng = np.random.default_rng(3)
+    order = rng.permutation(100_000)
+    label = engine.components(100_000, order[:-1], order[1:])
+    assert np.all(label == 0)
