@@ -7,14 +7,18 @@ straight into those arrays, in about a third of the time, and yaml-rs reads the 
 
 It is a second reader of one form only, so it is narrow and checks itself:
 
-- the key ``springs:`` alone on a line at the left margin, then consecutive lines each
+- the key ``springs:`` alone on a line at the left margin (a comment after a space
+  allowed), then consecutive lines each
   ``- [a, b, k]`` at one indentation, with ``a`` and ``b`` names yaml-rs reads as text
   (a letter, then letters, digits, ``_``, ``.``, ``-``; not ``null``, ``true`` or
-  ``false`` in any of YAML's spellings) and ``k`` an unsigned decimal number; after the
+  ``false`` in any of YAML's spellings) and ``k`` a decimal number, as NumPy reads it (a
+  negative one the loader refuses, by the plain reading); after the
   block, only blank or comment lines before the end or a line at the left margin (the
   next key);
-- the rest of the document, with the block taken out and the key given a value no file
-  can hold, must read (yaml-rs) as a mapping whose ``springs`` is that value.
+- the document read by yaml-rs with the block cut to its first and last lines must be a
+  mapping whose ``springs`` is those two springs, as the columns have them (so the block
+  is the value of the top-level key, whatever is around it: a flow collection or a
+  quoted text that the key's line would be inside makes it something else).
 
 Anything else, and any block of fewer than :data:`MIN_SPRINGS` lines, is not taken: the
 document is read the plain way, as if this module did not exist. The loader takes the
@@ -26,23 +30,18 @@ path's. tests/test_compact.py checks both against yaml-rs over generated blocks.
 from __future__ import annotations
 
 import re
-import secrets
 from collections.abc import Callable
 from typing import Any
 
 #: Blocks shorter than this are read the plain way (the loader's table threshold).
 MIN_SPRINGS = 100_000
 
-_KEY = re.compile(r"^springs:[ \t]*(?:#[^\n]*)?\n", re.M)
+_KEY = re.compile(r"^springs:(?: +(?:#[^\n]*)?)?\n", re.M)
 _FIRST = re.compile(r"( *)- ")
 _ENDS: dict[str, re.Pattern[str]] = {}
 _AFTER = re.compile(r"(?:[ \t]*(?:#[^\n]*)?\n)*")
 #: What yaml-rs reads as null, true or false, not as text.
 _WORDS = frozenset(("null", "Null", "NULL", "true", "True", "TRUE", "false", "False", "FALSE"))
-#: The value the block's key is given in the rest: no file can hold it (it is drawn anew
-#: by each process).
-SENTINEL = f"springnet-columns-{secrets.token_hex(16)}"
-
 _LETTERS = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
 _DIGITS = b"0123456789"
 #: The bytes of a name (after its first, a letter) and of a number; a name's or a
@@ -166,8 +165,9 @@ def _end(indent: str) -> re.Pattern[str]:
 
 
 def split(text: str) -> tuple[str, SpringColumns] | None:
-    """(the document without its block of compact springs, the block as columns), or
-    ``None`` when the document does not have such a block, as the module says."""
+    """(the document with its block of compact springs cut to the block's first and last
+    lines, the block as columns), or ``None`` when the document does not have such a
+    block, as the module says."""
     key = _KEY.search(text)
     if key is None:
         return None
@@ -185,23 +185,46 @@ def split(text: str) -> tuple[str, SpringColumns] | None:
     columns = _columns(text[start:end])
     if columns is None:
         return None
-    return f"{text[: key.start()]}springs: {SENTINEL}\n{text[end:]}", columns
+    second = text.index("\n", start) + 1  # the block's second line starts here, …
+    ended = text.endswith("\n", start, end)
+    last = text.rindex("\n", start, end - 1 if ended else end) + 1  # … and its last here
+    return text[:second] + text[last:end] + ("" if ended else "\n") + text[end:], columns
 
 
 def read(text: str, load: Callable[[str], Any]) -> Any:
     """The document's data with its block of compact springs as :class:`SpringColumns`
     (under ``springs``), the rest read by ``load``; ``None`` when the block is not there
-    or the rest does not read as the module says (the caller then reads it all)."""
+    or the document does not read as the module says (the caller then reads it all)."""
     cut = split(text)
     if cut is None:
         return None
-    rest, columns = cut
+    short, columns = cut
     del cut
     try:
-        data = load(rest)
+        data = load(short)
     except Exception:  # noqa: BLE001 - the plain reading says what is wrong, and where
         return None
-    if not (isinstance(data, dict) and data.get("springs") == SENTINEL):
+    if not (isinstance(data, dict) and _same(data.get("springs"), _ends_of(columns))):
         return None
     data["springs"] = columns
     return data
+
+
+def _ends_of(columns: SpringColumns) -> list[list[Any]]:
+    """The first and the last spring of ``columns`` as yaml-rs reads them (with k's type)."""
+    from .yamlio import plain_scalar
+
+    nodes, ends, k = columns.nodes, columns.ends, columns.k_text
+    return [[nodes[ends[2 * i]], nodes[ends[2 * i + 1]], plain_scalar(k[i].decode())] for i in (0, len(k) - 1)]
+
+
+def _same(got: Any, want: list[list[Any]]) -> bool:
+    """Whether yaml-rs's springs are ``want``, value for value and type for type."""
+    return (
+        type(got) is list
+        and len(got) == len(want)
+        and all(type(g) is list and len(g) == 3 for g in got)
+        and all(
+            type(x) is type(y) and x == y for g, w in zip(got, want, strict=True) for x, y in zip(g, w, strict=True)
+        )
+    )

@@ -184,19 +184,23 @@ def documents(draw: st.DrawFn) -> str:
     head = draw(
         _odd(
             st.sampled_from(["name: t\nmass: 2\n", "mass: 2\n", ""]),
-            st.sampled_from(["springs: 1\n", "x: |\n  springs:\n", "x: [\n"]),
+            st.sampled_from(
+                ["springs: 1\n", "x: |\n  springs:\n", "x: [\n", "x: [1,\n", 'x: "a\n', "{name: t,\n", "--- |\n"]
+            ),
         )
     )
     key = draw(
         _odd(
             st.sampled_from(["springs:", "springs:  # the list", "springs: "]),
-            st.sampled_from([" springs:", "springs: []", "Springs:"]),
+            st.sampled_from(
+                [" springs:", "springs: []", "Springs:", "springs:#x", "springs:\t", "springs: &a", "springs: #"]
+            ),
         )
     )
     tail = draw(
         _odd(
             st.sampled_from(["", "ground: [ground]\n", "\n# end\nground: [g]\n"]),
-            st.sampled_from(["  extra: 1\n", "- x\n", "springs: 2\n", "]\n"]),
+            st.sampled_from(["  extra: 1\n", "- x\n", "springs: 2\n", "]\n", "}\n", '"\n', "x: *a\n"]),
         )
     )
     text = head + key + "\n" + "\n".join(body)
@@ -271,11 +275,16 @@ def test_other_blocks_are_read_the_plain_way(small: None, block: str) -> None:
     assert compact.read("mass: 2\nsprings:\n" + block, plain) is None
 
 
-def test_the_rest_must_read_as_a_mapping_with_the_key(small: None) -> None:
+def test_the_document_must_read_as_a_mapping_with_the_block_under_the_key(small: None) -> None:
     block = "  - [a, b, 1]\n  - [b, c, 2]\n  - [c, d, 3]\n"
     assert compact.read("springs:\n" + block + "springs: 2\n", plain) is None  # a duplicate key
     assert compact.read("springs:\n" + block + "mass: [\n", plain) is None  # not YAML after it
     assert compact.read("springs:\n" + block, lambda text: 1 / 0) is None
+    # The key's line inside a flow mapping, a flow sequence, a quoted text: not the key.
+    assert compact.read("{name: t,\nsprings:\n" + block + "}\n", plain) is None
+    assert compact.read("x: [1,\nsprings:\n" + block + "]\n", plain) is None
+    assert compact.read('x: "a\nsprings:\n' + block + '"\n', plain) is None
+    assert compact.read("springs:#x\n" + block, plain) is None  # a text, not a key
 
 
 def _network(springs: int, bad: str | None = None) -> str:
