@@ -42,6 +42,9 @@ _ENDS: dict[str, re.Pattern[str]] = {}
 _AFTER = re.compile(r"(?:[ \t]*(?:#[^\n]*)?\n)*")
 #: What yaml-rs reads as null, true or false, not as text.
 _WORDS = frozenset(("null", "Null", "NULL", "true", "True", "TRUE", "false", "False", "FALSE"))
+#: The longest name or number (bytes) the columns take; a longer one, the plain reading.
+_WIDEST = 64
+
 _LETTERS = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
 _DIGITS = b"0123456789"
 #: The bytes of a name (after its first, a letter) and of a number; a name's or a
@@ -132,6 +135,9 @@ def _columns(block: str) -> SpringColumns | None:
         and np.all(second > first + 1)
         and np.all(close > second + 1)
     ):
+        return None
+    # Fields as wide as the widest: one long name would make every row that wide.
+    if max(int(np.max(first - starts)), int(np.max(second - first)), int(np.max(close - second))) > _WIDEST:
         return None
     a, b, k = windows(raw, starts + 2, first), windows(raw, first + 1, second), windows(raw, second + 1, close)
     del raw, tight, starts, stops, commas, first, second, close

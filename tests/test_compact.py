@@ -269,6 +269,7 @@ def test_a_plain_block_is_taken(small: None) -> None:
         "  - [a, b, 1]\n  - [b, c, 2]\n  - [c, 'd', 3]\n",  # quoted
         "  - [a, b, 1]\n  - [b, c, 2]\n  - [c, d, 3]\n  - [d]\n",  # not three
         "  - [a, b, 1]\n  - [b, c, 2]\n",  # too short
+        "  - [a, b, 1]\n  - [b, c, 2]\n  - [c, " + "d" * 65 + ", 3]\n",  # a name too long for columns
     ],
 )
 def test_other_blocks_are_read_the_plain_way(small: None, block: str) -> None:
