@@ -54,6 +54,10 @@ _NUMBER_BYTES = _DIGITS + b".eE+-"
 _WORD_BYTES = _NAME_BYTES + b"+"
 
 
+#: Each word byte as "w", a space as itself, each other byte as "|" (bytes.translate's table).
+_SHAPES = bytes(ord("w") if i in _WORD_BYTES else 32 if i == 32 else ord("|") for i in range(256))
+
+
 def _table(allowed: bytes) -> Any:
     import numpy as np
 
@@ -109,14 +113,16 @@ def _columns(block: str) -> SpringColumns | None:
     raw = text.translate(None, b" ")  # each line now "-[a,b,k]"
     if raw.translate(None, _WORD_BYTES + b"[],\n"):
         return None  # a byte no spring of the form holds
-    word = _table(_WORD_BYTES)
-    spaced, tight = np.frombuffer(text, dtype=np.uint8), np.frombuffer(raw, dtype=np.uint8)
+    tight = np.frombuffer(raw, dtype=np.uint8)
     # A space between two word bytes (in a name, "a b", which YAML reads as one name) would
-    # join them: then more word bytes meet once the spaces go than before.
-    w_spaced, w_tight = word[spaced], word[tight]
-    if np.count_nonzero(w_tight[1:] & w_tight[:-1]) != np.count_nonzero(w_spaced[1:] & w_spaced[:-1]):
+    # join them: with each word byte written "w", each other byte but a space "|" and each
+    # run of spaces one space, "w w" must not be found.
+    shape = text.translate(_SHAPES)
+    while b"   " in shape:
+        shape = shape.replace(b"   ", b" ")
+    if b"w w" in shape or b"w  w" in shape:
         return None
-    del w_spaced, w_tight, spaced, text
+    del shape, text
     stops = np.flatnonzero(tight == 10)
     n = len(stops)
     starts = np.empty(n, dtype=np.int64)
