@@ -14,7 +14,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 import scipy.linalg as la
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
@@ -505,7 +505,9 @@ def lever_networks(draw):
     groups = [chosen[:cut], chosen[cut:]] if count == 2 and chosen[cut:] else [chosen]
     arm = st.floats(0.05, 2.0).flatmap(lambda x: st.sampled_from([x, -x]))
     levers = [(f"L{j}", {n: draw(arm) for n in group}, "ground") for j, group in enumerate(groups)]
-    pair = st.tuples(st.sampled_from(NODES), st.sampled_from(NODES)).filter(lambda p: p[0] != p[1])
+    # Two distinct ends drawn as a unique list, not by a filter: hypothesis favours repeats, and
+    # the filter gave up on up to one draw in ten, each a discarded network.
+    pair = st.lists(st.sampled_from(NODES), min_size=2, max_size=2, unique=True).map(tuple)
     springs = [(a, b, draw(st.floats(1.0, 1e4))) for a, b in draw(st.lists(pair, min_size=1, max_size=9))]
     return springs, levers
 
@@ -519,7 +521,7 @@ def system_of(springs, levers, masses=None, heavy=None) -> System | MultiMass:
     return MultiMass(name="h", masses=tuple(masses.items()), springs=springs_, levers=levers_, spring_masses=heavy_)
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=300, deadline=None)
 @given(lever_networks(), st.booleans())
 def test_keq_with_levers_matches_the_constrained_solve(network, exactly: bool) -> None:
     import springnet.levers
@@ -598,7 +600,7 @@ def lever_systems(draw):
     return springs, [(n, a, j, p) for (n, a, p), j in zip(levers, J, strict=True)], masses, heavy
 
 
-@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@settings(max_examples=200, deadline=None)
 @given(lever_systems())
 def test_modes_with_levers_and_heavy_springs_match_a_dense_eigensolve(case) -> None:
     springs, levers, masses, heavy = case
