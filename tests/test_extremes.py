@@ -19,7 +19,7 @@ from fractions import Fraction
 
 import pytest
 from conftest import grounded
-from hypothesis import HealthCheck, example, given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from strategies import embed
 from typer.testing import CliRunner
@@ -485,7 +485,7 @@ def laid_out(tree: tuple) -> Springs:
     return springs
 
 
-@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=120, deadline=None)
 @given(wide_graphs())
 def test_any_network_over_600_decades_matches_the_exact_solve(springs: Springs) -> None:
     exact = exact_keq(springs)  # between 1e-301 and 1e302: always a float here
@@ -642,7 +642,7 @@ def test_near_rigid_links_are_eliminated_before_superlu(superlu_only: None, spri
     check_loads(springs, out, 1.0)
 
 
-@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=100, deadline=None)
 @given(wide_graphs())
 # Found by hypothesis: a dead end of 1e-299 beside 1e299 (a spread of 1e598, products of the
 # two underflow): its stretch, exactly 0, comes out 2.2e-314, 2.2e-15 of the mass's 1e-299.

@@ -7,7 +7,7 @@ import time
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
@@ -64,7 +64,7 @@ def check_all(text: str) -> None:
             assert str(outcome.error)
 
 
-@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=400, deadline=None)
 @given(documents)
 def test_arbitrary_documents_never_crash_the_loader(data: object) -> None:
     check_all(json.dumps(data, allow_nan=True).replace("NaN", ".nan").replace("Infinity", ".inf"))
