@@ -14,8 +14,10 @@ from hypothesis import settings
 # hash of the test), so a run that passes passes again. New examples are drawn, many more of
 # them, under HYPOTHESIS_PROFILE=explore: that is how the property tests go looking for bugs
 # (and what a session runs before it hands in).
-settings.register_profile("repeatable", derandomize=True, print_blob=True)
-settings.register_profile("explore", max_examples=1000, print_blob=True)
+# No deadline: a loaded machine (CI, the suites of others beside it) can take 10x the
+# usual time for one example, and a slow example is not a wrong one.
+settings.register_profile("repeatable", derandomize=True, print_blob=True, deadline=None)
+settings.register_profile("explore", max_examples=1000, print_blob=True, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "repeatable"))
 
 

@@ -14,7 +14,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 import scipy.linalg as la
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
@@ -604,10 +604,10 @@ def lever_systems(draw):
 @given(lever_systems())
 def test_modes_with_levers_and_heavy_springs_match_a_dense_eigensolve(case) -> None:
     springs, levers, masses, heavy = case
-    if len(masses) < 2 or any(
-        inside(a, b, [(n, arms, j) for n, arms, j, _ in levers]) for a, b, _ in (springs[i] for i in heavy)
-    ):
-        return
+    assume(
+        len(masses) >= 2
+        and not any(inside(a, b, [(n, arms, j) for n, arms, j, _ in levers]) for a, b, _ in (springs[i] for i in heavy))
+    )  # (counted as discarded, not as passed)
     system = system_of(springs, levers, masses, heavy)
     omega, V, cols, row = oracle_modes(springs, [(n, a, j) for n, a, j, _ in levers], masses, {"ground"}, heavy)
     found = solve_several(system)
