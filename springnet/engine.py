@@ -411,7 +411,16 @@ class _Rounds:
         low, high = np.minimum(a, b), np.maximum(a, b)
         key = low * self.count + high
         if fresh is None:
-            pick = np.arange(len(a))
+            # Only springs whose pair's hash is another's can share their pair: those are
+            # sorted below, not all of them (hashes into twice as many buckets as springs).
+            bits = max(1, (2 * len(a)).bit_length())
+            with np.errstate(over="ignore"):
+                bucket = ((key.astype(np.uint64) * np.uint64(0x9E3779B97F4A7C15)) >> np.uint64(64 - bits)).astype(
+                    np.int64
+                )
+            pick = np.flatnonzero(np.bincount(bucket, minlength=1 << bits)[bucket] > 1)
+            if not len(pick):
+                return 0
         else:
             # Every group holds a fresh spring (the last round merged all the others), and
             # only a spring whose lower node is a fresh one's lower node, and its higher
@@ -504,10 +513,13 @@ class _Rounds:
         at_a, at_b = cand[a], cand[b]
         touched = np.flatnonzero(at_a | at_b)
         node = np.where(at_a[touched], a[touched], b[touched])
-        other = np.where(at_a[touched], b[touched], a[touched])
-        order = np.argsort(node, kind="stable")
-        e1, e2 = touched[order[0::2]], touched[order[1::2]]
-        o1, o2 = other[order[0::2]], other[order[1::2]]
+        # Each chosen node's two springs, by node (no sort: the least and the greatest place).
+        chosen = np.flatnonzero(cand)
+        lowest, highest = np.full(self.count, len(a), dtype=np.int64), np.full(self.count, -1, dtype=np.int64)
+        np.minimum.at(lowest, node, touched)
+        np.maximum.at(highest, node, touched)
+        e1, e2 = lowest[chosen], highest[chosen]
+        o1, o2 = a[e1] + b[e1] - chosen, a[e2] + b[e2] - chosen
         swap = self.name[e1] > self.name[e2]
         e1, e2 = np.where(swap, e2, e1), np.where(swap, e1, e2)
         o1, o2 = np.where(swap, o2, o1), np.where(swap, o1, o2)
