@@ -194,7 +194,8 @@ def first_seen(names: list[str]) -> tuple[list[str], Any]:
     strings missing the cache in turn."""
     n = len(names)
     try:
-        raw = np.array(names, dtype="S") if n else None
+        # (Only short names: one long name would make every name as wide, in memory.)
+        raw = np.array(names, dtype="S") if n and max(map(len, names)) <= 16 else None
     except UnicodeEncodeError:  # not ASCII: a dict, as below
         raw = None
     if raw is not None and raw.dtype.itemsize <= 16:

@@ -356,3 +356,12 @@ def test_components_of_a_long_chain_in_any_order() -> None:
     order = rng.permutation(100_000)
     label = engine.components(100_000, order[:-1], order[1:])
     assert np.all(label == 0)
+
+
+def test_one_long_name_does_not_widen_every_name() -> None:
+    """10^5 names and one of 10^6 characters: before, NumPy was asked for 10^5 fields of
+    10^6 bytes (93 GB) and springnet stopped with an internal error."""
+    names = [f"n{i % 7}" for i in range(100_000)] + ["x" * 1_000_000]
+    nodes, index = first_seen(names)
+    assert nodes == [*(f"n{i}" for i in range(7)), "x" * 1_000_000]
+    assert index.tolist() == [i % 7 for i in range(100_000)] + [7]
