@@ -15,10 +15,13 @@ It is a second reader of one form only, so it is narrow and checks itself:
   negative one the loader refuses, by the plain reading); after the
   block, only blank or comment lines before the end or a line at the left margin (the
   next key);
-- the document read by yaml-rs with the block cut to its first and last lines must be a
-  mapping whose ``springs`` is those two springs, as the columns have them (so the block
-  is the value of the top-level key, whatever is around it: a flow collection or a
-  quoted text that the key's line would be inside makes it something else).
+- the document read by yaml-rs with the block cut to its first and last lines, and a
+  line ``- [MARK, MARK, 1]`` between them (:data:`_MARK`, a name found nowhere else in
+  the cut document), must be a mapping whose ``springs`` is those three springs, as the
+  columns have them: so the block is the value of the top-level key, whatever is around
+  it (a flow collection or a quoted text that the key's line would be inside makes it
+  something else; the first and last springs alone could be written again, under a key
+  ``springs`` after that text, and the mark cannot).
 
 Anything else, and any block of fewer than :data:`MIN_SPRINGS` lines, is not taken: the
 document is read the plain way, as if this module did not exist. The loader takes the
@@ -44,6 +47,10 @@ _AFTER = re.compile(r"(?:[ \t]*(?:#[^\n]*)?\n)*")
 _WORDS = frozenset(("null", "Null", "NULL", "true", "True", "TRUE", "false", "False", "FALSE"))
 #: The longest name or number (bytes) the columns take; a longer one, the plain reading.
 _WIDEST = 64
+#: The name of the spring put between the block's first and last lines in the cut document:
+#: found in yaml-rs's ``springs`` only if that is the block (a document holding it is read
+#: the plain way).
+_MARK = "springnet.compact.mark"
 
 _LETTERS = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
 _DIGITS = b"0123456789"
@@ -178,8 +185,8 @@ def _end(indent: str) -> re.Pattern[str]:
 
 def split(text: str) -> tuple[str, SpringColumns] | None:
     """(the document with its block of compact springs cut to the block's first and last
-    lines, the block as columns), or ``None`` when the document does not have such a
-    block, as the module says."""
+    lines, the mark's line between them, the block as columns), or ``None`` when the
+    document does not have such a block, as the module says."""
     key = _KEY.search(text)
     if key is None:
         return None
@@ -200,7 +207,10 @@ def split(text: str) -> tuple[str, SpringColumns] | None:
     second = text.index("\n", start) + 1  # the block's second line starts here, …
     ended = text.endswith("\n", start, end)
     last = text.rindex("\n", start, end - 1 if ended else end) + 1  # … and its last here
-    return text[:second] + text[last:end] + ("" if ended else "\n") + text[end:], columns
+    if text.find(_MARK, 0, second) >= 0 or text.find(_MARK, last) >= 0:
+        return None  # the mark must be found in the cut document only where it is put
+    mark = f"{first.group(1)}- [{_MARK}, {_MARK}, 1]\n"
+    return text[:second] + mark + text[last:end] + ("" if ended else "\n") + text[end:], columns
 
 
 def read(text: str, load: Callable[[str], Any]) -> Any:
@@ -223,11 +233,13 @@ def read(text: str, load: Callable[[str], Any]) -> Any:
 
 
 def _ends_of(columns: SpringColumns) -> list[list[Any]]:
-    """The first and the last spring of ``columns`` as yaml-rs reads them (with k's type)."""
+    """The first and the last spring of ``columns`` as yaml-rs reads them (with k's type),
+    the mark's between them."""
     from .yamlio import plain_scalar
 
     nodes, ends, k = columns.nodes, columns.ends, columns.k_text
-    return [[nodes[ends[2 * i]], nodes[ends[2 * i + 1]], plain_scalar(k[i].decode())] for i in (0, len(k) - 1)]
+    first, last = ([nodes[ends[2 * i]], nodes[ends[2 * i + 1]], plain_scalar(k[i].decode())] for i in (0, len(k) - 1))
+    return [first, [_MARK, _MARK, 1], last]
 
 
 def _same(got: Any, want: list[list[Any]]) -> bool:

@@ -371,3 +371,28 @@ def test_a_full_size_block_gives_the_plain_table(monkeypatch: pytest.MonkeyPatch
     assert fast.springs.nodes == slow.springs.nodes
     assert fast.springs.ends.tolist() == slow.springs.ends.tolist()
     assert fast.springs.k.tolist() == slow.springs.k.tolist()
+
+
+# --- found by a hostile-input pass -------------------------------------------------------------
+
+BLOCK = "  - [a, b, 1]\n  - [b, c, 2]\n  - [c, d, 3]\n"
+
+
+@pytest.mark.parametrize("quote", ['"', "'"])
+def test_a_block_in_quoted_text_is_not_the_springs_written_after_it(small: None, quote: str) -> None:
+    """The key's line and the block inside a quoted text of a flow mapping, then the block's
+    first and last springs under ``springs``: yaml-rs's springs are those two, and the
+    text holds the block (the cut document alone would have agreed with the columns)."""
+    text = f"{{x: {quote}\nsprings:\n{BLOCK}{quote}, springs: [[a, b, 1], [c, d, 3]]}}\n"
+    assert plain(text)["springs"] == [["a", "b", 1], ["c", "d", 3]]
+    assert compact.read(text, plain) is None
+    (document,) = yamlio.iter_documents(text, "f.yaml")
+    assert _same(document.data, plain(text))
+
+
+def test_a_document_holding_the_mark_is_read_the_plain_way(small: None) -> None:
+    assert compact.read(f"name: {compact._MARK}\nsprings:\n{BLOCK}", plain) is None
+    assert compact.read(f"springs:\n{BLOCK}name: {compact._MARK}\n", plain) is None
+    # Among the springs that are not kept in the cut document, it is a name like any other.
+    data = compact.read(f"springs:\n  - [a, b, 1]\n  - [{compact._MARK}, c, 2]\n  - [c, d, 3]\n", plain)
+    assert isinstance(data, dict) and compact._MARK in data["springs"].nodes
