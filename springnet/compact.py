@@ -162,7 +162,10 @@ def _columns(block: str) -> SpringColumns | None:
     if not np.all(number[k.view(np.uint8)]):
         return None
     try:
-        ks = k.astype(np.float64)  # refuses what is not a number (1e, 1.2.3, +-1)
+        # (A long number past the floats, 1234567890123456789012345.e310, is inf with a
+        # RuntimeWarning of NumPy's, which the plain reading never gives.)
+        with np.errstate(over="ignore"):
+            ks = k.astype(np.float64)  # refuses what is not a number (1e, 1.2.3, +-1)
     except ValueError:
         return None
     width = max(a.dtype.itemsize, b.dtype.itemsize)

@@ -8,6 +8,7 @@ The thresholds are lowered here so that small generated blocks go through it.
 from __future__ import annotations
 
 import math
+import warnings
 
 import pytest
 import yaml_rs
@@ -396,3 +397,17 @@ def test_a_document_holding_the_mark_is_read_the_plain_way(small: None) -> None:
     # Among the springs that are not kept in the cut document, it is a name like any other.
     data = compact.read(f"springs:\n  - [a, b, 1]\n  - [{compact._MARK}, c, 2]\n  - [c, d, 3]\n", plain)
     assert isinstance(data, dict) and compact._MARK in data["springs"].nodes
+
+
+def test_a_number_past_the_floats_raises_no_warning(small: None) -> None:
+    """NumPy reads a long number past the floats as inf with a RuntimeWarning (not the
+    plain reading's, and an exception where warnings are errors)."""
+    big = "5171588179618917974677661.e310"
+    text = f"mass: 2\nsprings:\n  - [mass, a, 1]\n  - [a, ground, {big}]\n  - [mass, ground, 3]\n"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        data = compact.read(text, plain)
+        assert isinstance(data, dict) and data["springs"].k.tolist()[1] == math.inf
+        with pytest.raises(SpringnetError) as caught:
+            springnet.load(text, "f.yaml")
+    assert str(caught.value) == f"f.yaml:4: springs[1].k: stiffness must be a positive finite number, got {big}"
