@@ -198,7 +198,9 @@ def first_seen(names: list[str]) -> tuple[list[str], Any]:
         raw = np.array(names, dtype="S") if n and max(map(len, names)) <= 16 else None
     except UnicodeEncodeError:  # not ASCII: a dict, as below
         raw = None
-    if raw is not None and raw.dtype.itemsize <= 16:
+    # NumPy's bytes drop a name's last NULs ("a\0", written in quotes, would be "a"): a
+    # name that holds a NUL goes by the dict.
+    if raw is not None and raw.dtype.itemsize <= 16 and np.count_nonzero(raw.view(np.uint8)) == sum(map(len, names)):
         first, index = _first_seen_raw(raw)
         return [names[i] for i in first.tolist()], index
     ids: defaultdict[str, int] = defaultdict(count().__next__)

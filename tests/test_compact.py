@@ -17,6 +17,7 @@ from hypothesis import strategies as st
 
 import springnet
 from springnet import compact, loader, yamlio
+from springnet.engine import first_seen
 from springnet.errors import SpringnetError
 from springnet.model import SpringTable
 
@@ -411,3 +412,15 @@ def test_a_number_past_the_floats_raises_no_warning(small: None) -> None:
         with pytest.raises(SpringnetError) as caught:
             springnet.load(text, "f.yaml")
     assert str(caught.value) == f"f.yaml:4: springs[1].k: stiffness must be a positive finite number, got {big}"
+
+
+def test_a_name_ending_in_nul_is_not_the_name_without_it(small: None) -> None:
+    """NumPy's bytes drop trailing NULs: "a\\0" (a quoted escape) was taken for "a", and a
+    table of springs then solved a network the file does not give, instead of refusing the
+    name as the spring-by-spring reading does."""
+    nodes, index = first_seen(["mass", "a", "a\x00", "a", "\x00", "b\x00c"])
+    assert nodes == ["mass", "a", "a\x00", "\x00", "b\x00c"] and index.tolist() == [0, 1, 2, 1, 3, 4]
+    text = 'mass: 2\nsprings:\n  - [mass, a, 1]\n  - ["a\\0", ground, 2]\n  - [a, ground, 3]\n'
+    with pytest.raises(SpringnetError) as caught:
+        springnet.load(text, "f.yaml")
+    assert str(caught.value) == "f.yaml:4: springs[1].between[0]: a name must be printable text, got 'a\\x00' (with U+0000)"
