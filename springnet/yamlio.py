@@ -360,8 +360,8 @@ def _refusal(exc: Exception, document: str, file: str, offset: int, start: int) 
 
 
 #: Documents shorter than this cannot hold a block of compact springs long enough for
-#: :mod:`springnet.compact` (its MIN_SPRINGS lines of at least 12 characters).
-_COLUMNS_MIN_CHARS = 1_200_000
+#: :mod:`springnet.compact` (its MIN_SPRINGS lines of at least 10 characters: ``- [a,b,1]``).
+_COLUMNS_MIN_CHARS = 1_000_000
 
 
 class Document:
@@ -400,7 +400,7 @@ class Document:
                 self.error = self._located()
         if self.error is not None:
             return
-        if columns and len(text) >= _COLUMNS_MIN_CHARS and "\nsprings:" in text:
+        if columns and len(text) >= _COLUMNS_MIN_CHARS and (text.startswith("springs:") or "\nsprings:" in text):
             from . import compact
 
             with no_gc():

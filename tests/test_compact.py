@@ -424,3 +424,15 @@ def test_a_name_ending_in_nul_is_not_the_name_without_it(small: None) -> None:
     with pytest.raises(SpringnetError) as caught:
         springnet.load(text, "f.yaml")
     assert str(caught.value) == "f.yaml:4: springs[1].between[0]: a name must be printable text, got 'a\\x00' (with U+0000)"
+
+
+def test_a_block_at_the_start_of_the_document_is_taken(small: None) -> None:
+    (document,) = yamlio.iter_documents(f"springs:\n{BLOCK}mass: 2\n", "f.yaml")
+    assert isinstance(document.data["springs"], compact.SpringColumns)
+
+
+def test_the_shortest_lines_are_taken_at_the_real_thresholds() -> None:
+    """``- [a,b,1]`` is ten characters: a block of MIN_SPRINGS of them is 1.0 MB."""
+    text = "mass: 3\nsprings:\n" + "- [mass,ground,1]\n" * 3 + "- [a,b,1]\n" * (compact.MIN_SPRINGS - 3)
+    (document,) = yamlio.iter_documents(text, "f.yaml")
+    assert isinstance(document.data["springs"], compact.SpringColumns)
