@@ -423,7 +423,10 @@ def test_a_name_ending_in_nul_is_not_the_name_without_it(small: None) -> None:
     text = 'mass: 2\nsprings:\n  - [mass, a, 1]\n  - ["a\\0", ground, 2]\n  - [a, ground, 3]\n'
     with pytest.raises(SpringnetError) as caught:
         springnet.load(text, "f.yaml")
-    assert str(caught.value) == "f.yaml:4: springs[1].between[0]: a name must be printable text, got 'a\\x00' (with U+0000)"
+    assert (
+        str(caught.value)
+        == "f.yaml:4: springs[1].between[0]: a name must be printable text, got 'a\\x00' (with U+0000)"
+    )
 
 
 def test_a_block_at_the_start_of_the_document_is_taken(small: None) -> None:
