@@ -8,6 +8,7 @@ The thresholds are lowered here so that small generated blocks go through it.
 from __future__ import annotations
 
 import math
+import warnings
 
 import pytest
 import yaml_rs
@@ -16,6 +17,7 @@ from hypothesis import strategies as st
 
 import springnet
 from springnet import compact, loader, yamlio
+from springnet.engine import first_seen
 from springnet.errors import SpringnetError
 from springnet.model import SpringTable
 
@@ -371,3 +373,69 @@ def test_a_full_size_block_gives_the_plain_table(monkeypatch: pytest.MonkeyPatch
     assert fast.springs.nodes == slow.springs.nodes
     assert fast.springs.ends.tolist() == slow.springs.ends.tolist()
     assert fast.springs.k.tolist() == slow.springs.k.tolist()
+
+
+# --- found by a hostile-input pass -------------------------------------------------------------
+
+BLOCK = "  - [a, b, 1]\n  - [b, c, 2]\n  - [c, d, 3]\n"
+
+
+@pytest.mark.parametrize("quote", ['"', "'"])
+def test_a_block_in_quoted_text_is_not_the_springs_written_after_it(small: None, quote: str) -> None:
+    """The key's line and the block inside a quoted text of a flow mapping, then the block's
+    first and last springs under ``springs``: yaml-rs's springs are those two, and the
+    text holds the block (the cut document alone would have agreed with the columns)."""
+    text = f"{{x: {quote}\nsprings:\n{BLOCK}{quote}, springs: [[a, b, 1], [c, d, 3]]}}\n"
+    assert plain(text)["springs"] == [["a", "b", 1], ["c", "d", 3]]
+    assert compact.read(text, plain) is None
+    (document,) = yamlio.iter_documents(text, "f.yaml")
+    assert _same(document.data, plain(text))
+
+
+def test_a_document_holding_the_mark_is_read_the_plain_way(small: None) -> None:
+    assert compact.read(f"name: {compact._MARK}\nsprings:\n{BLOCK}", plain) is None
+    assert compact.read(f"springs:\n{BLOCK}name: {compact._MARK}\n", plain) is None
+    # Among the springs that are not kept in the cut document, it is a name like any other.
+    data = compact.read(f"springs:\n  - [a, b, 1]\n  - [{compact._MARK}, c, 2]\n  - [c, d, 3]\n", plain)
+    assert isinstance(data, dict) and compact._MARK in data["springs"].nodes
+
+
+def test_a_number_past_the_floats_raises_no_warning(small: None) -> None:
+    """NumPy reads a long number past the floats as inf with a RuntimeWarning (not the
+    plain reading's, and an exception where warnings are errors)."""
+    big = "5171588179618917974677661.e310"
+    text = f"mass: 2\nsprings:\n  - [mass, a, 1]\n  - [a, ground, {big}]\n  - [mass, ground, 3]\n"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        data = compact.read(text, plain)
+        assert isinstance(data, dict) and data["springs"].k.tolist()[1] == math.inf
+        with pytest.raises(SpringnetError) as caught:
+            springnet.load(text, "f.yaml")
+    assert str(caught.value) == f"f.yaml:4: springs[1].k: stiffness must be a positive finite number, got {big}"
+
+
+def test_a_name_ending_in_nul_is_not_the_name_without_it(small: None) -> None:
+    """NumPy's bytes drop trailing NULs: "a\\0" (a quoted escape) was taken for "a", and a
+    table of springs then solved a network the file does not give, instead of refusing the
+    name as the spring-by-spring reading does."""
+    nodes, index = first_seen(["mass", "a", "a\x00", "a", "\x00", "b\x00c"])
+    assert nodes == ["mass", "a", "a\x00", "\x00", "b\x00c"] and index.tolist() == [0, 1, 2, 1, 3, 4]
+    text = 'mass: 2\nsprings:\n  - [mass, a, 1]\n  - ["a\\0", ground, 2]\n  - [a, ground, 3]\n'
+    with pytest.raises(SpringnetError) as caught:
+        springnet.load(text, "f.yaml")
+    assert (
+        str(caught.value)
+        == "f.yaml:4: springs[1].between[0]: a name must be printable text, got 'a\\x00' (with U+0000)"
+    )
+
+
+def test_a_block_at_the_start_of_the_document_is_taken(small: None) -> None:
+    (document,) = yamlio.iter_documents(f"springs:\n{BLOCK}mass: 2\n", "f.yaml")
+    assert isinstance(document.data["springs"], compact.SpringColumns)
+
+
+def test_the_shortest_lines_are_taken_at_the_real_thresholds() -> None:
+    """``- [a,b,1]`` is ten characters: a block of MIN_SPRINGS of them is 1.0 MB."""
+    text = "mass: 3\nsprings:\n" + "- [mass,ground,1]\n" * 3 + "- [a,b,1]\n" * (compact.MIN_SPRINGS - 3)
+    (document,) = yamlio.iter_documents(text, "f.yaml")
+    assert isinstance(document.data["springs"], compact.SpringColumns)
