@@ -75,6 +75,10 @@ PASSES = 4
 STIFF_SPRING = 2.0**-20
 STIFF_NODES = 2500
 
+#: K is factored by CHOLMOD's sparse Cholesky (cvxopt's) where cvxopt is installed, SuperLU
+#: where it is not or where the Cholesky's refinement does not converge: see :func:`_refined`.
+CHOLESKY = True
+
 LARGEST = sys.float_info.max
 SMALLEST = math.ulp(0.0)  # 4.94e-324, the smallest positive (subnormal) float
 _NORMAL = sys.float_info.min  # 2.2e-308, the smallest normal float
@@ -714,13 +718,61 @@ def _rigid_parts(n: int, iu: Any, iv: Any, w: Any) -> Any:
 
 
 def _refined(n: int, iu: Any, iv: Any, w: Any) -> tuple[Any, int]:
-    """The displacements (long double) under a force of 2**m at node 0, and m, by SuperLU
-    and iterative refinement; :class:`_Inexact` if refinement does not converge.
+    """The displacements (long double) under a force of 2**m at node 0, and m, by a sparse
+    factorisation of K and iterative refinement; :class:`_Inexact` if refinement does not
+    converge.
 
-    The force is as large as the displacements allow (the largest near 2**1000): the
-    residuals are forces, and a force below the floats (a 1e-300 spring's share of a 1 N
-    load) would vanish from them, and the stretch it gives with it.
+    K is factored by CHOLMOD's sparse Cholesky where cvxopt is installed (K is symmetric
+    positive definite; its supernodes make the 10^6-spring grid's factors 3 times quicker to
+    find than SuperLU's), else, or if that fails or its refinement does not converge, by
+    SuperLU, as before. Either factorisation only starts the refinement: the answer is what
+    the springs' own residuals in long double converge to.
     """
+    cholesky = _cholesky(n, iu, iv, w) if CHOLESKY else None
+    if cholesky is not None:
+        try:
+            return _refine(n, iu, iv, w, cholesky)
+        except _Inexact:
+            pass  # SuperLU's pivots may hold what the Cholesky factors could not
+    return _refine(n, iu, iv, w, _superlu(n, iu, iv, w))
+
+
+def _cholesky(n: int, iu: Any, iv: Any, w: Any) -> Callable[[Any], Any] | None:
+    """K⁻¹·b by CHOLMOD's supernodal Cholesky factors (cvxopt's), with its minimum-degree
+    ordering; None if cvxopt is not installed or the factorisation fails (K not positive
+    definite in floats: some k vanish beside others)."""
+    import numpy as np
+
+    try:
+        import cvxopt
+        from cvxopt import cholmod
+    except ImportError:
+        return None
+    apart = iu != iv  # a spring from a node to itself adds nothing to K
+    fu, fv = (iu >= 0) & apart, (iv >= 0) & apart
+    inner = fu & fv
+    diagonal = np.bincount(iu[fu], w[fu], n) + np.bincount(iv[fv], w[fv], n)
+    rows = np.concatenate([np.arange(n), np.maximum(iu[inner], iv[inner])])
+    cols = np.concatenate([np.arange(n), np.minimum(iu[inner], iv[inner])])
+    try:
+        # The lower triangle, duplicates summed; CHOLMOD's own options (cvxopt's defaults).
+        stiffness = cvxopt.spmatrix(np.concatenate([diagonal, -w[inner]]), rows, cols, (n, n))
+        factors = cholmod.symbolic(stiffness)
+        cholmod.numeric(stiffness, factors)
+    except Exception:  # ArithmeticError where K is not positive definite; any other: SuperLU's turn
+        return None
+
+    def solve(b: Any) -> Any:
+        x = cvxopt.matrix(np.asarray(b, dtype=np.float64))
+        cholmod.solve(factors, x)
+        return np.asarray(x).reshape(-1)
+
+    return solve
+
+
+def _superlu(n: int, iu: Any, iv: Any, w: Any) -> Callable[[Any], Any]:
+    """K⁻¹·b by SuperLU, with the minimum-degree ordering of Kᵀ + K; :class:`_Inexact` if K
+    is singular in floats."""
     import numpy as np
     from scipy.sparse import coo_matrix
     from scipy.sparse.linalg import splu
@@ -736,11 +788,20 @@ def _refined(n: int, iu: Any, iv: Any, w: Any) -> tuple[Any, int]:
         lu = splu(stiffness, permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
     except RuntimeError:  # "Factor is exactly singular": some k vanish beside others in floats
         raise _Inexact from None
+    solve: Callable[[Any], Any] = lu.solve
+    return solve
+
+
+def _refine(n: int, iu: Any, iv: Any, w: Any, solve: Callable[[Any], Any]) -> tuple[Any, int]:
+    """:func:`_refined` with the factors of K given, as ``solve(b)`` = K⁻¹·b."""
+    import numpy as np
+
+    fu, fv = iu >= 0, iv >= 0
     ua, va = np.maximum(iu, 0), np.maximum(iv, 0)
     unit = np.zeros(n)
     unit[0] = 1.0
     with np.errstate(all="ignore"):  # non-finite results are caught below
-        first = lu.solve(unit)
+        first = solve(unit)
         if not 0.0 < float(first[0]) < math.inf:
             raise _Inexact
         shift = min(960, 1000 - math.frexp(float(np.max(np.abs(first))))[1])
@@ -761,7 +822,7 @@ def _refined(n: int, iu: Any, iv: Any, w: Any) -> tuple[Any, int]:
                 break
             if round_ == MAX_REFINEMENTS:
                 raise _Inexact
-            y += lu.solve(residual.astype(np.float64))
+            y += solve(residual.astype(np.float64))
             if not 0.0 < float(y[0]) < math.inf:
                 raise _Inexact
         if not np.all(np.isfinite(y.astype(np.float64))):
