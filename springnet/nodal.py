@@ -44,14 +44,20 @@ from typing import Any
 
 from .errors import UnsolvableError
 
-#: Rounds of iterative refinement, at least. The LU alone leaves relative errors of
-#: cond(K)·1e-16 (1e-11 on a chain of stiffnesses 10^4 apart, 1e-6 on stiff parts beside
-#: soft ones); a residual taken spring by spring, in long double, brings them to about
-#: 1e-16. Rounds go on, up to :data:`MAX_REFINEMENTS`, until the forces balance at every
-#: node to :data:`CONVERGED` of the forces through it (:func:`_balanced`).
-REFINEMENTS = 3
-MAX_REFINEMENTS = 12
+#: Iterative refinement. The factors alone leave relative errors of cond(K)·1e-16 (1e-11 on
+#: a chain of stiffnesses 10^4 apart, 1e-6 on stiff parts beside soft ones); each round, with
+#: a residual taken spring by spring in long double, multiplies the error by about as much.
+#: Rounds go on until the forces balance at every node to :data:`CONVERGED` of the forces
+#: through it (:func:`_balanced`) and the displacements have settled: the last correction,
+#: or the error it leaves (ρ/(1 − ρ) of it, ρ its ratio to the one before), is at most
+#: :data:`SETTLED` of the largest displacement (the mass's: a unit force at the mass, the
+#: ground at 0). :class:`_Inexact` after :data:`MAX_REFINEMENTS` rounds, or as soon as the
+#: corrections stop shrinking. A balance after three rounds, as before, was not enough: a
+#: grid of springs from 1e-8 to 1e8 N/m came out 3e-4 off that way (each round took off
+#: only 0.13 of the error), and one of 1e-9 to 1e5 N/m 1.2e-14 off.
+MAX_REFINEMENTS = 30
 CONVERGED = 2.0**-50
+SETTLED = 2.0**-56
 
 #: Networks with at most this many free nodes are solved by elimination, in Python:
 #: keq of a 10 × 10 grid in 0.7 ms (SuperLU: 0.4 ms), its loads in 6 ms.
@@ -813,16 +819,24 @@ def _refine(n: int, iu: Any, iv: Any, w: Any, solve: Callable[[Any], Any]) -> tu
         wl = w.astype(np.longdouble)
         held = np.bincount(iu[fu], w[fu], n) + np.bincount(iv[fv], w[fv], n)  # Σ k at each node
         floor = 16.0 * float(np.finfo(np.longdouble).eps)  # the rounding of y, relative
+        settled, last = False, math.inf  # the last correction, relative to the largest y
         for round_ in range(MAX_REFINEMENTS + 1):
             flow = wl * (np.where(fu, y[ua], 0) - np.where(fv, y[va], 0))
             residual = rhs.copy()
             np.subtract.at(residual, iu[fu], flow[fu])
             np.add.at(residual, iv[fv], flow[fv])
-            if round_ >= REFINEMENTS and _balanced(n, iu, iv, flow, residual, rhs, y, held, floor):
+            if settled and _balanced(n, iu, iv, flow, residual, rhs, y, held, floor):
                 break
             if round_ == MAX_REFINEMENTS:
                 raise _Inexact
-            y += solve(residual.astype(np.float64))
+            step = solve(residual.astype(np.float64))
+            size = float(np.max(np.abs(step))) / float(np.max(np.abs(y)))
+            ratio = size / last if 0.0 < last < math.inf else math.inf
+            if round_ >= 3 and ratio >= 1.0 and size > SETTLED:
+                raise _Inexact  # the corrections have stopped shrinking short of full precision
+            settled = size <= SETTLED or (ratio <= 0.5 and size * ratio / (1.0 - ratio) <= SETTLED)
+            last = size
+            y += step
             if not 0.0 < float(y[0]) < math.inf:
                 raise _Inexact
         if not np.all(np.isfinite(y.astype(np.float64))):

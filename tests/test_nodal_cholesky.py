@@ -18,6 +18,8 @@ from typing import Any
 import numpy as np
 import pytest
 from conftest import nodal_keq
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from test_extremes import Exact, close, grid
 
 from springnet import nodal
@@ -153,3 +155,60 @@ def test_a_spring_from_a_node_to_itself_adds_nothing(monkeypatch: pytest.MonkeyP
     with counted() as calls:
         assert nodal.keq(looped, "mass", "ground") == pytest.approx(nodal.keq(springs, "mass", "ground"), rel=1e-15)
     assert calls["cholmod"] == 2
+
+
+wide = st.floats(min_value=-12.0, max_value=12.0).map(lambda e: 10.0**e)
+
+
+@st.composite
+def wide_grids(draw: st.DrawFn) -> Springs:
+    """A 3 × 3 to 5 × 5 grid of springs from 1e-12 to 1e12 N/m."""
+    side = draw(st.integers(3, 5))
+    return grid(side, draw(st.lists(wide, min_size=2 * side * (side - 1), max_size=2 * side * (side - 1))))
+
+
+# Found by hypothesis: refinement that takes off 3e-4 (SuperLU's factors), or 0.13, of the
+# error a round; three rounds and a balance left keq 1.2e-14 and 3e-4 off.
+SLOW = {
+    "1e-9 to 1e5": grid(5, [1.0] * 30 + [1e5, 0.01, 1.0, 1.0, 1.0, 1e-7, 1.0, 1.0, 1.0, 1e-9]),
+    "1e-8 to 1e8": grid(5, [1.0] * 34 + [0.1, 1e-7, 100.0, 1e8, 1.0, 1e-8]),
+}
+
+
+def every_network_sparse(patch: pytest.MonkeyPatch) -> None:
+    for name in ("ELIMINATION_NODES", "FALLBACK_NODES", "FALLBACK_LOADS_NODES"):
+        patch.setattr(nodal, name, 0)
+
+
+@pytest.mark.parametrize("springs", SLOW.values(), ids=SLOW.keys())
+@pytest.mark.parametrize("cholesky", [True, False], ids=["cholmod", "superlu"])
+def test_refinement_goes_on_until_the_displacements_settle(
+    springs: Springs, cholesky: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    every_network_sparse(monkeypatch)
+    exact = Exact(springs)
+    keq = by(cholesky, lambda: nodal.keq(springs, "mass", "ground"))
+    assert close(keq, 1 / exact.x["mass"], rel=1e-15), (keq, float(1 / exact.x["mass"]))
+    solution = by(cholesky, lambda: nodal.solve(springs, "mass", "ground"))
+    for node, x in exact.x.items():
+        assert abs(Fraction(solution.displacement(node)) - x) <= Fraction(1e-15) * exact.x["mass"], node
+
+
+@needs_cvxopt
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(wide_grids())
+def test_random_grids_by_either_factorisation_are_exact(springs: Springs) -> None:
+    exact = 1 / Exact(springs).x["mass"]
+    found = []
+    with pytest.MonkeyPatch.context() as patch:
+        every_network_sparse(patch)
+        for cholesky in (True, False):
+            try:
+                found.append(by(cholesky, lambda: nodal.keq(springs, "mass", "ground")))
+            except nodal.UnsolvableError as exc:
+                assert "the nodal solve cannot reach full precision" in str(exc)
+                found.append(None)
+    for keq in found:
+        assert keq is None or close(keq, exact, rel=1e-15), (keq, float(exact))
+    # The Cholesky hands what it cannot do to SuperLU: it refuses no more than SuperLU does.
+    assert found[0] is not None or found[1] is None
