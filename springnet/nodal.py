@@ -23,14 +23,18 @@ springs' stretches are found the same way, each from the stretches of the spring
 elimination put beside it, and kept as mantissa and exponent apart: a stiff spring's
 stretch of 1e-600 still gives its force of 1e-300.
 
-Larger networks go to SciPy's SuperLU, with iterative refinement on the springs' own
-residuals until the forces balance at every node. Measured (2 cores): the minimum-degree
-ordering of Kᵀ+K solves a 10^5-spring grid in 0.14 s and a 10^6-spring grid in 3.1 s and
-0.74 GB; the default column ordering is 1.7 times slower. Parts held together by springs
-far stiffer than those that join them to the rest (a near-rigid link of 1e20 N/m in a
-grid of 1e3), which the factors cannot hold, are eliminated as above first. Where
-refinement still cannot reach full precision, the network is eliminated whole if it has
-at most :data:`FALLBACK_NODES` free nodes, and refused, saying why, if not.
+Larger networks go to a sparse factorisation of K, with iterative refinement on the
+springs' own residuals until the displacements settle and the forces balance at every node:
+CHOLMOD's supernodal Cholesky (cvxopt's) where it is installed, else SciPy's SuperLU.
+Measured (2 cores, a 10^6-spring grid: 0.5·10^6 free nodes): CHOLMOD's minimum-degree
+ordering and factors 1.0 s (0.3 s + 0.65 s), a solve 0.08 s; SuperLU's, with the
+minimum-degree ordering of Kᵀ+K, 2.9 s (its default column ordering: 4.7 s; a nested
+dissection by METIS, passed as NATURAL, 1.7 s but 2.3 s to find); keq in 1.6 s in all,
+4.3 s with SuperLU. Parts held together by springs far stiffer than those that join them
+to the rest (a near-rigid link of 1e20 N/m in a grid of 1e3), which the factors cannot
+hold, are eliminated as above first. Where refinement still cannot reach full precision,
+the network is eliminated whole if it has at most :data:`FALLBACK_NODES` free nodes, and
+refused, saying why, if not.
 """
 
 from __future__ import annotations
@@ -819,19 +823,23 @@ def _refine(n: int, iu: Any, iv: Any, w: Any, solve: Callable[[Any], Any]) -> tu
         wl = w.astype(np.longdouble)
         held = np.bincount(iu[fu], w[fu], n) + np.bincount(iv[fv], w[fv], n)  # Σ k at each node
         floor = 16.0 * float(np.finfo(np.longdouble).eps)  # the rounding of y, relative
-        settled, last = False, math.inf  # the last correction, relative to the largest y
+        # The last correction's size, relative to the largest y, and its ratio to the one before.
+        settled, last, ratio = False, math.nan, math.nan
         for round_ in range(MAX_REFINEMENTS + 1):
             flow = wl * (np.where(fu, y[ua], 0) - np.where(fv, y[va], 0))
             residual = rhs.copy()
             np.subtract.at(residual, iu[fu], flow[fu])
             np.add.at(residual, iv[fv], flow[fv])
-            if settled and _balanced(n, iu, iv, flow, residual, rhs, y, held, floor):
-                break
+            if settled:
+                if _balanced(n, iu, iv, flow, residual, rhs, y, held, floor):
+                    break
+                if ratio > 0.5:  # corrections too small to matter that leave the forces unbalanced
+                    raise _Inexact  # and do not shrink: K's factors cannot hold a stiff part
             if round_ == MAX_REFINEMENTS:
                 raise _Inexact
             step = solve(residual.astype(np.float64))
             size = float(np.max(np.abs(step))) / float(np.max(np.abs(y)))
-            ratio = size / last if 0.0 < last < math.inf else math.inf
+            ratio = size / last if last > 0.0 else math.nan
             if round_ >= 3 and ratio >= 1.0 and size > SETTLED:
                 raise _Inexact  # the corrections have stopped shrinking short of full precision
             settled = size <= SETTLED or (ratio <= 0.5 and size * ratio / (1.0 - ratio) <= SETTLED)

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 import pytest
 from conftest import nodal_keq
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_extremes import Exact, close, grid
 
@@ -53,6 +53,30 @@ def by(cholesky: bool, run: Callable[[], Any]) -> Any:
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(nodal, "CHOLESKY", cholesky)
         return run()
+
+
+def exact_keq(springs: Springs) -> Fraction:
+    """keq exactly (Fractions): the grounded Laplacian's nodes eliminated, the mass last; for
+    a connected network whose fixed node is "ground". Much quicker than ``Exact``'s inverse."""
+    index = {"mass": 0}
+    for a, b, _ in springs:
+        for node in (a, b):
+            if node != "ground":
+                index.setdefault(node, len(index))
+    K = [[Fraction(0)] * len(index) for _ in index]
+    for a, b, k in springs:
+        for p, q in ((a, b), (b, a)):
+            if p in index and p != q:
+                K[index[p]][index[p]] += Fraction(k)
+                if q in index:
+                    K[index[p]][index[q]] -= Fraction(k)
+    for i in range(len(index) - 1, 0, -1):  # symmetric positive definite: no pivoting
+        for j in range(i):
+            if K[j][i]:
+                f = K[j][i] / K[i][i]
+                for c in range(i):
+                    K[j][c] -= f * K[i][c]
+    return K[0][0]
 
 
 def random_grid(side: int, seed: int, lo: float = 1.0, hi: float = 100.0) -> Springs:
@@ -187,6 +211,7 @@ def test_refinement_goes_on_until_the_displacements_settle(
 ) -> None:
     every_network_sparse(monkeypatch)
     exact = Exact(springs)
+    assert exact_keq(springs) == 1 / exact.x["mass"]  # the two oracles agree
     keq = by(cholesky, lambda: nodal.keq(springs, "mass", "ground"))
     assert close(keq, 1 / exact.x["mass"], rel=1e-15), (keq, float(1 / exact.x["mass"]))
     solution = by(cholesky, lambda: nodal.solve(springs, "mass", "ground"))
@@ -194,11 +219,44 @@ def test_refinement_goes_on_until_the_displacements_settle(
         assert abs(Fraction(solution.displacement(node)) - x) <= Fraction(1e-15) * exact.x["mass"], node
 
 
+# Found by hypothesis: a stiff cluster (1e93 to 1e108 N/m) held to the ground by springs of
+# 1, which K cannot hold in floats. Each round's correction was the same, a drift too small
+# beside the mass's displacement to count; given rounds enough, the drift grew the forces
+# through the cluster until its unbalanced forces were small beside them, and keq came out
+# 2.0 (the cluster as if grounded). Corrections that do not shrink end the refinement.
+CLUSTER = [
+    ("mass", "n0_1", 1.0),
+    ("mass", "n1_0", 1.0),
+    ("n0_1", "n0_2", 1.0),
+    ("n0_1", "n1_1", 10.0**98.5),
+    ("n0_2", "n1_2", 1.0),
+    ("n1_0", "n1_1", 1e93),
+    ("n1_0", "n2_0", 1.0),
+    ("n1_1", "n1_2", 1.0),
+    ("n1_1", "n2_1", 1e101),
+    ("n1_2", "ground", 1.0),
+    ("n2_0", "n2_1", 1e108),
+    ("n2_1", "ground", 1.0),
+]
+
+
+@pytest.mark.parametrize("cholesky", [True, False], ids=["cholmod", "superlu"])
+def test_a_stiff_cluster_the_factors_cannot_hold_is_refused_or_eliminated(
+    cholesky: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(nodal, "ELIMINATION_NODES", 0)
+    monkeypatch.setattr(nodal, "CHOLESKY", cholesky)
+    assert close(nodal.keq(CLUSTER, "mass", "ground"), exact_keq(CLUSTER), rel=1e-15)  # eliminated
+    monkeypatch.setattr(nodal, "FALLBACK_NODES", 0)
+    with pytest.raises(nodal.UnsolvableError, match="the nodal solve cannot reach full precision"):
+        nodal.keq(CLUSTER, "mass", "ground")
+
+
 @needs_cvxopt
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=100, deadline=None)
 @given(wide_grids())
 def test_random_grids_by_either_factorisation_are_exact(springs: Springs) -> None:
-    exact = 1 / Exact(springs).x["mass"]
+    exact = exact_keq(springs)
     found = []
     with pytest.MonkeyPatch.context() as patch:
         every_network_sparse(patch)
