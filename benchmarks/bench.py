@@ -185,10 +185,11 @@ def parse_floor(path: Path, repeat: int) -> float:
 
 def sparse_floor(side: int, repeat: int) -> float:
     """The floor of a grid's nodal solve: its grounded Laplacian assembled from arrays and
-    factored by SuperLU (the ordering springnet uses), one solve; best of ``repeat``."""
+    factored as springnet factors it (CHOLMOD's Cholesky where cvxopt is installed, else
+    SuperLU with the ordering springnet uses), one solve; best of ``repeat``."""
     import numpy as np
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.linalg import splu
+
+    from springnet import nodal
 
     best = float("inf")
     for _ in range(repeat):
@@ -199,16 +200,10 @@ def sparse_floor(side: int, repeat: int) -> float:
         iv = np.concatenate([index[:, 1:].ravel(), index[1:, :].ravel()])
         w = 1000.0 + np.arange(len(iu)) % 89
         iu, iv = np.where(iu == n - 1, -1, iu), np.where(iv == n - 1, -1, iv)  # the ground: the last node
-        fu, fv = iu >= 0, iv >= 0
-        both = fu & fv
-        rows = np.concatenate([iu[fu], iv[fv], iu[both], iv[both]])
-        cols = np.concatenate([iu[fu], iv[fv], iv[both], iu[both]])
-        data = np.concatenate([w[fu], w[fv], -w[both], -w[both]])
-        stiffness = coo_matrix((data, (rows, cols)), shape=(n - 1, n - 1)).tocsc()
-        lu = splu(stiffness, permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
+        solve = nodal._cholesky(n - 1, iu, iv, w) or nodal._superlu(n - 1, iu, iv, w)
         force = np.zeros(n - 1)
         force[0] = 1.0
-        lu.solve(force)
+        solve(force)
         best = min(best, time.perf_counter() - start)
     return best
 
@@ -493,7 +488,8 @@ def main() -> None:
         grid_time = next(v for k, v in by_label.items() if k.startswith("solve 1,00") and "grid" in k)
         sp_floor, grid_floor = floors["random-sp"], floors["grid"]
         print(f"\nfloor of the random network (parsing it): {sp_floor:.3f} s, ratio {sp_time / sp_floor:.2f}")
-        print(f"floor of the grid (parsing it, one sparse LU): {grid_floor:.3f} s, ratio {grid_time / grid_floor:.2f}")
+        ratio = grid_time / grid_floor
+        print(f"floor of the grid (parsing it, one factorisation): {grid_floor:.3f} s, ratio {ratio:.2f}")
         print(f"floor of 10^5 systems (parsing them): {floors['batch-1e5']:.3f} s")
         print(f"floor of the chain of 10^6 masses (parsing it): {floors['mass-chain']:.3f} s")
     if args.only is None:
