@@ -104,6 +104,20 @@ def test_a_grid_is_factored_by_cholmod_and_agrees_with_superlu_and_a_dense_solve
 
 
 @needs_cvxopt
+def test_the_array_engines_solve_is_cholmods_and_agrees_with_superlu_and_a_dense_solve() -> None:
+    # keq_indexed, as engine._core_keq calls it: a core of 3599 free nodes, given as arrays.
+    springs = random_grid(60, 8, 1.0, 1e3)
+    net = nodal._Net.build(springs, "mass", "ground", "N/m")
+    arrays = (len(net.nodes), np.array(net.iu), np.array(net.iv), np.array(net.ks))
+    with counted() as calls:
+        ours = by(True, lambda: nodal.keq_indexed(*arrays))
+        theirs = by(False, lambda: nodal.keq_indexed(*arrays))
+    assert calls == {"cholesky": 1, "cholmod": 1, "superlu": 1}
+    assert ours == pytest.approx(theirs, rel=1e-14, abs=0)
+    assert ours == pytest.approx(nodal_keq(springs, "mass", ["ground"]), rel=1e-11, abs=0)
+
+
+@needs_cvxopt
 @pytest.mark.parametrize("side", [3, 4, 6])
 def test_a_small_grid_by_cholmod_is_exact(side: int, monkeypatch: pytest.MonkeyPatch) -> None:
     # Every network to the sparse solve; stiffnesses over 6 orders of magnitude.
