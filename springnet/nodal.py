@@ -737,6 +737,10 @@ def _refined(n: int, iu: Any, iv: Any, w: Any) -> tuple[Any, int]:
     find than SuperLU's), else, or if that fails or its refinement does not converge, by
     SuperLU, as before. Either factorisation only starts the refinement: the answer is what
     the springs' own residuals in long double converge to.
+
+    The force is as large as the displacements allow (the largest near 2**1000): the
+    residuals are forces, and a force below the floats (a 1e-300 spring's share of a 1 N
+    load) would vanish from them, and the stretch it gives with it.
     """
     cholesky = _cholesky(n, iu, iv, w) if CHOLESKY else None
     if cholesky is not None:
