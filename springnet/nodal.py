@@ -23,14 +23,18 @@ springs' stretches are found the same way, each from the stretches of the spring
 elimination put beside it, and kept as mantissa and exponent apart: a stiff spring's
 stretch of 1e-600 still gives its force of 1e-300.
 
-Larger networks go to SciPy's SuperLU, with iterative refinement on the springs' own
-residuals until the forces balance at every node. Measured (2 cores): the minimum-degree
-ordering of Kᵀ+K solves a 10^5-spring grid in 0.14 s and a 10^6-spring grid in 3.1 s and
-0.74 GB; the default column ordering is 1.7 times slower. Parts held together by springs
-far stiffer than those that join them to the rest (a near-rigid link of 1e20 N/m in a
-grid of 1e3), which the factors cannot hold, are eliminated as above first. Where
-refinement still cannot reach full precision, the network is eliminated whole if it has
-at most :data:`FALLBACK_NODES` free nodes, and refused, saying why, if not.
+Larger networks go to a sparse factorisation of K, with iterative refinement on the
+springs' own residuals until the displacements settle and the forces balance at every node:
+CHOLMOD's supernodal Cholesky (cvxopt's) where it is installed, else SciPy's SuperLU.
+Measured (2 cores, a 10^6-spring grid: 0.5·10^6 free nodes): CHOLMOD's minimum-degree
+ordering and factors 1.0 s (0.3 s + 0.65 s), a solve 0.08 s; SuperLU's, with the
+minimum-degree ordering of Kᵀ+K, 2.9 s (its default column ordering: 4.7 s; a nested
+dissection by METIS, passed as NATURAL, 1.7 s but 2.3 s to find); keq in 1.6 s in all,
+4.3 s with SuperLU. Parts held together by springs far stiffer than those that join them
+to the rest (a near-rigid link of 1e20 N/m in a grid of 1e3), which the factors cannot
+hold, are eliminated as above first. Where refinement still cannot reach full precision,
+the network is eliminated whole if it has at most :data:`FALLBACK_NODES` free nodes, and
+refused, saying why, if not.
 """
 
 from __future__ import annotations
@@ -44,14 +48,20 @@ from typing import Any
 
 from .errors import UnsolvableError
 
-#: Rounds of iterative refinement, at least. The LU alone leaves relative errors of
-#: cond(K)·1e-16 (1e-11 on a chain of stiffnesses 10^4 apart, 1e-6 on stiff parts beside
-#: soft ones); a residual taken spring by spring, in long double, brings them to about
-#: 1e-16. Rounds go on, up to :data:`MAX_REFINEMENTS`, until the forces balance at every
-#: node to :data:`CONVERGED` of the forces through it (:func:`_balanced`).
-REFINEMENTS = 3
-MAX_REFINEMENTS = 12
+#: Iterative refinement. The factors alone leave relative errors of cond(K)·1e-16 (1e-11 on
+#: a chain of stiffnesses 10^4 apart, 1e-6 on stiff parts beside soft ones); each round, with
+#: a residual taken spring by spring in long double, multiplies the error by about as much.
+#: Rounds go on until the forces balance at every node to :data:`CONVERGED` of the forces
+#: through it (:func:`_balanced`) and the displacements have settled: the last correction,
+#: or the error it leaves (ρ/(1 − ρ) of it, ρ its ratio to the one before), is at most
+#: :data:`SETTLED` of the largest displacement (the mass's: a unit force at the mass, the
+#: ground at 0). :class:`_Inexact` after :data:`MAX_REFINEMENTS` rounds, or as soon as the
+#: corrections stop shrinking. A balance after three rounds, as before, was not enough: a
+#: grid of springs from 1e-8 to 1e8 N/m came out 3e-4 off that way (each round took off
+#: only 0.13 of the error), and one of 1e-9 to 1e5 N/m 1.2e-14 off.
+MAX_REFINEMENTS = 30
 CONVERGED = 2.0**-50
+SETTLED = 2.0**-56
 
 #: Networks with at most this many free nodes are solved by elimination, in Python:
 #: keq of a 10 × 10 grid in 0.7 ms (SuperLU: 0.4 ms), its loads in 6 ms.
@@ -74,6 +84,10 @@ PASSES = 4
 #: :func:`_rigid_parts`. At most STIFF_NODES nodes (in Python) in all.
 STIFF_SPRING = 2.0**-20
 STIFF_NODES = 2500
+
+#: K is factored by CHOLMOD's sparse Cholesky (cvxopt's) where cvxopt is installed, SuperLU
+#: where it is not or where the Cholesky's refinement does not converge: see :func:`_refined`.
+CHOLESKY = True
 
 LARGEST = sys.float_info.max
 SMALLEST = math.ulp(0.0)  # 4.94e-324, the smallest positive (subnormal) float
@@ -714,13 +728,65 @@ def _rigid_parts(n: int, iu: Any, iv: Any, w: Any) -> Any:
 
 
 def _refined(n: int, iu: Any, iv: Any, w: Any) -> tuple[Any, int]:
-    """The displacements (long double) under a force of 2**m at node 0, and m, by SuperLU
-    and iterative refinement; :class:`_Inexact` if refinement does not converge.
+    """The displacements (long double) under a force of 2**m at node 0, and m, by a sparse
+    factorisation of K and iterative refinement; :class:`_Inexact` if refinement does not
+    converge.
+
+    K is factored by CHOLMOD's sparse Cholesky where cvxopt is installed (K is symmetric
+    positive definite; its supernodes make the 10^6-spring grid's factors 3 times quicker to
+    find than SuperLU's), else, or if that fails or its refinement does not converge, by
+    SuperLU, as before. Either factorisation only starts the refinement: the answer is what
+    the springs' own residuals in long double converge to.
 
     The force is as large as the displacements allow (the largest near 2**1000): the
     residuals are forces, and a force below the floats (a 1e-300 spring's share of a 1 N
     load) would vanish from them, and the stretch it gives with it.
     """
+    cholesky = _cholesky(n, iu, iv, w) if CHOLESKY else None
+    if cholesky is not None:
+        try:
+            return _refine(n, iu, iv, w, cholesky)
+        except _Inexact:
+            pass  # SuperLU's pivots may hold what the Cholesky factors could not
+    return _refine(n, iu, iv, w, _superlu(n, iu, iv, w))
+
+
+def _cholesky(n: int, iu: Any, iv: Any, w: Any) -> Callable[[Any], Any] | None:
+    """K⁻¹·b by CHOLMOD's supernodal Cholesky factors (cvxopt's), with its minimum-degree
+    ordering; None if cvxopt is not installed or the factorisation fails (K not positive
+    definite in floats: some k vanish beside others)."""
+    import numpy as np
+
+    try:
+        import cvxopt
+        from cvxopt import cholmod
+    except ImportError:
+        return None
+    apart = iu != iv  # a spring from a node to itself adds nothing to K
+    fu, fv = (iu >= 0) & apart, (iv >= 0) & apart
+    inner = fu & fv
+    diagonal = np.bincount(iu[fu], w[fu], n) + np.bincount(iv[fv], w[fv], n)
+    rows = np.concatenate([np.arange(n), np.maximum(iu[inner], iv[inner])])
+    cols = np.concatenate([np.arange(n), np.minimum(iu[inner], iv[inner])])
+    try:
+        # The lower triangle, duplicates summed; CHOLMOD's own options (cvxopt's defaults).
+        stiffness = cvxopt.spmatrix(np.concatenate([diagonal, -w[inner]]), rows, cols, (n, n))
+        factors = cholmod.symbolic(stiffness)
+        cholmod.numeric(stiffness, factors)
+    except Exception:  # ArithmeticError where K is not positive definite; any other: SuperLU's turn
+        return None
+
+    def solve(b: Any) -> Any:
+        x = cvxopt.matrix(np.asarray(b, dtype=np.float64))
+        cholmod.solve(factors, x)
+        return np.asarray(x).reshape(-1)
+
+    return solve
+
+
+def _superlu(n: int, iu: Any, iv: Any, w: Any) -> Callable[[Any], Any]:
+    """K⁻¹·b by SuperLU, with the minimum-degree ordering of Kᵀ + K; :class:`_Inexact` if K
+    is singular in floats."""
     import numpy as np
     from scipy.sparse import coo_matrix
     from scipy.sparse.linalg import splu
@@ -736,11 +802,20 @@ def _refined(n: int, iu: Any, iv: Any, w: Any) -> tuple[Any, int]:
         lu = splu(stiffness, permc_spec="MMD_AT_PLUS_A", options={"SymmetricMode": True})
     except RuntimeError:  # "Factor is exactly singular": some k vanish beside others in floats
         raise _Inexact from None
+    solve: Callable[[Any], Any] = lu.solve
+    return solve
+
+
+def _refine(n: int, iu: Any, iv: Any, w: Any, solve: Callable[[Any], Any]) -> tuple[Any, int]:
+    """:func:`_refined` with the factors of K given, as ``solve(b)`` = K⁻¹·b."""
+    import numpy as np
+
+    fu, fv = iu >= 0, iv >= 0
     ua, va = np.maximum(iu, 0), np.maximum(iv, 0)
     unit = np.zeros(n)
     unit[0] = 1.0
     with np.errstate(all="ignore"):  # non-finite results are caught below
-        first = lu.solve(unit)
+        first = solve(unit)
         if not 0.0 < float(first[0]) < math.inf:
             raise _Inexact
         shift = min(960, 1000 - math.frexp(float(np.max(np.abs(first))))[1])
@@ -752,16 +827,28 @@ def _refined(n: int, iu: Any, iv: Any, w: Any) -> tuple[Any, int]:
         wl = w.astype(np.longdouble)
         held = np.bincount(iu[fu], w[fu], n) + np.bincount(iv[fv], w[fv], n)  # Σ k at each node
         floor = 16.0 * float(np.finfo(np.longdouble).eps)  # the rounding of y, relative
+        # The last correction's size, relative to the largest y, and its ratio to the one before.
+        settled, last, ratio = False, math.nan, math.nan
         for round_ in range(MAX_REFINEMENTS + 1):
             flow = wl * (np.where(fu, y[ua], 0) - np.where(fv, y[va], 0))
             residual = rhs.copy()
             np.subtract.at(residual, iu[fu], flow[fu])
             np.add.at(residual, iv[fv], flow[fv])
-            if round_ >= REFINEMENTS and _balanced(n, iu, iv, flow, residual, rhs, y, held, floor):
-                break
+            if settled:
+                if _balanced(n, iu, iv, flow, residual, rhs, y, held, floor):
+                    break
+                if ratio > 0.5:  # corrections too small to matter that leave the forces unbalanced
+                    raise _Inexact  # and do not shrink: K's factors cannot hold a stiff part
             if round_ == MAX_REFINEMENTS:
                 raise _Inexact
-            y += lu.solve(residual.astype(np.float64))
+            step = solve(residual.astype(np.float64))
+            size = float(np.max(np.abs(step))) / float(np.max(np.abs(y)))
+            ratio = size / last if last > 0.0 else math.nan
+            if round_ >= 3 and ratio >= 1.0 and size > SETTLED:
+                raise _Inexact  # the corrections have stopped shrinking short of full precision
+            settled = size <= SETTLED or (ratio <= 0.5 and size * ratio / (1.0 - ratio) <= SETTLED)
+            last = size
+            y += step
             if not 0.0 < float(y[0]) < math.inf:
                 raise _Inexact
         if not np.all(np.isfinite(y.astype(np.float64))):
