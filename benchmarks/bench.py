@@ -3,7 +3,7 @@
     python benchmarks/bench.py            # all cases, best of 5 runs each
     python benchmarks/bench.py --quick    # best of 2
     python benchmarks/bench.py --heavy    # and the 10^6-spring and 10^5-system cases (minutes)
-    python benchmarks/bench.py --huge     # once: a 10^7-spring network (needs 14 GB of free memory)
+    python benchmarks/bench.py --huge     # once: a 10^7-spring network (needs 6 GB of free memory)
     python benchmarks/bench.py --only frf # the cases of one command (or whose label has the text)
 
 Writes its generated inputs to benchmarks/data/ (not committed). Each case runs the
@@ -277,11 +277,11 @@ def _written(outcomes: object, render: object) -> None:
 
 def run_huge() -> None:
     """The 10^7-spring random series-parallel network, once, if the memory allows (its run
-    peaks near 8 GB; with less than 14 GB free it is skipped)."""
+    peaks near 3.2 GB; with less than 6 GB free it is skipped)."""
     with open("/proc/meminfo") as info:
         free = next(int(line.split()[1]) for line in info if line.startswith("MemAvailable")) / 2**20
-    if free < 14:
-        print(f"skipped: {free:.1f} GB of memory free, 14 GB wanted")
+    if free < 6:
+        print(f"skipped: {free:.1f} GB of memory free, 6 GB wanted")
         return
     path = DATA / "sp-1e7.yaml"
     if not path.exists():
@@ -313,7 +313,7 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="best of 2 instead of 5")
     parser.add_argument("--heavy", action="store_true", help="also the 10^6-spring grid (a minute or more)")
     parser.add_argument("--crossover", action="store_true", help="only the walk against the array engine, by size")
-    parser.add_argument("--huge", action="store_true", help="only the 10^7-spring network, once (14 GB free)")
+    parser.add_argument("--huge", action="store_true", help="only the 10^7-spring network, once (6 GB free)")
     parser.add_argument("--only", metavar="TEXT", help="only the cases whose label has TEXT, or of that command (frf)")
     args = parser.parse_args()
     if args.crossover:
