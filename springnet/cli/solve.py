@@ -163,18 +163,25 @@ def solve(
             outcomes = each_file(sources, lambda text, name: solve_text(text, name, options), waiting=waiting)
         if progress is not None:
             outcomes = counting(outcomes, progress)
-        written = render(
-            outcomes,
-            out,
-            fmt.value,
-            terminal=is_terminal(out),
-            max_steps=None if all_steps else DEFAULT_MAX_STEPS,
-            units=chosen,
-            matrices=matrices,
-            each=each,
-        )
-        code = report_quietly(written)
+        code = _rendered(outcomes, out, fmt, all_steps=all_steps, units=chosen, matrices=matrices, each=each)
     raise typer.Exit(code)
+
+
+def _rendered(
+    outcomes: Iterable[Any], out: Any, fmt: Format, *, all_steps: bool, units: Any, matrices: bool, each: bool = True
+) -> int:
+    """``outcomes`` written to ``out`` as ``solve`` writes them; the exit code."""
+    written = render(
+        outcomes,
+        out,
+        fmt.value,
+        terminal=is_terminal(out),
+        max_steps=None if all_steps else DEFAULT_MAX_STEPS,
+        units=units,
+        matrices=matrices,
+        each=each,
+    )
+    return report_quietly(written)
 
 
 @app.command()
@@ -244,16 +251,7 @@ def _solve_on_cluster(
                 )
             with output_to(output, sources) as out:
                 outcomes = each_file(sources, lambda text, name: solve_on(client, text, name, options), stream=False)
-                written = render(
-                    outcomes,
-                    out,
-                    fmt.value,
-                    terminal=is_terminal(out),
-                    max_steps=None if all_steps else DEFAULT_MAX_STEPS,
-                    units=units,
-                    matrices=matrices,
-                )
-                code = report_quietly(written)
+                code = _rendered(outcomes, out, fmt, all_steps=all_steps, units=units, matrices=matrices)
     except SpringnetError as exc:  # the cluster cannot be reached, or went away
         typer.echo(f"springnet: {exc.message}", err=True)
         raise typer.Exit(EXIT_FAILED) from None
