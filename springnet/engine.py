@@ -46,7 +46,7 @@ import numpy as np
 from .errors import FreeBodyError, UnsolvableError
 from .graph import GROUND, Node, join_rigid
 from .model import Reduction, SpringTable, Step, System, step_dicts
-from .perf import windows
+from .perf import fields, windows
 
 #: Rounds are abandoned for the walk once they have touched this many times the springs.
 WORK_LIMIT = 24
@@ -873,9 +873,9 @@ def _glued(*parts: Any, lengths: bool = False) -> Any:
         for part, place in zip([*parts[1:], b",", head], [*places, at, ends - row], strict=True):
             if isinstance(part, bytes):
                 if part:
-                    _fields(out, len(part))[place] = np.array(part, dtype=f"S{len(part)}")
+                    fields(out, len(part))[place] = np.array(part, dtype=f"S{len(part)}")
             else:
-                _fields(out, part.dtype.itemsize)[place] = part
+                fields(out, part.dtype.itemsize)[place] = part
         blob = out[: total - 1].tobytes()
     return (blob, row - 1) if lengths else blob
 
@@ -895,11 +895,6 @@ def _squeezed(n: int, parts: tuple[Any, ...]) -> bytes:
         ]
         out.append(np.concatenate(blocks, axis=1).tobytes().translate(None, b"\0"))
     return b"".join(out)[:-1]
-
-
-def _fields(out: Any, width: int) -> Any:
-    """``out`` (bytes) seen as fixed-width fields of ``width``, one starting at each byte."""
-    return np.ndarray(shape=(len(out) - width + 1,), dtype=f"S{width}", buffer=out, strides=(1,))
 
 
 #: Names longer than this (in JSON) are not put in fixed-width arrays.

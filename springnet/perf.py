@@ -80,8 +80,14 @@ def windows(raw: bytes, starts: Any, stops: Any) -> Any:
     if not len(lengths):
         return np.zeros(0, dtype="S1")
     width = max(int(lengths.max()), 1)
-    padded = raw + bytes(width)
-    fields = np.ndarray(shape=(len(raw),), dtype=f"S{width}", buffer=padded, strides=(1,))
-    out = fields[starts]
+    out = fields(raw + bytes(width), width)[starts]
     out.view(np.uint8).reshape(len(starts), width)[np.arange(width)[None, :] >= lengths[:, None]] = 0
     return out
+
+
+def fields(buffer: Any, width: int) -> Any:
+    """``buffer`` (bytes, a bytearray or a uint8 array) seen as fixed-width NumPy bytes
+    (``S`` of ``width``), one field starting at each byte: a view, no copy."""
+    import numpy as np
+
+    return np.ndarray(shape=(len(buffer) - width + 1,), dtype=f"S{width}", buffer=buffer, strides=(1,))
